@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that firefleet's build, tests and demo need.
+# Idempotent: prints nothing and touches nothing when everything is already present.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # DDS: Fast DDS 2.9 (fastrtps), Fast-CDR 1.0, the IDL code generator and the CLI tools
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libtinyxml2-dev libasio-dev libssl-dev openssl
+  # numerics, CLI, JSON
+  libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
+  # pictures and recordings
+  libcairo2-dev libpng-dev libsqlite3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # network namespaces, fault injection, terminal tests
+  iproute2 nftables util-linux procps tmux
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages (${missing[*]}); run as root or install them" >&2
+  exit 1
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,15 @@
+# firefleet_core: the simulation and learning core. Pure C++ + Eigen, no DDS.
+add_library(firefleet_core
+  agent.cc
+  evaluator.cc
+  forest.cc
+  simulator.cc
+  world.cc
+)
+target_include_directories(firefleet_core PUBLIC ${FIREFLEET_SOURCE_ROOT})
+target_link_libraries(firefleet_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
+target_compile_definitions(firefleet_core PUBLIC
+  FIREFLEET_SOURCE_ROOT="${FIREFLEET_SOURCE_ROOT}")
+
+# Learning (MLP, DQN, model files, policy factory) also depends on Eigen only.
+add_subdirectory(learning)

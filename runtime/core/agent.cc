@@ -1,0 +1,297 @@
+#include "runtime/core/agent.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::core {
+
+namespace {
+
+// Values closer than this are ties (cross products and distances are computed in double).
+constexpr double kTieEps = 1e-12;
+
+Vec2d UnitMove(Move m) {
+  const Vec2i d = Delta(m);
+  return Unit(d.x, d.y);
+}
+
+}  // namespace
+
+std::string_view MoveName(Move m) {
+  static constexpr std::string_view kNames[kNumMoves] = {
+      "up-left", "up", "up-right", "left", "stay", "right", "down-left", "down", "down-right"};
+  return kNames[Index(m)];
+}
+
+Image TakeImage(const Forest& forest, Vec2i p, int h, int w) {
+  Image image;
+  image.h = h;
+  image.w = w;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const Vec2i q{p.x + c - w / 2, p.y + h / 2 - r};
+      const Cell cell = AgentFrameToCell(forest.height(), q);
+      image.pixels[r * w + c] = forest.At(cell.row, cell.col);
+    }
+  }
+  return image;
+}
+
+std::optional<Beacon> NearestAgent(int self_id, Vec2i p, std::span<const Beacon> beacons) {
+  std::optional<Beacon> best;
+  long long best_d2 = 0;
+  for (const Beacon& b : beacons) {
+    if (b.id == self_id) continue;
+    const long long d2 = DistanceSquared(p, b.p);
+    if (!best || d2 < best_d2 || (d2 == best_d2 && b.id < best->id)) {
+      best = b;
+      best_d2 = d2;
+    }
+  }
+  return best;
+}
+
+Vec2d RotationVector(Vec2i p, Vec2d q_fire) {
+  const Vec2d u = Unit(p.x - q_fire.x, p.y - q_fire.y);
+  return {u.y, -u.x};
+}
+
+bool MustYield(const Observation& obs) { return obs.nearest && obs.id > obs.nearest->id; }
+
+void MakeFeatures(const Observation& obs, std::span<float> out) {
+  const int n = obs.image.h * obs.image.w;
+  FIREFLEET_THROW_UNLESS(static_cast<int>(out.size()) == FeatureSize(obs.image.h, obs.image.w),
+                         "feature buffer has ", out.size(), " floats, expected ",
+                         FeatureSize(obs.image.h, obs.image.w));
+  for (int i = 0; i < n; ++i) out[i] = static_cast<float>(obs.image.pixels[i]);
+  const Vec2d v = RotationVector(obs.p, obs.q_fire);
+  out[n + 0] = static_cast<float>(v.x);
+  out[n + 1] = static_cast<float>(v.y);
+  out[n + 2] = MustYield(obs) ? 1.0f : 0.0f;
+  Vec2d w{0.0, 0.0};
+  if (obs.nearest) w = Unit(obs.p.x - obs.nearest->p.x, obs.p.y - obs.nearest->p.y);
+  out[n + 3] = static_cast<float>(w.x);
+  out[n + 4] = static_cast<float>(w.y);
+}
+
+Move ApproachMove(Vec2i p, Vec2d q_fire) {
+  static constexpr Move kOrder[8] = {Move::kUp,       Move::kRight,   Move::kDown,
+                                     Move::kLeft,     Move::kUpLeft,  Move::kUpRight,
+                                     Move::kDownRight, Move::kDownLeft};
+  Move best = kOrder[0];
+  double best_d = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const Vec2i d = Delta(kOrder[k]);
+    const double dist = std::abs(p.x + d.x - q_fire.x) + std::abs(p.y + d.y - q_fire.y);
+    if (k == 0 || dist < best_d - kTieEps) {
+      best = kOrder[k];
+      best_d = dist;
+    }
+  }
+  return best;
+}
+
+Move ClockwiseProposal(Vec2i p, Vec2d q_fire) {
+  static constexpr Move kOrder[8] = {Move::kUpLeft,   Move::kUp,   Move::kUpRight,
+                                     Move::kLeft,     Move::kRight, Move::kDownLeft,
+                                     Move::kDown,     Move::kDownRight};
+  const Vec2d r = Unit(p.x - q_fire.x, p.y - q_fire.y);
+  Move best = kOrder[0];
+  double best_v = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const double v = Cross(r, UnitMove(kOrder[k]));
+    if (k == 0 || v < best_v - kTieEps) {
+      best = kOrder[k];
+      best_v = v;
+    }
+  }
+  return best;
+}
+
+std::array<Move, 2> LeftMoves(Move proposal) {
+  switch (proposal) {
+    case Move::kUpLeft: return {Move::kDownLeft, Move::kLeft};
+    case Move::kUp: return {Move::kLeft, Move::kUpLeft};
+    case Move::kUpRight: return {Move::kUpLeft, Move::kUp};
+    case Move::kRight: return {Move::kUp, Move::kUpRight};
+    case Move::kDownRight: return {Move::kUpRight, Move::kRight};
+    case Move::kDown: return {Move::kRight, Move::kDownRight};
+    case Move::kDownLeft: return {Move::kDownRight, Move::kDown};
+    case Move::kLeft: return {Move::kDown, Move::kDownLeft};
+    case Move::kStay: break;
+  }
+  return {Move::kStay, Move::kStay};
+}
+
+Move RightMove(Move proposal) {
+  switch (proposal) {
+    case Move::kUpLeft: return Move::kUp;
+    case Move::kUp: return Move::kUpRight;
+    case Move::kUpRight: return Move::kRight;
+    case Move::kRight: return Move::kDownRight;
+    case Move::kDownRight: return Move::kDown;
+    case Move::kDown: return Move::kDownLeft;
+    case Move::kDownLeft: return Move::kLeft;
+    case Move::kLeft: return Move::kUpLeft;
+    case Move::kStay: break;
+  }
+  return Move::kStay;
+}
+
+Move HeuristicMove(const Observation& obs) {
+  const Image& img = obs.image;
+  const Move proposal = ClockwiseProposal(obs.p, obs.q_fire);
+  Move chosen = proposal;
+
+  // Step 3: a burning tree to the left, else a burnt one.
+  const std::array<Move, 2> left = LeftMoves(proposal);
+  auto state_of = [&img](Move m) {
+    const Vec2i d = Delta(m);
+    return img.AtOffset(d.x, d.y);
+  };
+  bool turned_left = false;
+  for (const Tree wanted : {Tree::kOnFire, Tree::kBurnt}) {
+    for (const Move m : left) {
+      if (state_of(m) == wanted) {
+        chosen = m;
+        turned_left = true;
+        break;
+      }
+    }
+    if (turned_left) break;
+  }
+
+  // Step 4: heading into healthy forest far from the fire line: turn right.
+  if (!turned_left && state_of(proposal) == Tree::kHealthy) {
+    const Vec2i d = Delta(proposal);
+    int healthy = 0;
+    for (int a = -1; a <= 1; ++a) {
+      for (int b = -1; b <= 1; ++b) {
+        if (a == 0 && b == 0) continue;
+        healthy += img.AtOffset(d.x + a, d.y + b) == Tree::kHealthy;
+      }
+    }
+    if (healthy >= 6) chosen = RightMove(proposal);
+  }
+
+  // Step 5: yield to the nearest agent.
+  if (MustYield(obs) && DistanceSquared(obs.p + Delta(chosen), obs.nearest->p) <= 1) {
+    chosen = Move::kStay;
+  }
+  return chosen;
+}
+
+double Reward(const Observation& obs, Move move, const Forest& forest) {
+  const Vec2i d = Delta(move);
+  const Vec2i target = obs.p + d;
+  const Tree target_state = obs.image.AtOffset(d.x, d.y);
+  const Cell cell = AgentFrameToCell(forest.height(), target);
+  double reward = 0.0;
+
+  if (target_state == Tree::kOnFire) {
+    const bool boundary = forest.At(cell.row - 1, cell.col) == Tree::kHealthy ||
+                          forest.At(cell.row + 1, cell.col) == Tree::kHealthy ||
+                          forest.At(cell.row, cell.col - 1) == Tree::kHealthy ||
+                          forest.At(cell.row, cell.col + 1) == Tree::kHealthy;
+    reward += boundary ? 1.0 : -2.0;
+  } else if (target_state == Tree::kHealthy) {
+    bool near_fire = false;
+    for (int a = -1; a <= 1 && !near_fire; ++a) {
+      for (int b = -1; b <= 1; ++b) {
+        if (a == 0 && b == 0) continue;
+        const int r = cell.row + a;
+        const int c = cell.col + b;
+        if (forest.Inside(r, c) && forest.At(r, c) != Tree::kHealthy) {
+          near_fire = true;
+          break;
+        }
+      }
+    }
+    reward += near_fire ? 0.5 : -1.0;
+  }
+
+  if (MustYield(obs)) {
+    const Vec2i pj = obs.nearest->p;
+    if (DistanceSquared(target, pj) <= 1) {
+      reward -= 10.0;
+    } else if (DistanceSquared(obs.p, pj) <= 1) {
+      reward += 1.0;
+    }
+  }
+
+  const Vec2d r = Unit(obs.p.x - obs.q_fire.x, obs.p.y - obs.q_fire.y);
+  if (-Cross(r, UnitMove(move)) >= 0.0) reward += 1.0;
+  return reward;
+}
+
+const char* RefillModeName(RefillMode mode) {
+  switch (mode) {
+    case RefillMode::kStation: return "station";
+    case RefillMode::kNever: return "never";
+    case RefillMode::kLegacy: return "legacy";
+  }
+  return "?";
+}
+
+RefillMode ParseRefillMode(const std::string& name) {
+  if (name == "station") return RefillMode::kStation;
+  if (name == "never") return RefillMode::kNever;
+  if (name == "legacy") return RefillMode::kLegacy;
+  FIREFLEET_THROW_UNLESS(false, "unknown refill mode '", name,
+                         "' (expected station, never or legacy)");
+  return RefillMode::kStation;
+}
+
+AgentBrain::AgentBrain(int id, int capacity, RefillMode mode)
+    : id_(id), capacity_(capacity), mode_(mode), tank_(capacity) {
+  FIREFLEET_THROW_UNLESS(capacity >= 0, "capacity must be >= 0 (0 = unlimited), got ", capacity);
+}
+
+Observation AgentBrain::Sense(Observation obs) {
+  if (!parked_ && !needs_refill_ && obs.image.Centre() != Tree::kHealthy) memory_ = true;
+  obs.memory = memory_;
+  return obs;
+}
+
+Decision AgentBrain::Commit(const Observation& obs, Move move) {
+  if (parked_ || needs_refill_) return {};  // hover / stay parked
+  Decision dec;
+  dec.move = move;
+  const Vec2i d = Delta(move);
+  if (obs.image.AtOffset(d.x, d.y) == Tree::kOnFire) {
+    dec.drop = true;
+    if (capacity_ == 0) return dec;
+    if (legacy_empty_) {
+      // The reference code's behaviour: a dump from an "empty" tank drives it negative, and a
+      // negative tank never reads empty again.
+      legacy_empty_ = false;
+      tank_ = -1;
+      return dec;
+    }
+    --tank_;
+    if (tank_ == 0) {
+      dec.to_station = true;
+      memory_ = false;
+      switch (mode_) {
+        case RefillMode::kStation: needs_refill_ = true; break;
+        case RefillMode::kNever: parked_ = true; break;
+        case RefillMode::kLegacy: legacy_empty_ = true; break;
+      }
+    }
+  } else if (legacy_empty_) {
+    dec.to_station = true;  // put back at the station
+    memory_ = false;
+  }
+  return dec;
+}
+
+void AgentBrain::Refill() {
+  tank_ = capacity_;
+  needs_refill_ = false;
+  memory_ = false;
+}
+
+}  // namespace firefleet::core

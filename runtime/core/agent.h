@@ -1,0 +1,137 @@
+// What one UAV senses and how it decides (SPEC §2-3): camera image, fire alert, nearest-agent
+// beacon, memory, the 14-float feature vector, the approach rule, the paper's heuristic and the
+// training reward. Everything here works from the agent's own observation only; the world side
+// (true poses, forest) lives in world.h.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "runtime/core/forest.h"
+#include "runtime/core/geometry.h"
+
+namespace firefleet::core {
+
+// Largest supported camera (odd sides up to 9).
+inline constexpr int kMaxCameraSide = 9;
+
+// An h x w camera image, row-major with the top row at the highest y; the agent is at the centre.
+struct Image {
+  int h = 3;
+  int w = 3;
+  std::array<Tree, kMaxCameraSide * kMaxCameraSide> pixels{};
+
+  Tree At(int r, int c) const { return pixels[r * w + c]; }
+  // Pixel at offset (dx, dy) from the agent in the agent frame; outside the image reads Healthy.
+  Tree AtOffset(int dx, int dy) const {
+    const int r = h / 2 - dy;
+    const int c = w / 2 + dx;
+    if (r < 0 || r >= h || c < 0 || c >= w) return Tree::kHealthy;
+    return At(r, c);
+  }
+  Tree Centre() const { return AtOffset(0, 0); }
+};
+
+// The camera image an agent at `p` (agent frame) takes of `forest`; off-forest cells read Healthy.
+Image TakeImage(const Forest& forest, Vec2i p, int h, int w);
+
+// Another agent heard on the radio.
+struct Beacon {
+  int id = 0;
+  Vec2i p;
+};
+
+// Everything one agent knows when it decides at step tau.
+struct Observation {
+  int id = 0;
+  Vec2i p;                        // own position, agent frame
+  Image image;                    // taken at p before moving
+  Vec2d q_fire;                   // fire alert: mean initial fire position
+  std::optional<Beacon> nearest;  // nearest other agent, if any is heard
+  bool memory = false;            // c, already updated from this image
+};
+
+// The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.
+std::optional<Beacon> NearestAgent(int self_id, Vec2i p, std::span<const Beacon> beacons);
+
+// Feature vector length for an h x w camera: h*w image codes, v (2), e (1), w (2).
+constexpr int FeatureSize(int h, int w) { return h * w + 5; }
+inline constexpr int kFeatureSize3x3 = FeatureSize(3, 3);
+
+// Writes the feature vector s of SPEC §2 into `out` (FeatureSize(h, w) floats).
+void MakeFeatures(const Observation& obs, std::span<float> out);
+
+// v: the unit vector of p - q_fire rotated by -90 degrees, (dy, -dx).
+Vec2d RotationVector(Vec2i p, Vec2d q_fire);
+// e: 1 when this agent must yield to its nearest agent (its id is greater).
+bool MustYield(const Observation& obs);
+
+// Approach rule (c = false): the non-stay move whose target is nearest q_fire in L1 distance,
+// ties broken up, right, down, left, up-left, up-right, down-right, down-left.
+Move ApproachMove(Vec2i p, Vec2d q_fire);
+
+// The paper's hand-tuned heuristic for c = true (SPEC §3 steps 1-5).
+Move HeuristicMove(const Observation& obs);
+
+// The heuristic's parts, exposed for tests.
+Move ClockwiseProposal(Vec2i p, Vec2d q_fire);
+std::array<Move, 2> LeftMoves(Move proposal);
+Move RightMove(Move proposal);
+
+// Training reward of SPEC §3 for an agent with c = true that takes `move` from `obs.p`. The
+// target's own state is read from the image; its neighbours from `forest` at the same moment.
+double Reward(const Observation& obs, Move move, const Forest& forest);
+
+// Refill behaviour when a limited tank runs empty (SPEC §2).
+enum class RefillMode { kStation, kNever, kLegacy };
+const char* RefillModeName(RefillMode mode);
+// Parses "station", "never" or "legacy"; throws firefleet::Error otherwise.
+RefillMode ParseRefillMode(const std::string& name);
+
+// What an agent sends to the world for one step.
+struct Decision {
+  Move move = Move::kStay;
+  bool drop = false;        // dump retardant on the target cell (it is burning)
+  bool to_station = false;  // after moving (and dropping), fly to the base station
+};
+
+// An agent's onboard state: memory c and its retardant tank. The same class runs in the
+// in-process simulator and in the uav_agent process.
+class AgentBrain {
+ public:
+  // capacity 0 = unlimited.
+  AgentBrain(int id, int capacity, RefillMode mode);
+
+  int id() const { return id_; }
+  bool memory() const { return memory_; }
+  int tank() const { return tank_; }
+  bool unlimited() const { return capacity_ == 0 || tank_ < 0; }
+  bool parked() const { return parked_; }
+  // True when the agent waits at the station for a refill (station mode, tank empty).
+  bool needs_refill() const { return needs_refill_; }
+
+  // Updates memory c from the image of `obs` (the image taken before moving) and returns obs
+  // with its `memory` field set.
+  Observation Sense(Observation obs);
+
+  // Turns the policy's move into the step's decision: retardant, tank accounting and refill.
+  // `obs` is the one returned by Sense() this step.
+  Decision Commit(const Observation& obs, Move move);
+
+  // Station mode: the base station granted a refill; the tank is full again.
+  void Refill();
+
+ private:
+  int id_;
+  int capacity_;
+  RefillMode mode_;
+  int tank_;
+  bool memory_ = false;
+  bool parked_ = false;        // never mode: empty for good
+  bool legacy_empty_ = false;  // legacy mode: tank hit 0, waiting at the station
+  bool needs_refill_ = false;
+};
+
+}  // namespace firefleet::core

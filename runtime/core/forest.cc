@@ -1,0 +1,157 @@
+#include "runtime/core/forest.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::core {
+
+void ForestParams::Validate() const {
+  FIREFLEET_THROW_UNLESS(height > 0 && width > 0, "forest size must be positive, got ", height,
+                         " x ", width);
+  FIREFLEET_THROW_UNLESS(static_cast<long long>(height) * width <= 4'000'000,
+                         "forest too large: ", height, " x ", width, " (at most 4e6 cells)");
+  FIREFLEET_THROW_UNLESS(p_spread >= 0.0 && p_spread <= 1.0, "p_spread must be in [0, 1], got ",
+                         p_spread);
+  FIREFLEET_THROW_UNLESS(beta >= 0.0 && beta <= 1.0, "beta must be in [0, 1], got ", beta);
+  FIREFLEET_THROW_UNLESS(delta_beta >= 0.0 && delta_beta <= beta,
+                         "delta_beta must be in [0, beta], got ", delta_beta, " with beta ", beta);
+}
+
+std::vector<Cell> CenteredBlock(int height, int width, int f) {
+  FIREFLEET_THROW_UNLESS(f >= 0, "fire block size must be >= 0, got ", f);
+  FIREFLEET_THROW_UNLESS(f <= height && f <= width, "a ", f, " x ", f,
+                         " fire does not fit in a ", height, " x ", width, " forest");
+  const int r0 = (height - f) / 2;
+  const int c0 = (width - f) / 2;
+  std::vector<Cell> cells;
+  cells.reserve(static_cast<size_t>(f) * f);
+  for (int r = r0; r < r0 + f; ++r) {
+    for (int c = c0; c < c0 + f; ++c) cells.push_back({r, c});
+  }
+  return cells;
+}
+
+Forest::Forest(const ForestParams& params, std::span<const Cell> initial_fire) : params_(params) {
+  params_.Validate();
+  cells_.assign(size(), Tree::kHealthy);
+  retardant_.assign(size(), 0);
+  stamp_.assign(size(), 0);
+  for (const Cell& c : initial_fire) {
+    FIREFLEET_THROW_UNLESS(Inside(c.row, c.col), "initial fire cell (", c.row, ", ", c.col,
+                           ") is outside the ", height(), " x ", width(), " forest");
+    const int i = Index(c.row, c.col);
+    if (cells_[i] == Tree::kOnFire) continue;  // duplicates in the list are harmless
+    cells_[i] = Tree::kOnFire;
+    burning_.push_back(i);
+  }
+  healthy_ = size() - static_cast<int>(burning_.size());
+  for (int n = 0; n <= 4; ++n) ignite_[n] = 1.0 - std::pow(1.0 - params_.p_spread, n);
+}
+
+bool Forest::DropRetardant(int row, int col) {
+  if (!Inside(row, col)) return false;
+  const int i = Index(row, col);
+  if (cells_[i] != Tree::kOnFire) return false;
+  retardant_[i] = 1;
+  return true;
+}
+
+void Forest::Update(Rng& rng) {
+  const int w = params_.width;
+  const int h = params_.height;
+  const double stay = params_.beta;
+  const double stay_treated = params_.beta - params_.delta_beta;
+
+  next_burning_.clear();
+  newly_burnt_.clear();
+  candidates_.clear();
+  if (++stamp_value_ == 0) {  // wrapped: reset the marks
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_value_ = 1;
+  }
+
+  // Burning trees: keep burning or burn out. Collect their healthy neighbours on the way; only
+  // those can ignite, so only cells near the fire take random draws.
+  for (const int i : burning_) {
+    const double p_stay = retardant_[i] ? stay_treated : stay;
+    if (rng.UniformDouble() < p_stay) {
+      next_burning_.push_back(i);
+    } else {
+      newly_burnt_.push_back(i);
+    }
+    retardant_[i] = 0;
+    const int r = i / w;
+    const int c = i % w;
+    const int nbrs[4] = {r > 0 ? i - w : -1, r + 1 < h ? i + w : -1, c > 0 ? i - 1 : -1,
+                         c + 1 < w ? i + 1 : -1};
+    for (const int j : nbrs) {
+      if (j >= 0 && cells_[j] == Tree::kHealthy && stamp_[j] != stamp_value_) {
+        stamp_[j] = stamp_value_;
+        candidates_.push_back(j);
+      }
+    }
+  }
+
+  // Healthy candidates ignite from the current (pre-update) state.
+  const size_t still_burning = next_burning_.size();
+  for (const int j : candidates_) {
+    const int r = j / w;
+    const int c = j % w;
+    int n = 0;
+    n += r > 0 && cells_[j - w] == Tree::kOnFire;
+    n += r + 1 < h && cells_[j + w] == Tree::kOnFire;
+    n += c > 0 && cells_[j - 1] == Tree::kOnFire;
+    n += c + 1 < w && cells_[j + 1] == Tree::kOnFire;
+    if (rng.UniformDouble() < ignite_[n]) next_burning_.push_back(j);
+  }
+
+  // Commit all next states at once.
+  for (const int i : newly_burnt_) cells_[i] = Tree::kBurnt;
+  for (size_t k = still_burning; k < next_burning_.size(); ++k) {
+    cells_[next_burning_[k]] = Tree::kOnFire;
+  }
+  healthy_ -= static_cast<int>(next_burning_.size() - still_burning);
+  burning_.swap(next_burning_);
+  ++t_;
+}
+
+std::uint64_t Forest::Digest() const {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  auto mix = [&hash](std::uint8_t byte) {
+    hash ^= byte;
+    hash *= 0x100000001b3ULL;
+  };
+  for (int shift = 0; shift < 32; shift += 8) mix(static_cast<std::uint8_t>(height() >> shift));
+  for (int shift = 0; shift < 32; shift += 8) mix(static_cast<std::uint8_t>(width() >> shift));
+  for (const Tree t : cells_) mix(static_cast<std::uint8_t>(t));
+  return hash;
+}
+
+std::string Forest::DigestHex(std::uint64_t digest) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(digest));
+  return buf;
+}
+
+std::string Forest::DigestHex() const { return DigestHex(Digest()); }
+
+void Forest::Restore(std::span<const Tree> cells, int t) {
+  FIREFLEET_THROW_UNLESS(static_cast<int>(cells.size()) == size(), "forest restore: ",
+                         cells.size(), " cells given, ", size(), " expected");
+  FIREFLEET_THROW_UNLESS(t >= 0, "forest restore: negative t ", t);
+  burning_.clear();
+  healthy_ = 0;
+  for (int i = 0; i < size(); ++i) {
+    const auto code = static_cast<std::uint8_t>(cells[i]);
+    FIREFLEET_THROW_UNLESS(code <= 2, "forest restore: bad cell code ", int{code});
+    cells_[i] = cells[i];
+    retardant_[i] = 0;
+    if (cells[i] == Tree::kOnFire) burning_.push_back(i);
+    if (cells[i] == Tree::kHealthy) ++healthy_;
+  }
+  t_ = t;
+}
+
+}  // namespace firefleet::core

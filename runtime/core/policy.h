@@ -1,0 +1,35 @@
+// Policies decide the moves of agents whose memory c is true (the approach rule handles the
+// others). A policy sees only observations, never the world.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "runtime/core/agent.h"
+
+namespace firefleet::core {
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  // One move per observation; every obs has memory == true. out.size() == obs.size().
+  // Batched so that a network can answer all agents of a step with one matrix product.
+  virtual void Act(std::span<const Observation> obs, std::span<Move> out) = 0;
+};
+
+// The paper's hand-tuned heuristic (SPEC §3).
+class HeuristicPolicy final : public Policy {
+ public:
+  std::string name() const override { return "heuristic"; }
+  void Act(std::span<const Observation> obs, std::span<Move> out) override {
+    for (size_t i = 0; i < obs.size(); ++i) out[i] = HeuristicMove(obs[i]);
+  }
+};
+
+// Makes one policy per worker thread (policies keep scratch buffers and are not shared).
+using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
+
+}  // namespace firefleet::core

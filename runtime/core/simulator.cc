@@ -1,0 +1,117 @@
+#include "runtime/core/simulator.h"
+
+#include "runtime/core/check.h"
+
+namespace firefleet::core {
+
+EpisodeResult ResultOf(const World& world, std::uint64_t seed) {
+  const Forest& forest = world.forest();
+  EpisodeResult r;
+  r.seed = seed;
+  r.f = forest.HealthyFraction();
+  r.healthy = forest.healthy();
+  r.on_fire = forest.on_fire();
+  r.burnt = forest.burnt();
+  r.t_final = forest.t();
+  r.tau_final = world.tau();
+  r.drops = world.drops();
+  r.truncated = world.Truncated();
+  r.forest_digest = forest.DigestHex();
+  return r;
+}
+
+Simulation::Simulation(const WorldConfig& config, std::uint64_t seed)
+    : seed_(seed), world_(config, seed) {
+  brains_.reserve(config.agents);
+  for (int k = 0; k < config.agents; ++k) brains_.emplace_back(k, config.capacity, config.refill);
+  obs_.resize(config.agents);
+  beacons_.resize(config.agents);
+  decisions_.resize(config.agents);
+}
+
+const std::vector<Observation>& Simulation::Sense() {
+  const int n = world_.num_agents();
+  for (int k = 0; k < n; ++k) beacons_[k] = {k, world_.pose(k)};
+  for (int k = 0; k < n; ++k) {
+    Observation o;
+    o.id = k;
+    o.p = world_.pose(k);
+    o.image = world_.Camera(k);
+    o.q_fire = world_.q_fire();
+    o.nearest = NearestAgent(k, o.p, beacons_);
+    obs_[k] = brains_[k].Sense(o);
+  }
+  return obs_;
+}
+
+bool Simulation::Act(std::span<const Move> moves) {
+  FIREFLEET_THROW_UNLESS(moves.size() == brains_.size(), "simulation: ", moves.size(),
+                         " moves for ", brains_.size(), " agents");
+  for (size_t k = 0; k < brains_.size(); ++k) {
+    decisions_[k] = brains_[k].Commit(obs_[k], moves[k]);
+  }
+  const bool updated = world_.Step(decisions_);
+  // The in-process base station grants every refill at once: the agent re-enters full.
+  for (AgentBrain& b : brains_) {
+    if (b.needs_refill()) b.Refill();
+  }
+  return updated;
+}
+
+void MoveChooser::Choose(std::span<const Observation> obs, Policy& policy,
+                         std::vector<Move>& moves) {
+  moves.resize(obs.size());
+  active_.clear();
+  active_index_.clear();
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (obs[k].memory) {
+      active_.push_back(obs[k]);
+      active_index_.push_back(static_cast<int>(k));
+    } else {
+      moves[k] = ApproachMove(obs[k].p, obs[k].q_fire);
+    }
+  }
+  if (active_.empty()) return;
+  active_moves_.resize(active_.size());
+  policy.Act(active_, active_moves_);
+  for (size_t i = 0; i < active_.size(); ++i) moves[active_index_[i]] = active_moves_[i];
+}
+
+EpisodeResult RunEpisode(const WorldConfig& config, std::uint64_t seed, Policy* policy,
+                         EpisodeTrace* trace) {
+  FIREFLEET_THROW_UNLESS(config.agents == 0 || policy != nullptr,
+                         "an episode with agents needs a policy");
+  Simulation sim(config, seed);
+  if (trace) {
+    trace->height = config.forest.height;
+    trace->width = config.forest.width;
+    trace->station = config.station;
+    trace->frames.assign(1, sim.world().forest().cells());
+    trace->poses.assign(1, {sim.world().poses().begin(), sim.world().poses().end()});
+  }
+  if (config.agents == 0) {
+    // No UAVs: only the forest evolves (the clock still counts u_limit steps per update).
+    static const std::vector<Move> kNone;
+    while (!sim.Done()) {
+      sim.Act(kNone);
+      if (trace && sim.world().tau() % config.u_limit == 0) {
+        trace->frames.push_back(sim.world().forest().cells());
+      }
+    }
+    return sim.Result();
+  }
+  MoveChooser chooser;
+  std::vector<Move> moves;
+  while (!sim.Done()) {
+    const std::vector<Observation>& obs = sim.Sense();
+    chooser.Choose(obs, *policy, moves);
+    const bool updated = sim.Act(moves);
+    if (trace) {
+      trace->poses.emplace_back(sim.world().poses().begin(), sim.world().poses().end());
+      if (updated) trace->frames.push_back(sim.world().forest().cells());
+    }
+  }
+  return sim.Result();
+}
+
+}  // namespace firefleet::core

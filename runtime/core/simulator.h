@@ -1,0 +1,89 @@
+// The in-process episode: a World plus one AgentBrain per agent, stepped exactly as the
+// multi-process deployment steps them (so both give the same forest digest).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/core/agent.h"
+#include "runtime/core/policy.h"
+#include "runtime/core/world.h"
+
+namespace firefleet::core {
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  double f = 0.0;  // healthy fraction at the end
+  int healthy = 0;
+  int on_fire = 0;
+  int burnt = 0;
+  int t_final = 0;              // model updates
+  std::int64_t tau_final = 0;   // agent steps
+  std::int64_t drops = 0;       // effective retardant drops
+  bool truncated = false;       // stopped at a model-update limit with trees burning
+  std::string forest_digest;
+};
+
+// Outcome classes of SPEC §1.
+enum class Outcome { kLoss, kLimited, kWin };
+inline Outcome Classify(double f) {
+  if (f <= 0.2) return Outcome::kLoss;
+  if (f <= 0.8) return Outcome::kLimited;
+  return Outcome::kWin;
+}
+
+// What happened, for pictures and replays: forest frames per model update, poses per step.
+struct EpisodeTrace {
+  int height = 0;
+  int width = 0;
+  Vec2i station;
+  std::vector<std::vector<Tree>> frames;   // frames[t] = lattice after t updates
+  std::vector<std::vector<Vec2i>> poses;   // poses[tau] = agent positions after tau steps
+};
+
+EpisodeResult ResultOf(const World& world, std::uint64_t seed);
+
+class Simulation {
+ public:
+  Simulation(const WorldConfig& config, std::uint64_t seed);
+
+  const World& world() const { return world_; }
+  std::span<const AgentBrain> brains() const { return brains_; }
+  bool Done() const { return world_.Done(); }
+
+  // Phase 1 of a step: every agent's observation (camera, alert, nearest beacon), with memory
+  // c updated from its image.
+  const std::vector<Observation>& Sense();
+  // Phase 2: the chosen move of every agent (moves.size() == agents); applies retardant, tank
+  // and refill rules, then moves the world one step. Returns true on a model update.
+  bool Act(std::span<const Move> moves);
+
+  EpisodeResult Result() const { return ResultOf(world_, seed_); }
+
+ private:
+  std::uint64_t seed_;
+  World world_;
+  std::vector<AgentBrain> brains_;
+  std::vector<Observation> obs_;
+  std::vector<Beacon> beacons_;
+  std::vector<Decision> decisions_;
+};
+
+// Chooses every agent's move: the approach rule while c is false, `policy` once c is true.
+// Scratch vectors are reused across calls.
+class MoveChooser {
+ public:
+  void Choose(std::span<const Observation> obs, Policy& policy, std::vector<Move>& moves);
+
+ private:
+  std::vector<Observation> active_;
+  std::vector<Move> active_moves_;
+  std::vector<int> active_index_;
+};
+
+// Runs one episode to its end. `policy` may be null when there are no agents.
+EpisodeResult RunEpisode(const WorldConfig& config, std::uint64_t seed, Policy* policy,
+                         EpisodeTrace* trace = nullptr);
+
+}  // namespace firefleet::core

@@ -1,0 +1,87 @@
+// The world side of a run (what fire_server owns): the forest, its generator, the clock and the
+// true agent poses. Agents change it only through Decisions, one per agent per step.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "runtime/core/agent.h"
+#include "runtime/core/forest.h"
+#include "runtime/core/rng.h"
+
+namespace firefleet::core {
+
+struct WorldConfig {
+  ForestParams forest;
+  int fires = 4;                   // centred F x F initial block, used when initial_fire is empty
+  std::vector<Cell> initial_fire;  // explicit initial fire (overrides `fires`)
+  int agents = 10;                 // C
+  int capacity = 0;                // retardant capacity d; 0 = unlimited
+  RefillMode refill = RefillMode::kStation;
+  int u_limit = 6;                 // agent steps per model update
+  int camera_h = 3;
+  int camera_w = 3;
+  Vec2i station{5, 5};             // base station cell, agent frame
+  int t_limit = 0;                 // stop after this many model updates; 0 = run until no fire
+  int t_max = 100000;              // hard safety cap on model updates (e.g. beta = 1)
+  std::vector<Vec2i> starts;       // explicit initial agent positions; empty = reference random
+
+  // Throws firefleet::Error naming the first bad value.
+  void Validate() const;
+  // The initial fire cells this config describes.
+  std::vector<Cell> InitialFire() const;
+};
+
+// Reference random start (SPEC §2): x and y each s + p, s uniform in {8, 24, 40}, p in {-8..8}.
+Vec2i ReferenceStart(Rng& rng);
+
+// The fire alert: mean agent-frame position of the initially burning trees.
+Vec2d FireCentre(int height, std::span<const Cell> fire);
+
+class World {
+ public:
+  // Draws the agents' starts (unless given) and then runs the forest from the same generator.
+  World(const WorldConfig& config, std::uint64_t seed);
+
+  const WorldConfig& config() const { return config_; }
+  const Forest& forest() const { return forest_; }
+  Vec2d q_fire() const { return q_fire_; }
+  int num_agents() const { return static_cast<int>(poses_.size()); }
+  std::span<const Vec2i> poses() const { return poses_; }
+  Vec2i pose(int k) const { return poses_[k]; }
+  // The camera image of agent k at its current pose.
+  Image Camera(int k) const;
+
+  int t() const { return forest_.t(); }         // model updates so far
+  std::int64_t tau() const { return tau_; }     // agent steps so far
+  // True when no tree burns or a model-update limit is reached.
+  bool Done() const;
+  // True when the run stopped at t_limit / t_max with trees still burning.
+  bool Truncated() const { return forest_.HasFire() && Done(); }
+
+  // One agent step: every agent moves at once, drops are recorded, emptied agents go to the
+  // station; after every u_limit steps the forest takes one model update. Returns true when a
+  // model update happened. decisions.size() must equal num_agents().
+  bool Step(std::span<const Decision> decisions);
+
+  // Retardant drops that landed on a burning tree, over the whole run.
+  std::int64_t drops() const { return drops_; }
+
+  // Checkpoint access (fire_server restart).
+  Rng& rng() { return rng_; }
+  const Rng& rng() const { return rng_; }
+  Forest& mutable_forest() { return forest_; }
+  void Restore(std::int64_t tau, std::span<const Vec2i> poses);
+
+ private:
+  WorldConfig config_;
+  Rng rng_;
+  Forest forest_;
+  Vec2d q_fire_;
+  std::vector<Vec2i> poses_;
+  std::int64_t tau_ = 0;
+  std::int64_t drops_ = 0;
+};
+
+}  // namespace firefleet::core
