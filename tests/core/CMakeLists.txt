@@ -1,0 +1,10 @@
+add_executable(core_tests
+  agent_test.cc
+  evaluator_test.cc
+  forest_model_test.cc
+  heuristic_test.cc
+  reward_test.cc
+  world_test.cc
+)
+target_link_libraries(core_tests PRIVATE firefleet_core firefleet_learning GTest::gtest_main)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

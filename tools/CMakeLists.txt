@@ -1,0 +1,14 @@
+# The firefleet command-line tool.
+add_library(firefleet_tools_common
+  world_options.cc
+)
+target_link_libraries(firefleet_tools_common
+  PUBLIC firefleet_core Boost::program_options nlohmann_json::nlohmann_json)
+
+add_executable(firefleet
+  eval_command.cc
+  main.cc
+  sim_command.cc
+  table2_command.cc
+)
+target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)

@@ -1,0 +1,12 @@
+// The firefleet sub-commands. Each takes the arguments after the sub-command name (argv[0] is
+// "firefleet <name>") and returns the process exit status; errors are thrown as
+// firefleet::Error or boost::program_options::error and reported by main().
+#pragma once
+
+namespace firefleet::tools {
+
+int RunSim(int argc, char** argv);
+int RunEval(int argc, char** argv);
+int RunTable2(int argc, char** argv);
+
+}  // namespace firefleet::tools

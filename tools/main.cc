@@ -1,0 +1,66 @@
+// firefleet: the command-line tool users touch.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "runtime/core/check.h"
+#include "tools/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int argc, char** argv);
+};
+
+// Sub-commands, in the order --help lists them.
+constexpr Command kCommands[] = {
+    {"sim", "one episode in-process", firefleet::tools::RunSim},
+    {"eval", "Monte Carlo evaluation over N in-process episodes", firefleet::tools::RunEval},
+    {"table2", "the paper's Table II beside our numbers", firefleet::tools::RunTable2},
+};
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: firefleet <command> [options]   (firefleet <command> --help for more)\n\n"
+               "commands:\n");
+  for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (name != c.name) continue;
+    std::string prog = std::string("firefleet ") + c.name;
+    argv[1] = prog.data();
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const boost::program_options::error& e) {
+      std::fprintf(stderr, "firefleet %s: error: %s\n", c.name, e.what());
+      return 2;
+    } catch (const firefleet::Error& e) {
+      std::fprintf(stderr, "firefleet %s: error: %s\n", c.name, e.what());
+      return 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "firefleet %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "firefleet: error: unknown command '%s'\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}

@@ -1,0 +1,128 @@
+#include "tools/world_options.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::tools {
+
+void AddWorldOptions(po::options_description& desc, CommonOptions& o) {
+  core::WorldConfig& w = o.world;
+  // clang-format off
+  desc.add_options()
+      ("forest", po::value(&w.forest.height)->default_value(50), "forest side N (N x N lattice)")
+      ("fires", po::value(&w.fires)->default_value(4), "initial fire: centred F x F block")
+      ("agents", po::value(&w.agents)->default_value(10), "number of UAVs C")
+      ("policy", po::value(&o.policy)->default_value("heuristic"), "none | heuristic | madqn")
+      ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
+      ("capacity", po::value(&w.capacity)->default_value(0), "retardant capacity d (0 = unlimited)")
+      ("refill", po::value(&o.refill)->default_value("station"), "station | never | legacy")
+      ("p-spread", po::value(&w.forest.p_spread)->default_value(0.2763, "0.2763"),
+       "P(one burning neighbour ignites a healthy tree)")
+      ("beta", po::value(&w.forest.beta)->default_value(0.9048, "0.9048"),
+       "P(a burning tree keeps burning)")
+      ("delta-beta", po::value(&w.forest.delta_beta)->default_value(0.54289, "0.54289"),
+       "reduction of beta by retardant")
+      ("u-limit", po::value(&w.u_limit)->default_value(6), "agent steps per model update")
+      ("station-x", po::value(&o.station_x)->default_value(5), "base station x (agent frame)")
+      ("station-y", po::value(&o.station_y)->default_value(5), "base station y (agent frame)")
+      ("t-limit", po::value(&w.t_limit)->default_value(0),
+       "stop after this many model updates (0 = when no tree burns)")
+      ("seed", po::value(&o.seed)->default_value(0), "world seed S")
+      ("json", po::value(&o.json), "write the result as JSON to FILE ('-' = stdout)");
+  // clang-format on
+}
+
+bool ParseCommandLine(int argc, char** argv, const po::options_description& desc,
+                      const std::string& usage, po::variables_map& vm) {
+  po::options_description all(desc);
+  all.add_options()("help,h", "show this help");
+  po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+  if (vm.count("help")) {
+    std::cout << usage << "\n\n" << all << "\n";
+    return false;
+  }
+  po::notify(vm);
+  return true;
+}
+
+void FinishWorldOptions(CommonOptions& o) {
+  core::WorldConfig& w = o.world;
+  FIREFLEET_THROW_UNLESS(w.forest.height > 0, "--forest must be positive, got ", w.forest.height);
+  w.forest.width = w.forest.height;
+  FIREFLEET_THROW_UNLESS(o.seed >= 0, "--seed must be >= 0, got ", o.seed);
+  w.refill = core::ParseRefillMode(o.refill);
+  w.station = {o.station_x, o.station_y};
+  FIREFLEET_THROW_UNLESS(o.policy == "none" || o.policy == "heuristic" || o.policy == "madqn",
+                         "unknown --policy '", o.policy, "' (expected none, heuristic or madqn)");
+  if (o.policy == "none") w.agents = 0;
+  w.Validate();
+}
+
+void WriteJson(const nlohmann::json& j, const std::string& path) {
+  if (path.empty()) return;
+  if (path == "-") {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::ofstream out(path);
+  FIREFLEET_THROW_UNLESS(out.good(), "cannot write JSON file '", path, "'");
+  out << j.dump(2) << "\n";
+  FIREFLEET_THROW_UNLESS(out.good(), "failed writing JSON file '", path, "'");
+}
+
+nlohmann::json ToJson(const core::EpisodeResult& r) {
+  return {{"seed", r.seed},
+          {"f", r.f},
+          {"healthy", r.healthy},
+          {"on_fire", r.on_fire},
+          {"burnt", r.burnt},
+          {"t_final", r.t_final},
+          {"tau_final", r.tau_final},
+          {"drops", r.drops},
+          {"truncated", r.truncated},
+          {"forest_digest", r.forest_digest}};
+}
+
+nlohmann::json WorldToJson(const CommonOptions& o) {
+  const core::WorldConfig& w = o.world;
+  return {{"forest", w.forest.height}, {"fires", w.fires},
+          {"agents", w.agents},        {"policy", o.policy},
+          {"capacity", w.capacity},    {"refill", core::RefillModeName(w.refill)},
+          {"p_spread", w.forest.p_spread}, {"beta", w.forest.beta},
+          {"delta_beta", w.forest.delta_beta}, {"u_limit", w.u_limit},
+          {"station", {w.station.x, w.station.y}}, {"t_limit", w.t_limit}};
+}
+
+double NowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+Progress::Progress(std::string label, int total)
+    : label_(std::move(label)), total_(total), tty_(isatty(STDERR_FILENO)), start_s_(NowSeconds()) {}
+
+void Progress::Update(int done, const std::string& detail) {
+  const double elapsed = NowSeconds() - start_s_;
+  const int decile = total_ > 0 ? done * 10 / total_ : 10;
+  if (!tty_ && decile == last_decile_) return;
+  last_decile_ = decile;
+  const double eta = done > 0 ? elapsed * (total_ - done) / done : 0.0;
+  std::fprintf(stderr, "%s[%s] %d/%d (%3.0f%%)  %.1f s elapsed, ~%.0f s left %s%s",
+               tty_ ? "\r" : "", label_.c_str(), done, total_,
+               total_ > 0 ? 100.0 * done / total_ : 100.0, elapsed, eta, detail.c_str(),
+               tty_ ? "\033[K" : "\n");
+  std::fflush(stderr);
+}
+
+void Progress::Finish(const std::string& detail) {
+  std::fprintf(stderr, "%s[%s] done in %.2f s %s\n", tty_ ? "\r\033[K" : "", label_.c_str(),
+               NowSeconds() - start_s_, detail.c_str());
+}
+
+}  // namespace firefleet::tools
