@@ -39,11 +39,17 @@ int RunEval(int argc, char** argv) {
                        progress.Update(done);
                      });
   progress.Finish();
+  // Lattice cells advanced per second: every model update advances all H x W cells (only those
+  // near the fire need random draws).
+  const double cells = static_cast<double>(o.world.forest.height) * o.world.forest.width;
+  const double agent_steps_per_s = s.wall_s > 0 ? s.agent_steps / s.wall_s : 0.0;
+  const double cell_updates_per_s = s.wall_s > 0 ? s.model_updates * cells / s.wall_s : 0.0;
 
   std::printf("episodes: %d\nagents: %d\npolicy: %s\nloss: %.3f\nlimited: %.3f\nwin: %.3f\n"
-              "mean_f: %.4f\nmean_t_final: %.2f\nwall_s: %.3f\nagent_steps_per_s: %.0f\n",
+              "mean_f: %.4f\nmean_t_final: %.2f\nwall_s: %.3f\nagent_steps_per_s: %.0f\n"
+              "cell_updates_per_s: %.0f\n",
               s.episodes, o.world.agents, o.policy.c_str(), s.loss, s.limited, s.win, s.mean_f,
-              s.mean_t_final, s.wall_s, s.wall_s > 0 ? s.agent_steps / s.wall_s : 0.0);
+              s.mean_t_final, s.wall_s, agent_steps_per_s, cell_updates_per_s);
   nlohmann::json f = nlohmann::json::array();
   nlohmann::json t = nlohmann::json::array();
   for (const core::EpisodeResult& r : s.results) {
@@ -61,6 +67,8 @@ int RunEval(int argc, char** argv) {
                       {"mean_t_final", s.mean_t_final},
                       {"wall_s", s.wall_s},
                       {"agent_steps", s.agent_steps},
+                      {"agent_steps_per_s", agent_steps_per_s},
+                      {"cell_updates_per_s", cell_updates_per_s},
                       {"model_updates", s.model_updates},
                       {"config", WorldToJson(o)}};
   WriteJson(j, o.json);

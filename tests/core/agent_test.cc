@@ -1,1 +1,248 @@
+// Sensors, radio, memory, features, the approach rule and the tank / refill rules (SPEC §2).
 #include <gtest/gtest.h>
+
+#include "runtime/core/agent.h"
+#include "runtime/core/check.h"
+#include "runtime/core/world.h"
+#include "tests/core/test_util.h"
+
+namespace firefleet::core {
+namespace {
+
+using testing::ForestFromRows;
+using testing::ImageFromRows;
+
+TEST(AgentFrame, XIsColumnPlusOneAndYPointsUp) {
+  EXPECT_EQ(CellToAgentFrame(50, {0, 0}), (Vec2i{1, 50}));
+  EXPECT_EQ(CellToAgentFrame(50, {49, 49}), (Vec2i{50, 1}));
+  const Cell c = AgentFrameToCell(50, {5, 5});
+  EXPECT_EQ(c, (Cell{45, 4}));
+}
+
+TEST(Camera, ImageIsCentredWithTopRowAtHighestY) {
+  // 5 x 5 forest, agent at the centre cell (row 2, col 2) = agent frame (3, 3).
+  const Forest f = ForestFromRows({".....", ".FB..", "..F..", "...B.", "....."});
+  const Image img = TakeImage(f, {3, 3}, 3, 3);
+  // Image rows are forest rows 1..3, cols 1..3.
+  EXPECT_EQ(img.At(0, 0), Tree::kOnFire);
+  EXPECT_EQ(img.At(0, 1), Tree::kBurnt);
+  EXPECT_EQ(img.At(1, 1), Tree::kOnFire);
+  EXPECT_EQ(img.At(2, 2), Tree::kBurnt);
+  EXPECT_EQ(img.AtOffset(-1, 1), Tree::kOnFire);  // up-left
+  EXPECT_EQ(img.AtOffset(1, -1), Tree::kBurnt);   // down-right
+  EXPECT_EQ(img.Centre(), Tree::kOnFire);
+}
+
+TEST(Camera, OffForestPixelsReadHealthy) {
+  const Forest f = ForestFromRows({"BBB", "BBB", "BBB"});
+  // Agent at the top-left corner cell (row 0, col 0) = (1, 3).
+  const Image img = TakeImage(f, {1, 3}, 3, 3);
+  EXPECT_EQ(img.At(0, 0), Tree::kHealthy);
+  EXPECT_EQ(img.At(0, 2), Tree::kHealthy);
+  EXPECT_EQ(img.At(2, 0), Tree::kHealthy);
+  EXPECT_EQ(img.At(1, 1), Tree::kBurnt);
+  EXPECT_EQ(img.At(2, 2), Tree::kBurnt);
+  // Far outside: all healthy.
+  const Image away = TakeImage(f, {-10, 40}, 3, 3);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(away.pixels[i], Tree::kHealthy);
+}
+
+TEST(FireAlert, IsTheMeanInitialFirePosition) {
+  const std::vector<Cell> block = CenteredBlock(50, 50, 4);
+  const Vec2d q = FireCentre(50, block);
+  EXPECT_DOUBLE_EQ(q.x, 25.5);
+  EXPECT_DOUBLE_EQ(q.y, 25.5);
+}
+
+TEST(Beacon, NearestOtherAgentWithTiesToLowerId) {
+  const std::vector<Beacon> beacons = {{0, {10, 10}}, {1, {12, 10}}, {2, {8, 10}}, {3, {10, 11}}};
+  // From agent 0: agent 3 is at distance 1.
+  EXPECT_EQ(NearestAgent(0, {10, 10}, beacons)->id, 3);
+  // From agent 3 at (10, 11): agent 0 at distance 1 is nearest.
+  EXPECT_EQ(NearestAgent(3, {10, 11}, beacons)->id, 0);
+  // A point equidistant from 1 and 2 picks the lower id.
+  const std::vector<Beacon> tie = {{5, {12, 10}}, {2, {8, 10}}, {7, {10, 10}}};
+  EXPECT_EQ(NearestAgent(7, {10, 10}, tie)->id, 2);
+  EXPECT_FALSE(NearestAgent(0, {1, 1}, std::vector<Beacon>{{0, {1, 1}}}).has_value());
+}
+
+TEST(Memory, BecomesTrueOnFireOrBurntCellAndStays) {
+  AgentBrain brain(0, 0, RefillMode::kStation);
+  Observation obs;
+  obs.image = ImageFromRows({"FFF", "F.F", "FFF"});  // fire around, own cell healthy
+  EXPECT_FALSE(brain.Sense(obs).memory);
+  obs.image = ImageFromRows({"...", ".B.", "..."});
+  EXPECT_TRUE(brain.Sense(obs).memory);
+  obs.image = ImageFromRows({"...", "...", "..."});
+  EXPECT_TRUE(brain.Sense(obs).memory);
+}
+
+TEST(Features, LayoutIsImageThenRotationYieldAndNeighbourVectors) {
+  Observation obs;
+  obs.id = 4;
+  obs.p = {30, 25};
+  obs.q_fire = {25.0, 25.0};
+  obs.image = ImageFromRows({"F..", ".B.", "..F"});
+  obs.nearest = Beacon{2, {30, 28}};
+  std::vector<float> s(kFeatureSize3x3);
+  MakeFeatures(obs, s);
+  ASSERT_EQ(s.size(), 14u);
+  EXPECT_EQ(s[0], 1.0f);
+  EXPECT_EQ(s[4], 2.0f);
+  EXPECT_EQ(s[8], 1.0f);
+  EXPECT_EQ(s[1], 0.0f);
+  // p - q = (5, 0) -> unit (1, 0) -> rotated by -90 degrees: (0, -1).
+  EXPECT_FLOAT_EQ(s[9], 0.0f);
+  EXPECT_FLOAT_EQ(s[10], -1.0f);
+  EXPECT_EQ(s[11], 1.0f);  // 4 > 2: must yield
+  // p - p_j = (0, -3) -> (0, -1).
+  EXPECT_FLOAT_EQ(s[12], 0.0f);
+  EXPECT_FLOAT_EQ(s[13], -1.0f);
+  obs.nearest = Beacon{7, {30, 28}};
+  MakeFeatures(obs, s);
+  EXPECT_EQ(s[11], 0.0f);
+  obs.nearest.reset();
+  MakeFeatures(obs, s);
+  EXPECT_EQ(s[11], 0.0f);
+  EXPECT_EQ(s[12], 0.0f);
+  EXPECT_EQ(s[13], 0.0f);
+}
+
+TEST(Approach, MovesToTheNeighbourNearestTheFireInL1AndNeverStays) {
+  const Vec2d q{25.5, 25.5};
+  EXPECT_EQ(ApproachMove({10, 10}, q), Move::kUpRight);
+  EXPECT_EQ(ApproachMove({40, 40}, q), Move::kDownLeft);
+  EXPECT_EQ(ApproachMove({40, 25}, q), Move::kLeft);   // left and up-left tie (14): left first
+  EXPECT_EQ(ApproachMove({25, 10}, q), Move::kUp);     // up and up-right tie: up first
+  EXPECT_EQ(ApproachMove({25, 25}, q), Move::kUp);     // up, right, up-right tie at 1: up
+  EXPECT_EQ(ApproachMove({25, 26}, q), Move::kRight);  // right, down, down-right tie: right
+  EXPECT_EQ(ApproachMove({26, 26}, q), Move::kDown);   // down, left, down-left tie: down
+  EXPECT_EQ(ApproachMove({26, 25}, q), Move::kUp);     // up and left tie: up
+  // Standing exactly on an integer q_fire: all four axis moves tie; still never stay.
+  EXPECT_EQ(ApproachMove({5, 5}, {5.0, 5.0}), Move::kUp);
+}
+
+// A brain with tank `d` that dumps on a burning target.
+Observation FireAhead() {
+  Observation obs;
+  obs.image = ImageFromRows({".F.", "...", "..."});  // fire straight up
+  obs.memory = true;
+  return obs;
+}
+
+TEST(Tank, UnlimitedCapacityNeverEmpties) {
+  AgentBrain brain(0, 0, RefillMode::kStation);
+  for (int i = 0; i < 100; ++i) {
+    const Decision d = brain.Commit(FireAhead(), Move::kUp);
+    EXPECT_TRUE(d.drop);
+    EXPECT_FALSE(d.to_station);
+  }
+  EXPECT_TRUE(brain.unlimited());
+}
+
+TEST(Tank, NoDropOnHealthyOrBurntTarget) {
+  AgentBrain brain(0, 3, RefillMode::kStation);
+  Observation obs = FireAhead();
+  obs.image = ImageFromRows({".B.", "...", "..."});
+  EXPECT_FALSE(brain.Commit(obs, Move::kUp).drop);
+  EXPECT_FALSE(brain.Commit(obs, Move::kRight).drop);
+  EXPECT_EQ(brain.tank(), 3);
+}
+
+TEST(Tank, StationModeRefillsToCapacityAndResetsMemory) {
+  AgentBrain brain(0, 2, RefillMode::kStation);
+  Observation obs = FireAhead();
+  obs.image = ImageFromRows({".F.", ".F.", "..."});
+  EXPECT_TRUE(brain.Sense(obs).memory);
+  EXPECT_FALSE(brain.Commit(obs, Move::kUp).to_station);
+  EXPECT_EQ(brain.tank(), 1);
+  const Decision last = brain.Commit(obs, Move::kUp);
+  EXPECT_TRUE(last.drop);
+  EXPECT_TRUE(last.to_station);
+  EXPECT_TRUE(brain.needs_refill());
+  EXPECT_FALSE(brain.memory());
+  // Waiting for the grant: hovers.
+  const Decision waiting = brain.Commit(obs, Move::kUp);
+  EXPECT_EQ(waiting.move, Move::kStay);
+  EXPECT_FALSE(waiting.drop);
+  brain.Refill();
+  EXPECT_EQ(brain.tank(), 2);
+  EXPECT_FALSE(brain.needs_refill());
+}
+
+TEST(Tank, NeverModeParksTheEmptyAgentForGood) {
+  AgentBrain brain(0, 1, RefillMode::kNever);
+  const Decision last = brain.Commit(FireAhead(), Move::kUp);
+  EXPECT_TRUE(last.to_station);
+  EXPECT_TRUE(brain.parked());
+  for (int i = 0; i < 10; ++i) {
+    const Decision d = brain.Commit(FireAhead(), Move::kUp);
+    EXPECT_EQ(d.move, Move::kStay);
+    EXPECT_FALSE(d.drop);
+    EXPECT_FALSE(d.to_station);
+  }
+}
+
+TEST(Tank, LegacyModeReturnsToStationUntilItFindsFireThenIsUnlimited) {
+  AgentBrain brain(0, 1, RefillMode::kLegacy);
+  EXPECT_TRUE(brain.Commit(FireAhead(), Move::kUp).to_station);
+  EXPECT_EQ(brain.tank(), 0);
+  // Empty, not refilled: a move onto a healthy tree puts it back at the station.
+  Observation calm = FireAhead();
+  calm.image = ImageFromRows({"...", "...", "..."});
+  for (int i = 0; i < 3; ++i) {
+    const Decision d = brain.Commit(calm, Move::kUp);
+    EXPECT_EQ(d.move, Move::kUp);
+    EXPECT_FALSE(d.drop);
+    EXPECT_TRUE(d.to_station);
+  }
+  // A move onto a burning tree dumps anyway and drives the tank negative ...
+  const Decision dump = brain.Commit(FireAhead(), Move::kUp);
+  EXPECT_TRUE(dump.drop);
+  EXPECT_FALSE(dump.to_station);
+  EXPECT_LT(brain.tank(), 0);
+  // ... after which it never empties again.
+  for (int i = 0; i < 50; ++i) {
+    const Decision d = brain.Commit(FireAhead(), Move::kUp);
+    EXPECT_TRUE(d.drop);
+    EXPECT_FALSE(d.to_station);
+  }
+  EXPECT_TRUE(brain.unlimited());
+}
+
+TEST(Tank, EveryDumpCostsOneUnitEvenOnAnAlreadyTreatedTree) {
+  // Two agents both dump on the same burning tree in the same interval: both pay.
+  WorldConfig config;
+  config.forest.height = config.forest.width = 5;
+  config.fires = 1;  // centre cell (2, 2) = agent frame (3, 3)
+  config.agents = 2;
+  config.capacity = 5;
+  config.starts = {{3, 4}, {3, 2}};  // above and below the fire
+  World world(config, 1);
+  AgentBrain a(0, 5, RefillMode::kStation);
+  AgentBrain b(1, 5, RefillMode::kStation);
+  Observation oa;
+  oa.image = world.Camera(0);
+  Observation ob;
+  ob.image = world.Camera(1);
+  const Decision da = a.Commit(oa, Move::kDown);
+  const Decision db = b.Commit(ob, Move::kUp);
+  EXPECT_TRUE(da.drop);
+  EXPECT_TRUE(db.drop);
+  EXPECT_EQ(a.tank(), 4);
+  EXPECT_EQ(b.tank(), 4);
+  world.Step(std::vector<Decision>{da, db});
+  EXPECT_EQ(world.pose(0), (Vec2i{3, 3}));
+  EXPECT_EQ(world.pose(1), (Vec2i{3, 3}));
+  EXPECT_TRUE(world.forest().HasRetardant(2, 2));
+}
+
+TEST(RefillMode, ParsesTheThreeNamesAndRejectsOthers) {
+  EXPECT_EQ(ParseRefillMode("station"), RefillMode::kStation);
+  EXPECT_EQ(ParseRefillMode("never"), RefillMode::kNever);
+  EXPECT_EQ(ParseRefillMode("legacy"), RefillMode::kLegacy);
+  EXPECT_THROW(ParseRefillMode("sometimes"), Error);
+}
+
+}  // namespace
+}  // namespace firefleet::core
