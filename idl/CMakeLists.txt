@@ -1,1 +1,36 @@
-# (to be written)
+# firefleet_idl: C++ types and Fast DDS type support generated from the IDL files by fastddsgen.
+# Generated code lives only in the build tree.
+set(FIREFLEET_IDL_FILES
+  agent.idl
+  sensor.idl
+  station.idl
+  world.idl
+)
+
+set(idl_out ${CMAKE_CURRENT_BINARY_DIR}/generated/firefleet/msg)
+set(idl_sources)
+set(idl_headers)
+set(idl_inputs)
+foreach(idl ${FIREFLEET_IDL_FILES})
+  get_filename_component(stem ${idl} NAME_WE)
+  list(APPEND idl_inputs ${CMAKE_CURRENT_SOURCE_DIR}/${idl})
+  # fastddsgen 2.3.0 writes <stem>.{h,cxx} (types) and <stem>PubSubTypes.{h,cxx} (type support).
+  list(APPEND idl_sources ${idl_out}/${stem}.cxx ${idl_out}/${stem}PubSubTypes.cxx)
+  list(APPEND idl_headers ${idl_out}/${stem}.h ${idl_out}/${stem}PubSubTypes.h)
+endforeach()
+
+add_custom_command(
+  OUTPUT ${idl_sources} ${idl_headers}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${idl_out}
+  COMMAND ${FASTDDSGEN} -replace -d ${idl_out} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_inputs}
+  DEPENDS ${idl_inputs}
+  COMMENT "fastddsgen: generating C++ for ${FIREFLEET_IDL_FILES}"
+  VERBATIM
+)
+
+add_library(firefleet_idl ${idl_sources})
+# Consumers include "firefleet/msg/agent.h" etc.
+target_include_directories(firefleet_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(firefleet_idl PUBLIC fastcdr fastrtps)
+# Generated code is not ours to lint.
+target_compile_options(firefleet_idl PRIVATE -w)

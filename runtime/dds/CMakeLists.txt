@@ -1,1 +1,11 @@
-# (to be written)
+# firefleet_dds: the only library that includes Fast DDS. Participant from an XML profile, typed
+# RAII readers and writers, topic names and QoS, conversions and validation of messages.
+add_library(firefleet_dds
+  convert.cc
+  participant.cc
+  stop_signal.cc
+  topics.cc
+)
+target_link_libraries(firefleet_dds
+  PUBLIC firefleet_core firefleet_idl
+  PRIVATE fastrtps fastcdr Threads::Threads)

@@ -1,0 +1,121 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  firefleet's default Fast DDS profile: every packet stays on this host.
+  - Transports: shared memory, plus UDPv4 bound to 127.0.0.1 only (interfaceWhiteList).
+    The builtin transports (UDP on every interface) are off.
+  - Discovery: SIMPLE, unicast only. No multicast locator at all (the host's loopback has no
+    multicast flag): participants announce themselves to the initial peer 127.0.0.1 on the
+    well-known ports of participant ids 0 .. maxInitialPeersRange-1 (160: enough for 100 agents
+    plus the server, the station, launch, monitors and tests).
+  - mutation_tries raised so that 100+ participants on one host find free ports.
+  - Short leases so that a killed process is noticed within seconds.
+  - Data-sharing is turned off per writer/reader in code (runtime/dds/participant.cc): Fast DDS
+    2.9 crashes in DataSharingListener::process_new_data when a best-effort data-sharing reader
+    is flooded.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>firefleet_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>firefleet_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>160</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="firefleet_local" is_default_profile="true">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>firefleet_shm</transport_id>
+          <transport_id>firefleet_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <leaseDuration>
+              <sec>6</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <nanosec>200000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+          <mutation_tries>1000</mutation_tries>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      Discovery Server client, for 100+ agent processes: run
+        fastdds discovery -i 0 -l 127.0.0.1 -p 11811
+      and select this profile with `PROFILE_NAME=firefleet_ds_client` (launch: - -profile-name).
+    -->
+    <participant profile_name="firefleet_ds_client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>firefleet_shm</transport_id>
+          <transport_id>firefleet_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>127.0.0.1</address>
+                      <port>11811</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <leaseDuration>
+              <sec>6</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <mutation_tries>1000</mutation_tries>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

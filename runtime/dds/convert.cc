@@ -1,0 +1,182 @@
+#include "runtime/dds/convert.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace firefleet::dds {
+
+const char* RejectName(Reject r) {
+  switch (r) {
+    case Reject::kNone: return "none";
+    case Reject::kWrongEpisode: return "wrong_episode";
+    case Reject::kUnknownAgent: return "unknown_agent";
+    case Reject::kStaleTau: return "stale_tau";
+    case Reject::kFutureTau: return "future_tau";
+    case Reject::kBadMove: return "bad_move";
+    case Reject::kBadSize: return "bad_size";
+    case Reject::kBadValue: return "bad_value";
+    case Reject::kNotOwner: return "not_owner";
+    case Reject::kDuplicate: return "duplicate";
+    case Reject::kCount: break;
+  }
+  return "?";
+}
+
+void RejectLog::Count(Reject r, const char* topic, const std::string& detail) {
+  const int i = static_cast<int>(r);
+  if (i <= 0 || i >= static_cast<int>(Reject::kCount)) return;
+  ++total_;
+  if (++counts_[i] <= 5) {
+    std::fprintf(stderr, "%s: rejected %s sample (%s): %s%s\n", who_.c_str(), topic,
+                 RejectName(r), detail.c_str(), counts_[i] == 5 ? " (further ones not logged)" : "");
+  }
+}
+
+std::string RejectLog::Summary() const {
+  std::ostringstream out;
+  for (int i = 1; i < static_cast<int>(Reject::kCount); ++i) {
+    if (counts_[i] == 0) continue;
+    if (out.tellp() > 0) out << ' ';
+    out << RejectName(static_cast<Reject>(i)) << '=' << counts_[i];
+  }
+  return out.tellp() > 0 ? out.str() : "none";
+}
+
+msg::CameraImage ToCameraImage(int agent_id, std::uint32_t episode, std::int64_t tau,
+                               core::Vec2i p, const core::Image& image) {
+  msg::CameraImage m;
+  m.agent_id(agent_id);
+  m.episode(episode);
+  m.tau(tau);
+  m.x(p.x);
+  m.y(p.y);
+  m.h(image.h);
+  m.w(image.w);
+  m.pixels().resize(image.h * image.w);
+  for (int i = 0; i < image.h * image.w; ++i) {
+    m.pixels()[i] = static_cast<std::uint8_t>(image.pixels[i]);
+  }
+  return m;
+}
+
+Reject FromCameraImage(const msg::CameraImage& m, int agent_id, int h, int w, core::Image* image,
+                       core::Vec2i* p) {
+  if (static_cast<int>(m.agent_id()) != agent_id) return Reject::kUnknownAgent;
+  if (m.h() != h || m.w() != w || static_cast<int>(m.pixels().size()) != h * w) {
+    return Reject::kBadSize;
+  }
+  if (!PositionOk(m.x(), m.y())) return Reject::kBadValue;
+  for (std::uint8_t code : m.pixels()) {
+    if (code > 2) return Reject::kBadValue;
+  }
+  image->h = h;
+  image->w = w;
+  image->pixels.fill(core::Tree::kHealthy);
+  for (int i = 0; i < h * w; ++i) image->pixels[i] = static_cast<core::Tree>(m.pixels()[i]);
+  *p = {m.x(), m.y()};
+  return Reject::kNone;
+}
+
+msg::AgentCommand ToCommand(int agent_id, std::uint32_t episode, std::int64_t tau,
+                            const core::Decision& d) {
+  msg::AgentCommand m;
+  m.agent_id(agent_id);
+  m.episode(episode);
+  m.tau(tau);
+  const core::Vec2i delta = core::Delta(d.move);
+  m.dx(static_cast<std::int16_t>(delta.x));
+  m.dy(static_cast<std::int16_t>(delta.y));
+  m.drop(d.drop);
+  m.to_station(d.to_station);
+  return m;
+}
+
+Reject CheckCommand(const msg::AgentCommand& m, std::uint32_t episode, std::int64_t tau,
+                    int agents, bool limited_capacity) {
+  if (m.agent_id() >= static_cast<std::uint32_t>(agents)) return Reject::kUnknownAgent;
+  if (m.episode() != episode) return Reject::kWrongEpisode;
+  if (m.tau() < tau) return Reject::kStaleTau;
+  if (m.tau() > tau) return Reject::kFutureTau;
+  if (m.dx() < -1 || m.dx() > 1 || m.dy() < -1 || m.dy() > 1) return Reject::kBadMove;
+  if (m.to_station() && !limited_capacity) return Reject::kBadValue;
+  return Reject::kNone;
+}
+
+core::Decision ToDecision(const msg::AgentCommand& m) {
+  core::Decision d;
+  d.move = core::MoveFromDelta(m.dx(), m.dy());
+  d.drop = m.drop();
+  d.to_station = m.to_station();
+  return d;
+}
+
+msg::Beacon ToBeacon(int agent_id, std::uint32_t episode, std::int64_t tau, core::Vec2i p) {
+  msg::Beacon m;
+  m.agent_id(agent_id);
+  m.episode(episode);
+  m.tau(tau);
+  m.x(p.x);
+  m.y(p.y);
+  return m;
+}
+
+Reject CheckBeacon(const msg::Beacon& m, std::uint32_t episode, int agents, int self) {
+  if (m.agent_id() >= static_cast<std::uint32_t>(agents) ||
+      m.agent_id() == static_cast<std::uint32_t>(self)) {
+    return Reject::kUnknownAgent;
+  }
+  if (m.episode() != episode) return Reject::kWrongEpisode;
+  if (m.tau() < 0) return Reject::kBadValue;
+  if (!PositionOk(m.x(), m.y())) return Reject::kBadValue;
+  return Reject::kNone;
+}
+
+msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f) {
+  msg::ForestFrame m;
+  m.episode(episode);
+  m.t(f.t());
+  m.tau(tau);
+  m.height(static_cast<std::uint16_t>(f.height()));
+  m.width(static_cast<std::uint16_t>(f.width()));
+  m.cells().resize(f.size());
+  for (int i = 0; i < f.size(); ++i) m.cells()[i] = static_cast<std::uint8_t>(f.cells()[i]);
+  return m;
+}
+
+Reject CheckForestFrame(const msg::ForestFrame& m) {
+  if (m.height() < 1 || m.height() > kMaxForestSide || m.width() < 1 ||
+      m.width() > kMaxForestSide ||
+      m.cells().size() != static_cast<size_t>(m.height()) * m.width()) {
+    return Reject::kBadSize;
+  }
+  for (std::uint8_t code : m.cells()) {
+    if (code > 2) return Reject::kBadValue;
+  }
+  return Reject::kNone;
+}
+
+Reject CheckRefillRequest(const msg::RefillRequest& m) {
+  if (m.agent_id() >= static_cast<std::uint32_t>(kMaxAgents)) return Reject::kUnknownAgent;
+  if (m.request_seq() == 0) return Reject::kBadValue;
+  if (m.tau() < 0) return Reject::kBadValue;
+  return Reject::kNone;
+}
+
+Reject CheckRefillGrant(const msg::RefillGrant& m, int agent_id, std::uint32_t episode) {
+  if (m.agent_id() != static_cast<std::uint32_t>(agent_id)) return Reject::kUnknownAgent;
+  if (m.episode() != episode) return Reject::kWrongEpisode;
+  if (m.granted() && m.amount() <= 0) return Reject::kBadValue;
+  if (!PositionOk(m.x(), m.y())) return Reject::kBadValue;
+  return Reject::kNone;
+}
+
+Reject CheckFireAlert(const msg::FireAlert& m) {
+  if (!std::isfinite(m.qx()) || !std::isfinite(m.qy()) || std::abs(m.qx()) > kMaxCoordinate ||
+      std::abs(m.qy()) > kMaxCoordinate) {
+    return Reject::kBadValue;
+  }
+  return Reject::kNone;
+}
+
+}  // namespace firefleet::dds

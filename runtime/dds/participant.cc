@@ -1,0 +1,229 @@
+#include "runtime/dds/participant.h"
+
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "runtime/core/check.h"
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace firefleet::dds {
+
+std::string DefaultProfileFile() {
+  if (const char* env = std::getenv("FIREFLEET_DDS_PROFILE"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/profiles/firefleet_local.xml";
+}
+
+struct Participant::Impl {
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  std::mutex mutex;
+  std::map<std::string, fdds::Topic*> topics;
+  std::map<std::string, fdds::ContentFilteredTopic*> filtered;
+  int filtered_count = 0;
+
+  // The topic `name` of type `type` (registered on first use). Takes ownership of `type`.
+  fdds::Topic* GetTopic(const std::string& name, fdds::TopicDataType* type) {
+    fdds::TypeSupport support(type);
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = topics.find(name);
+    if (it != topics.end()) {
+      FIREFLEET_THROW_UNLESS(it->second->get_type_name() == support.get_type_name(), "topic ",
+                             name, " used with types ", it->second->get_type_name(), " and ",
+                             support.get_type_name());
+      return it->second;
+    }
+    if (participant->find_type(support.get_type_name()).empty()) {
+      FIREFLEET_THROW_UNLESS(support.register_type(participant) == ReturnCode_t::RETCODE_OK,
+                             "cannot register DDS type ", support.get_type_name());
+    }
+    fdds::Topic* topic =
+        participant->create_topic(name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    FIREFLEET_THROW_UNLESS(topic != nullptr, "cannot create DDS topic ", name);
+    topics[name] = topic;
+    return topic;
+  }
+};
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_id_(options.domain_id), impl_(std::make_unique<Impl>()) {
+  FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
+                         "DDS domain id must be in [0, 232], got ", options.domain_id);
+  const std::string file =
+      options.profile_file.empty() ? DefaultProfileFile() : options.profile_file;
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  FIREFLEET_THROW_UNLESS(factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK,
+                         "cannot load Fast DDS profile file '", file, "'");
+  fdds::DomainParticipantQos qos;
+  FIREFLEET_THROW_UNLESS(
+      factory->get_participant_qos_from_profile(options.profile_name, qos) ==
+          ReturnCode_t::RETCODE_OK,
+      "no participant profile '", options.profile_name, "' in '", file, "'");
+  qos.name(options.name);
+  impl_->participant = factory->create_participant(options.domain_id, qos);
+  FIREFLEET_THROW_UNLESS(impl_->participant != nullptr, "cannot create DDS participant on domain ",
+                         options.domain_id, " with profile '", options.profile_name, "'");
+  impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  FIREFLEET_THROW_UNLESS(impl_->publisher != nullptr && impl_->subscriber != nullptr,
+                         "cannot create DDS publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (impl_->participant == nullptr) return;
+  impl_->participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+}
+
+namespace {
+
+void ApplyQos(const TopicQos& q, fdds::ReliabilityQosPolicy& reliability,
+              fdds::DurabilityQosPolicy& durability, fdds::HistoryQosPolicy& history) {
+  reliability.kind =
+      q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  durability.kind =
+      q.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  history.kind = fdds::KEEP_LAST_HISTORY_QOS;
+  history.depth = q.depth;
+}
+
+}  // namespace
+
+// ---- writer ------------------------------------------------------------------------------------
+
+struct WriterBase::Impl : public fdds::DataWriterListener {
+  Participant::Impl* owner = nullptr;
+  Waker* waker = nullptr;
+  fdds::DataWriter* writer = nullptr;
+
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus&) override {
+    waker->Notify();
+  }
+};
+
+WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
+                       const std::string& topic, const TopicQos& qos)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->owner = &participant.impl();
+  impl_->waker = &participant.waker();
+  fdds::Topic* t = impl_->owner->GetTopic(topic, type);
+  fdds::DataWriterQos wq = impl_->owner->publisher->get_default_datawriter_qos();
+  ApplyQos(qos, wq.reliability(), wq.durability(), wq.history());
+  // Data-sharing off: a flooded best-effort data-sharing reader crashes Fast DDS 2.9
+  // (DataSharingListener::process_new_data); shared memory transport is still used.
+  wq.data_sharing().off();
+  impl_->writer = impl_->owner->publisher->create_datawriter(t, wq, impl_.get(),
+                                                             fdds::StatusMask::publication_matched());
+  FIREFLEET_THROW_UNLESS(impl_->writer != nullptr, "cannot create DDS writer on ", topic);
+}
+
+WriterBase::~WriterBase() {
+  if (impl_->writer != nullptr) {
+    impl_->writer->set_listener(nullptr);
+    impl_->owner->publisher->delete_datawriter(impl_->writer);
+  }
+}
+
+int WriterBase::matched() const {
+  fdds::PublicationMatchedStatus status;
+  impl_->writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+bool WriterBase::WriteRaw(const void* sample) {
+  return impl_->writer->write(const_cast<void*>(sample));
+}
+
+// ---- reader ------------------------------------------------------------------------------------
+
+struct ReaderBase::Impl : public fdds::DataReaderListener {
+  Participant::Impl* owner = nullptr;
+  Waker* waker = nullptr;
+  fdds::DataReader* reader = nullptr;
+  fdds::ContentFilteredTopic* filtered = nullptr;
+
+  void on_data_available(fdds::DataReader*) override { waker->Notify(); }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus&) override {
+    waker->Notify();
+  }
+};
+
+ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
+                       const std::string& topic, const TopicQos& qos, const std::string& filter,
+                       const std::vector<std::string>& filter_params)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->owner = &participant.impl();
+  impl_->waker = &participant.waker();
+  fdds::Topic* t = impl_->owner->GetTopic(topic, type);
+  fdds::TopicDescription* description = t;
+  if (!filter.empty()) {
+    std::lock_guard<std::mutex> lock(impl_->owner->mutex);
+    const std::string name = topic + "/filtered" + std::to_string(impl_->owner->filtered_count++);
+    impl_->filtered = impl_->owner->participant->create_contentfilteredtopic(name, t, filter,
+                                                                             filter_params);
+    FIREFLEET_THROW_UNLESS(impl_->filtered != nullptr, "cannot create content filter '", filter,
+                           "' on ", topic);
+    description = impl_->filtered;
+  }
+  fdds::DataReaderQos rq = impl_->owner->subscriber->get_default_datareader_qos();
+  ApplyQos(qos, rq.reliability(), rq.durability(), rq.history());
+  rq.data_sharing().off();
+  impl_->reader = impl_->owner->subscriber->create_datareader(
+      description, rq, impl_.get(),
+      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+  FIREFLEET_THROW_UNLESS(impl_->reader != nullptr, "cannot create DDS reader on ", topic);
+}
+
+ReaderBase::~ReaderBase() {
+  if (impl_->reader != nullptr) {
+    impl_->reader->set_listener(nullptr);
+    impl_->owner->subscriber->delete_datareader(impl_->reader);
+  }
+  if (impl_->filtered != nullptr) {
+    impl_->owner->participant->delete_contentfilteredtopic(impl_->filtered);
+  }
+}
+
+int ReaderBase::matched() const {
+  fdds::SubscriptionMatchedStatus status;
+  impl_->reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+bool ReaderBase::TakeRaw(void* sample, SampleMeta* meta) {
+  fdds::SampleInfo info;
+  while (impl_->reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;  // disposal / unregistration notices
+    if (meta != nullptr) {
+      for (int i = 0; i < 16; ++i) meta->writer_guid[i] = info.publication_handle.value[i];
+    }
+    return true;
+  }
+  return false;
+}
+
+}  // namespace firefleet::dds

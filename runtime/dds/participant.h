@@ -1,0 +1,141 @@
+// A Fast DDS DomainParticipant created from an XML profile, and the typed RAII writer and reader
+// the nodes use. Only the .cc files of runtime/dds include the Fast DDS DCPS API; the nodes see
+// the generated IDL types and these wrappers.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/dds/waker.h"
+
+namespace eprosima::fastdds::dds {
+class TopicDataType;
+}  // namespace eprosima::fastdds::dds
+
+namespace firefleet::dds {
+
+// The profile file shipped in deploy/profiles (local traffic only: shared memory + 127.0.0.1).
+std::string DefaultProfileFile();
+// Name of the participant profile every node uses unless told otherwise.
+inline constexpr const char* kDefaultProfileName = "firefleet_local";
+
+struct ParticipantOptions {
+  int domain_id = 0;                                // DDS domain, 0..232
+  std::string profile_file;                         // empty = $FIREFLEET_DDS_PROFILE or default
+  std::string profile_name = kDefaultProfileName;   // <participant profile_name=...>
+  std::string name = "firefleet";                   // participant name seen by monitors
+};
+
+// QoS of one topic, applied identically to its writers and readers.
+struct TopicQos {
+  bool reliable = true;
+  bool transient_local = false;  // late joiners get the last `depth` samples per instance
+  int depth = 1;                 // KEEP_LAST depth per instance (per key)
+};
+
+// Who sent a sample: the writer's GUID, whose first 12 bytes name its participant.
+struct SampleMeta {
+  std::array<std::uint8_t, 16> writer_guid{};
+  // The 12-byte GUID prefix of the writing participant.
+  std::array<std::uint8_t, 12> participant() const {
+    std::array<std::uint8_t, 12> p{};
+    for (int i = 0; i < 12; ++i) p[i] = writer_guid[i];
+    return p;
+  }
+};
+
+class Participant {
+ public:
+  // Loads the profile file and creates the participant on `options.domain_id`. Throws
+  // firefleet::Error when the file or profile cannot be used: Fast DDS's stock profile
+  // (multicast on every interface) is never used as a fallback.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // Readers of this participant notify this waker when data or a match arrives.
+  Waker& waker() { return waker_; }
+  int domain_id() const { return domain_id_; }
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  int domain_id_;
+  Waker waker_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Makes the generated type support of message type T (specialised in topics.cc for each IDL
+// struct). The caller owns the result (it is handed to a TypeSupport).
+template <typename T>
+eprosima::fastdds::dds::TopicDataType* NewTopicType();
+
+// Type-erased writer; use Writer<T>.
+class WriterBase {
+ public:
+  WriterBase(Participant& participant, eprosima::fastdds::dds::TopicDataType* type,
+             const std::string& topic, const TopicQos& qos);
+  ~WriterBase();
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
+
+  // Number of readers currently matched.
+  int matched() const;
+
+ protected:
+  bool WriteRaw(const void* sample);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Type-erased reader; use Reader<T>.
+class ReaderBase {
+ public:
+  // A non-empty `filter` ("agent_id = %0") with `filter_params` makes a content-filtered reader.
+  ReaderBase(Participant& participant, eprosima::fastdds::dds::TopicDataType* type,
+             const std::string& topic, const TopicQos& qos, const std::string& filter,
+             const std::vector<std::string>& filter_params);
+  ~ReaderBase();
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  // Number of writers currently matched.
+  int matched() const;
+
+ protected:
+  bool TakeRaw(void* sample, SampleMeta* meta);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A DataWriter of IDL type T on `topic`; deleted with this object.
+template <typename T>
+class Writer : public WriterBase {
+ public:
+  Writer(Participant& participant, const std::string& topic, const TopicQos& qos)
+      : WriterBase(participant, NewTopicType<T>(), topic, qos) {}
+  // Returns false when Fast DDS refused the sample (e.g. history full).
+  bool Write(const T& sample) { return WriteRaw(&sample); }
+};
+
+// A DataReader of IDL type T on `topic`; deleted with this object.
+template <typename T>
+class Reader : public ReaderBase {
+ public:
+  Reader(Participant& participant, const std::string& topic, const TopicQos& qos,
+         const std::string& filter = "", const std::vector<std::string>& filter_params = {})
+      : ReaderBase(participant, NewTopicType<T>(), topic, qos, filter, filter_params) {}
+  // Takes the next valid sample, if any (non-blocking). `meta` may be null.
+  bool Take(T& sample, SampleMeta* meta = nullptr) { return TakeRaw(&sample, meta); }
+};
+
+}  // namespace firefleet::dds

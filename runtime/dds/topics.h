@@ -1,0 +1,70 @@
+// Every firefleet topic: its name, IDL type and QoS, in one place (docs/topics.md mirrors this).
+#pragma once
+
+#include "firefleet/msg/agent.h"
+#include "firefleet/msg/sensor.h"
+#include "firefleet/msg/station.h"
+#include "firefleet/msg/world.h"
+#include "runtime/dds/participant.h"
+
+namespace firefleet::dds {
+
+// Topic names.
+inline constexpr const char* kTickTopic = "firefleet/world/tick";
+inline constexpr const char* kForestTopic = "firefleet/world/forest";
+inline constexpr const char* kResultTopic = "firefleet/world/result";
+inline constexpr const char* kCameraTopic = "firefleet/sensor/camera";
+inline constexpr const char* kFireAlertTopic = "firefleet/radio/fire_alert";
+inline constexpr const char* kBeaconTopic = "firefleet/radio/beacon";
+inline constexpr const char* kCommandTopic = "firefleet/agent/command";
+inline constexpr const char* kStatusTopic = "firefleet/agent/status";
+inline constexpr const char* kRefillRequestTopic = "firefleet/station/refill_request";
+inline constexpr const char* kRefillGrantTopic = "firefleet/station/refill_grant";
+inline constexpr const char* kStationInfoTopic = "firefleet/station/info";
+
+// QoS per topic: {reliable, transient_local, depth per instance}.
+// The clock: late joiners see the current tick.
+inline constexpr TopicQos kTickQos{true, true, 1};
+// Forest frames: viewers joining late get the last lattice.
+inline constexpr TopicQos kForestQos{true, true, 1};
+// Results of every episode stay available to late monitors.
+inline constexpr TopicQos kResultQos{true, true, 64};
+// One image per agent (keyed by agent_id); an agent (re)joining gets its current image.
+inline constexpr TopicQos kCameraQos{true, true, 1};
+inline constexpr TopicQos kFireAlertQos{true, true, 1};
+// A radio: best effort, only the latest beacon per agent matters; agents re-send while waiting.
+inline constexpr TopicQos kBeaconQos{false, false, 1};
+// Commands: reliable; transient-local so a command written just before the server's reader
+// matched still arrives. Readers keep a deeper history so a flood on one key cannot evict the
+// real agent's command before the server takes it.
+inline constexpr TopicQos kCommandWriterQos{true, true, 1};
+inline constexpr TopicQos kCommandReaderQos{true, true, 64};
+// Status: reliable + transient-local so that the server sees every agent's "ready" announcement.
+inline constexpr TopicQos kStatusQos{true, true, 1};
+inline constexpr TopicQos kRefillQos{true, false, 8};
+inline constexpr TopicQos kStationInfoQos{true, true, 1};
+
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::WorldTick>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::ForestFrame>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::FireAlert>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::EpisodeResult>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::CameraImage>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::Beacon>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::AgentCommand>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::AgentStatus>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::RefillRequest>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::RefillGrant>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::StationInfo>();
+
+}  // namespace firefleet::dds
