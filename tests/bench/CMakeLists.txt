@@ -1,0 +1,3 @@
+# Google Benchmark programs (built, not run by ctest).
+add_executable(core_bench core_bench.cc)
+target_link_libraries(core_bench PRIVATE firefleet_core firefleet_learning benchmark::benchmark)

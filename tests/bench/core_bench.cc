@@ -1,0 +1,74 @@
+// Speed of the simulation core: forest updates, heuristic decisions, whole evaluations.
+// Run: build/bin/core_bench [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
+#include <benchmark/benchmark.h>
+
+#include "runtime/core/evaluator.h"
+#include "runtime/core/learning/policy_factory.h"
+#include "runtime/core/simulator.h"
+
+namespace firefleet::core {
+namespace {
+
+// One uncontrolled 50 x 50 episode (about 140 model updates); reports lattice cells advanced/s.
+void BM_UncontrolledEpisode(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = 0;
+  std::uint64_t seed = 0;
+  std::int64_t updates = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = RunEpisode(config, seed++, nullptr);
+    updates += r.t_final;
+    benchmark::DoNotOptimize(r.f);
+  }
+  state.counters["cell_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(updates) * 2500, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UncontrolledEpisode)->Unit(benchmark::kMicrosecond);
+
+// One heuristic episode with C agents on one thread; reports agent steps/s.
+void BM_HeuristicEpisode(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = static_cast<int>(state.range(0));
+  HeuristicPolicy policy;
+  std::uint64_t seed = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = RunEpisode(config, seed++, &policy);
+    steps += r.tau_final * config.agents;
+    benchmark::DoNotOptimize(r.f);
+  }
+  state.counters["agent_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HeuristicEpisode)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// The issue-2 target: 1,000 heuristic episodes, 10 agents, 50 x 50, on both cores.
+void BM_Eval1000Heuristic10Agents(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = 10;
+  const PolicyFactory factory = MakePolicyFactory("heuristic");
+  for (auto _ : state) {
+    const EvalSummary s = Evaluate(config, factory, 0, 1000, 2);
+    benchmark::DoNotOptimize(s.mean_f);
+  }
+}
+BENCHMARK(BM_Eval1000Heuristic10Agents)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// One heuristic decision from a fixed observation.
+void BM_HeuristicMove(benchmark::State& state) {
+  Observation obs;
+  obs.id = 3;
+  obs.p = {30, 31};
+  obs.q_fire = {25.5, 25.5};
+  obs.nearest = Beacon{1, {29, 33}};
+  obs.memory = true;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(HeuristicMove(obs));
+  }
+}
+BENCHMARK(BM_HeuristicMove);
+
+}  // namespace
+}  // namespace firefleet::core
+
+BENCHMARK_MAIN();
