@@ -13,10 +13,14 @@ namespace {
 // Values closer than this are ties (cross products and distances are computed in double).
 constexpr double kTieEps = 1e-12;
 
-Vec2d UnitMove(Move m) {
-  const Vec2i d = Delta(m);
-  return Unit(d.x, d.y);
-}
+// Unit vectors of the nine moves (stay: zero), by move index.
+constexpr double kInvSqrt2 = 0.70710678118654752440;
+constexpr Vec2d kUnitMoves[kNumMoves] = {
+    {-kInvSqrt2, kInvSqrt2}, {0.0, 1.0},  {kInvSqrt2, kInvSqrt2},
+    {-1.0, 0.0},             {0.0, 0.0},  {1.0, 0.0},
+    {-kInvSqrt2, -kInvSqrt2}, {0.0, -1.0}, {kInvSqrt2, -kInvSqrt2}};
+
+Vec2d UnitMove(Move m) { return kUnitMoves[Index(m)]; }
 
 }  // namespace
 

@@ -61,6 +61,12 @@ bool Simulation::Act(std::span<const Move> moves) {
 void MoveChooser::Choose(std::span<const Observation> obs, Policy& policy,
                          std::vector<Move>& moves) {
   moves.resize(obs.size());
+  bool all_active = true;
+  for (const Observation& o : obs) all_active = all_active && o.memory;
+  if (all_active) {  // the common case once the team has reached the fire: no copies
+    if (!obs.empty()) policy.Act(obs, moves);
+    return;
+  }
   active_.clear();
   active_index_.clear();
   for (size_t k = 0; k < obs.size(); ++k) {
