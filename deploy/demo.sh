@@ -15,4 +15,5 @@ else
   # Until the DDS processes exist: the same episode in-process.
   build/bin/firefleet sim --agents 10 --seed "$seed" --json out/demo/result.json
 fi
+build/bin/firefleet render --agents 10 --seed "$seed" --png out/demo/final.png --gif out/demo/episode.gif
 echo "demo: wrote out/demo/result.json"

@@ -1,4 +1,5 @@
 # The firefleet command-line tool.
+add_subdirectory(viz)
 add_library(firefleet_tools_common
   world_options.cc
 )
@@ -8,7 +9,9 @@ target_link_libraries(firefleet_tools_common
 add_executable(firefleet
   eval_command.cc
   main.cc
+  render_command.cc
   sim_command.cc
   table2_command.cc
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)
+target_link_libraries(firefleet PRIVATE firefleet_viz)

@@ -8,5 +8,6 @@ namespace firefleet::tools {
 int RunSim(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunTable2(int argc, char** argv);
+int RunRender(int argc, char** argv);
 
 }  // namespace firefleet::tools

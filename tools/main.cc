@@ -22,6 +22,7 @@ constexpr Command kCommands[] = {
     {"sim", "one episode in-process", firefleet::tools::RunSim},
     {"eval", "Monte Carlo evaluation over N in-process episodes", firefleet::tools::RunEval},
     {"table2", "the paper's Table II beside our numbers", firefleet::tools::RunTable2},
+    {"render", "draw an episode as PNG and animated GIF", firefleet::tools::RunRender},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -1,0 +1,84 @@
+// firefleet render: an episode as a PNG of its final state and an animated GIF, drawn like the
+// paper's Fig. 1 and 6. The episode is run in-process from the common world options (the same
+// episode `sim` and `launch` run for those options).
+#include <cstdio>
+#include <memory>
+
+#include "runtime/core/check.h"
+#include "runtime/core/learning/policy_factory.h"
+#include "tools/commands.h"
+#include "tools/viz/episode_renderer.h"
+#include "tools/world_options.h"
+
+namespace firefleet::tools {
+
+int RunRender(int argc, char** argv) {
+  CommonOptions o;
+  std::string png, gif, title;
+  viz::RenderOptions render;
+  viz::GifOptions anim;
+  bool no_trajectories = false;
+  long long at_tau = -1;
+  po::options_description desc("render options");
+  AddWorldOptions(desc, o);
+  // clang-format off
+  desc.add_options()
+      ("png", po::value(&png), "write the final state (or --tau) as PNG to FILE")
+      ("gif", po::value(&gif), "write the episode as an animated GIF to FILE")
+      ("cell-px", po::value(&render.cell_px)->default_value(10), "pixels per lattice cell")
+      ("frame-steps", po::value(&anim.steps_per_frame),
+       "agent steps per GIF frame (default: --u-limit, one frame per model update)")
+      ("delay-cs", po::value(&anim.delay_cs)->default_value(8), "GIF frame time, 1/100 s")
+      ("tau", po::value(&at_tau), "draw the PNG at this agent step instead of the end")
+      ("no-trajectories", po::bool_switch(&no_trajectories), "do not draw the agents' paths")
+      ("title", po::value(&title), "header text (default: the options of the run)");
+  // clang-format on
+  po::variables_map vm;
+  if (!ParseCommandLine(argc, argv, desc,
+                        "usage: firefleet render [options] --png FILE --gif FILE\n"
+                        "Runs one episode in-process (the world options as for `sim`) and draws "
+                        "it: healthy green,\nburning red, burnt black, UAVs as numbered circles "
+                        "with their paths, the station as a square.",
+                        vm)) {
+    return 0;
+  }
+  FinishWorldOptions(o);
+  FIREFLEET_THROW_UNLESS(!png.empty() || !gif.empty(), "nothing to do: give --png and/or --gif");
+  FIREFLEET_THROW_UNLESS(at_tau >= -1, "--tau must be >= 0, got ", at_tau);
+  if (!vm.count("frame-steps")) anim.steps_per_frame = o.world.u_limit;
+  render.trajectories = !no_trajectories;
+
+  std::unique_ptr<core::Policy> policy;
+  if (o.world.agents > 0) policy = core::MakePolicy(o.policy, o.model);
+  core::EpisodeTrace trace;
+  const core::EpisodeResult r = core::RunEpisode(o.world, static_cast<std::uint64_t>(o.seed),
+                                                 policy.get(), &trace);
+  viz::EpisodeView view = viz::ViewOfTrace(trace, o.world.u_limit);
+  if (title.empty()) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "seed %lld  %d UAVs  %s", o.seed, o.world.agents,
+                  o.policy.c_str());
+    title = buf;
+  }
+  view.title = title;
+
+  std::printf("seed: %llu\nf: %.4f\nt_final: %d\ntau_final: %lld\nforest_digest: %s\n",
+              static_cast<unsigned long long>(r.seed), r.f, r.t_final,
+              static_cast<long long>(r.tau_final), r.forest_digest.c_str());
+  if (!png.empty()) {
+    viz::WritePng(view, png, render, at_tau);
+    std::printf("png: %s\n", png.c_str());
+  }
+  if (!gif.empty()) {
+    const int frames = viz::WriteGif(view, gif, render, anim);
+    std::printf("gif: %s (%d frames)\n", gif.c_str(), frames);
+  }
+  nlohmann::json j = ToJson(r);
+  j["png"] = png;
+  j["gif"] = gif;
+  j["config"] = WorldToJson(o);
+  WriteJson(j, o.json);
+  return 0;
+}
+
+}  // namespace firefleet::tools

@@ -1,0 +1,47 @@
+// What a picture of an episode needs, whatever produced the episode (the in-process simulator,
+// a launch run or a recording): forest snapshots stamped with the agent step at which they
+// became current, and every agent's pose at every step.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/core/forest.h"
+#include "runtime/core/geometry.h"
+#include "runtime/core/simulator.h"
+
+namespace firefleet::viz {
+
+// The lattice after `t` model updates, current from agent step `tau` on.
+struct ForestSnapshot {
+  std::int64_t tau = 0;
+  int t = 0;
+  std::vector<core::Tree> cells;  // row-major, height * width, row 0 at the top
+};
+
+struct EpisodeView {
+  int height = 0;
+  int width = 0;
+  core::Vec2i station{5, 5};  // agent frame (x = col + 1, y = height - row)
+  bool has_station = true;
+  std::vector<ForestSnapshot> forests;          // in tau order; forests[0] is the start
+  std::vector<std::vector<core::Vec2i>> poses;  // poses[tau][agent], agent frame; may be empty
+  std::string title;                            // shown in the header strip
+
+  // Throws firefleet::Error naming the first inconsistency (sizes, order, cell codes).
+  void Validate() const;
+  // The last agent step the view knows of (the larger of the last pose and the last snapshot).
+  std::int64_t final_tau() const;
+  // Agents in the view (the size of the first pose vector; 0 without poses).
+  int agents() const { return poses.empty() ? 0 : static_cast<int>(poses.front().size()); }
+  // The snapshot current at step `tau`: the last one with snapshot.tau <= tau.
+  const ForestSnapshot& ForestAt(std::int64_t tau) const;
+  // The agents' poses at step `tau` (the last known poses past the end); empty without poses.
+  const std::vector<core::Vec2i>& PosesAt(std::int64_t tau) const;
+};
+
+// The view of an in-process episode: the trace's frame t is current from step t * u_limit.
+EpisodeView ViewOfTrace(const core::EpisodeTrace& trace, int u_limit);
+
+}  // namespace firefleet::viz
