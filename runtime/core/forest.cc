@@ -1,5 +1,6 @@
 #include "runtime/core/forest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -46,6 +47,7 @@ Forest::Forest(const ForestParams& params, std::span<const Cell> initial_fire) :
     cells_[i] = Tree::kOnFire;
     burning_.push_back(i);
   }
+  std::sort(burning_.begin(), burning_.end());
   healthy_ = size() - static_cast<int>(burning_.size());
   for (int n = 0; n <= 4; ++n) ignite_[n] = 1.0 - std::pow(1.0 - params_.p_spread, n);
 }
@@ -113,6 +115,11 @@ void Forest::Update(Rng& rng) {
     cells_[next_burning_[k]] = Tree::kOnFire;
   }
   healthy_ -= static_cast<int>(next_burning_.size() - still_burning);
+  // Keep the burning list in index order, so the draw order of the next update depends only on
+  // the lattice (a restored checkpoint then continues exactly).
+  std::sort(next_burning_.begin() + still_burning, next_burning_.end());
+  std::inplace_merge(next_burning_.begin(), next_burning_.begin() + still_burning,
+                     next_burning_.end());
   burning_.swap(next_burning_);
   ++t_;
 }

@@ -100,11 +100,12 @@ bool World::Step(std::span<const Decision> decisions) {
   return true;
 }
 
-void World::Restore(std::int64_t tau, std::span<const Vec2i> poses) {
+void World::Restore(std::int64_t tau, std::span<const Vec2i> poses, std::int64_t drops) {
   FIREFLEET_THROW_UNLESS(static_cast<int>(poses.size()) == num_agents(), "world restore: ",
                          poses.size(), " poses for ", num_agents(), " agents");
   FIREFLEET_THROW_UNLESS(tau >= 0, "world restore: negative tau ", tau);
   tau_ = tau;
+  drops_ = drops;
   poses_.assign(poses.begin(), poses.end());
 }
 

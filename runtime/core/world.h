@@ -72,7 +72,7 @@ class World {
   Rng& rng() { return rng_; }
   const Rng& rng() const { return rng_; }
   Forest& mutable_forest() { return forest_; }
-  void Restore(std::int64_t tau, std::span<const Vec2i> poses);
+  void Restore(std::int64_t tau, std::span<const Vec2i> poses, std::int64_t drops = 0);
 
  private:
   WorldConfig config_;

@@ -1,6 +1,8 @@
 #include "runtime/core/learning/policy_factory.h"
 
 #include "runtime/core/check.h"
+#include "runtime/core/learning/madqn_policy.h"
+#include "runtime/core/learning/model_file.h"
 
 namespace firefleet::core {
 
@@ -9,9 +11,14 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const std::string& m
 }
 
 PolicyFactory MakePolicyFactory(const std::string& name, const std::string& model_path) {
-  (void)model_path;
   if (name == "heuristic") {
     return [] { return std::make_unique<HeuristicPolicy>(); };
+  }
+  if (name == "madqn") {
+    // Read and check the file once; every copy shares the weights read-only.
+    const std::string path = model_path.empty() ? learning::DefaultModelPath() : model_path;
+    auto model = std::make_shared<const learning::QModel>(learning::LoadModel(path));
+    return [model] { return std::make_unique<learning::MadqnPolicy>(model); };
   }
   FIREFLEET_THROW_UNLESS(false, "unknown policy '", name, "' (expected heuristic or madqn)");
   return {};

@@ -1,0 +1,626 @@
+#include "runtime/core/learning/dqn_trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "runtime/core/check.h"
+#include "runtime/core/evaluator.h"
+#include "runtime/core/learning/dqn_learner.h"
+#include "runtime/core/learning/float_env.h"
+#include "runtime/core/learning/madqn_policy.h"
+#include "runtime/core/simulator.h"
+
+namespace firefleet::learning {
+
+// ---------------------------------------------------------------------------------------------
+// Hyper-parameters.
+
+TrainConfig TrainConfig::Paper() { return TrainConfig{}; }
+
+TrainConfig TrainConfig::Plus() {
+  TrainConfig c;
+  c.algo = "madqn-plus";
+  c.layout = FeatureLayout::kExtended;
+  c.hidden = {128, 128};
+  c.team_sizes = {10, 10, 50};
+  c.fire_sizes = {4, 4, 10};
+  c.episodes = 150;
+  c.runs = 3;
+  c.huber = true;
+  c.double_dqn = true;
+  c.n_step = 3;
+  c.learning_rate = 2.5e-4f;
+  c.target_sync = 2000;
+  c.validate_every = 5;
+  c.validate_after = 30;
+  c.validation_episodes = 100;
+  using core::RefillMode;
+  c.validation_cells = {
+      {10, 4, 0, RefillMode::kStation, 0.2763, 0.9048, 0.550},
+      {50, 4, 0, RefillMode::kStation, 0.2763, 0.9048, 0.831},
+      {10, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.045},
+      {50, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.672},
+      {10, 4, 10, RefillMode::kLegacy, 0.2763, 0.9048, 0.212},
+      {50, 4, 10, RefillMode::kLegacy, 0.3, 0.92, 0.589},
+  };
+  return c;
+}
+
+void TrainConfig::Validate() const {
+  FIREFLEET_THROW_UNLESS(forest >= 4, "training forest side must be >= 4, got ", forest);
+  FIREFLEET_THROW_UNLESS(t_limit >= 1, "training t_limit must be >= 1, got ", t_limit);
+  FIREFLEET_THROW_UNLESS(!team_sizes.empty() && !fire_sizes.empty(),
+                         "training needs at least one team size and one fire size");
+  for (const int k : team_sizes) FIREFLEET_THROW_UNLESS(k >= 1, "team size must be >= 1, got ", k);
+  for (const int f : fire_sizes) {
+    FIREFLEET_THROW_UNLESS(f >= 1 && f <= forest, "fire size must be in [1, ", forest, "], got ", f);
+  }
+  for (const int h : hidden) FIREFLEET_THROW_UNLESS(h >= 1, "hidden width must be >= 1, got ", h);
+  FIREFLEET_THROW_UNLESS(episodes >= 1, "--episodes must be >= 1, got ", episodes);
+  FIREFLEET_THROW_UNLESS(runs >= 1, "--runs must be >= 1, got ", runs);
+  FIREFLEET_THROW_UNLESS(replay_capacity >= batch, "replay capacity ", replay_capacity,
+                         " is smaller than the batch ", batch);
+  FIREFLEET_THROW_UNLESS(prefill >= 0 && prefill <= replay_capacity, "prefill must be in [0, ",
+                         replay_capacity, "], got ", prefill);
+  FIREFLEET_THROW_UNLESS(batch >= 1, "batch must be >= 1, got ", batch);
+  FIREFLEET_THROW_UNLESS(learning_rate > 0.0f, "learning rate must be > 0, got ", learning_rate);
+  FIREFLEET_THROW_UNLESS(gamma >= 0.0f && gamma <= 1.0f, "gamma must be in [0, 1], got ", gamma);
+  FIREFLEET_THROW_UNLESS(target_sync >= 1, "target sync must be >= 1, got ", target_sync);
+  FIREFLEET_THROW_UNLESS(epsilon_start >= 0 && epsilon_start <= 1 && epsilon_end >= 0 &&
+                             epsilon_end <= 1,
+                         "epsilon must be in [0, 1], got ", epsilon_start, " -> ", epsilon_end);
+  FIREFLEET_THROW_UNLESS(epsilon_updates >= 1, "epsilon schedule length must be >= 1, got ",
+                         epsilon_updates);
+  FIREFLEET_THROW_UNLESS(n_step >= 1 && n_step <= 64, "n-step must be in [1, 64], got ", n_step);
+  FIREFLEET_THROW_UNLESS(updates_per_step >= 0, "updates per step must be >= 0, got ",
+                         updates_per_step);
+  FIREFLEET_THROW_UNLESS(validate_every >= 0, "validate-every must be >= 0, got ", validate_every);
+  FIREFLEET_THROW_UNLESS(validate_every == 0 || !validation_cells.empty(),
+                         "validation needs at least one validation cell");
+  FIREFLEET_THROW_UNLESS(validation_episodes >= 1, "validation episodes must be >= 1, got ",
+                         validation_episodes);
+}
+
+namespace {
+
+template <typename T>
+std::string Join(const std::vector<T>& v) {
+  std::ostringstream out;
+  for (size_t i = 0; i < v.size(); ++i) out << (i ? "," : "") << v[i];
+  return out.str();
+}
+
+}  // namespace
+
+std::string Describe(const TrainConfig& c) {
+  std::ostringstream o;
+  o << "algo = " << c.algo << "\n"
+    << "forest = " << c.forest << "\n"
+    << "t_limit = " << c.t_limit << "\n"
+    << "team_sizes = " << Join(c.team_sizes) << "\n"
+    << "fire_sizes = " << Join(c.fire_sizes) << "\n"
+    << "features = " << FeatureLayoutName(c.layout) << "\n"
+    << "hidden = " << Join(c.hidden) << "\n"
+    << "episodes = " << c.episodes << "\n"
+    << "runs = " << c.runs << "\n"
+    << "seed = " << c.seed << "\n"
+    << "replay_capacity = " << c.replay_capacity << "\n"
+    << "prefill = " << c.prefill << "\n"
+    << "batch = " << c.batch << "\n"
+    << "learning_rate = " << c.learning_rate << "\n"
+    << "adam_epsilon = " << c.adam_epsilon << "\n"
+    << "gamma = " << c.gamma << "\n"
+    << "target_sync = " << c.target_sync << "\n"
+    << "epsilon = " << c.epsilon_start << " -> " << c.epsilon_end << " over "
+    << c.epsilon_updates << " updates (explore = ask the heuristic)\n"
+    << "loss = " << (c.huber ? "huber" : "mse") << "\n"
+    << "double_dqn = " << (c.double_dqn ? "true" : "false") << "\n"
+    << "n_step = " << c.n_step << "\n"
+    << "updates_per_step = " << c.updates_per_step << "\n"
+    << "wasted_drop_penalty = " << c.wasted_drop_penalty << "\n"
+    << "validate_every = " << c.validate_every << "\n"
+    << "validate_after = " << c.validate_after << "\n"
+    << "validation_episodes = " << c.validation_episodes << "\n"
+    << "validation_seed = " << c.validation_seed << "\n";
+  for (const ValidationCell& v : c.validation_cells) {
+    o << "validation_cell = agents " << v.agents << " fires " << v.fires << " capacity "
+      << v.capacity << " refill " << core::RefillModeName(v.refill) << " p_spread " << v.p_spread
+      << " beta " << v.beta << " target_win " << v.target_win << "\n";
+  }
+  o << "threads = " << c.threads << "\n";
+  return o.str();
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoint files: everything needed to continue a training bit for bit.
+
+constexpr char kCheckpointMagic[8] = {'F', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+
+class Bytes {
+ public:
+  template <typename T>
+  void Put(const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    data.insert(data.end(), p, p + sizeof(T));
+  }
+  void PutRaw(const void* p, size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    data.insert(data.end(), b, b + n);
+  }
+  void PutFloats(std::span<const float> v) {
+    Put<std::uint64_t>(v.size());
+    PutRaw(v.data(), v.size_bytes());
+  }
+  std::vector<std::uint8_t> data;
+};
+
+class Cursor {
+ public:
+  Cursor(std::span<const std::uint8_t> b, const std::string& path) : b_(b), path_(path) {}
+  template <typename T>
+  T Get() {
+    T v;
+    GetRaw(&v, sizeof(T));
+    return v;
+  }
+  void GetRaw(void* p, size_t n) {
+    FIREFLEET_THROW_UNLESS(pos_ + n <= b_.size(), "checkpoint ", path_, ": truncated");
+    std::memcpy(p, b_.data() + pos_, n);
+    pos_ += n;
+  }
+  void GetFloats(std::span<float> v) {
+    const auto n = Get<std::uint64_t>();
+    FIREFLEET_THROW_UNLESS(n == v.size(), "checkpoint ", path_, ": ", n, " floats where ",
+                           v.size(), " were expected (different configuration?)");
+    GetRaw(v.data(), v.size_bytes());
+  }
+
+ private:
+  std::span<const std::uint8_t> b_;
+  const std::string& path_;
+  size_t pos_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// One agent's pending n-step transitions (a ring of at most n (s, a, r) triples).
+
+class NStepChain {
+ public:
+  NStepChain(int n, int features) : n_(n), features_(features), states_(n * features), actions_(n), rewards_(n) {}
+  int size() const { return size_; }
+  bool full() const { return size_ == n_; }
+  void Push(std::span<const float> s, int a, float r) {
+    const int slot = (start_ + size_) % n_;
+    std::copy(s.begin(), s.end(), states_.begin() + slot * features_);
+    actions_[slot] = a;
+    rewards_[slot] = r;
+    ++size_;
+  }
+  // Emits the oldest triple as an (s, a, R, s', discount) transition and drops it; `bootstrap`
+  // false means the episode ended, so the discount is 0.
+  void EmitOldest(ReplayBuffer& replay, std::span<const float> next, bool bootstrap, float gamma) {
+    float ret = 0.0f;
+    float g = 1.0f;
+    for (int i = 0; i < size_; ++i) {
+      ret += g * rewards_[(start_ + i) % n_];
+      g *= gamma;
+    }
+    replay.Add(std::span<const float>(states_.data() + start_ * features_, features_),
+               actions_[start_], ret, next, bootstrap ? g : 0.0f);
+    start_ = (start_ + 1) % n_;
+    --size_;
+  }
+
+ private:
+  int n_;
+  int features_;
+  std::vector<float> states_;
+  std::vector<int> actions_;
+  std::vector<float> rewards_;
+  int start_ = 0;
+  int size_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The trainer of one run.
+
+class Run {
+ public:
+  Run(const TrainConfig& config, int run_index)
+      : config_(config),
+        features_(FeatureSize(config.layout, 3, 3)),
+        rng_(MixSeed(config.seed, run_index)),
+        learner_(MakeOptions(config, features_), rng_) {}
+
+  static std::uint64_t MixSeed(std::uint64_t seed, int run) {
+    std::uint64_t x = seed * 0x9e3779b97f4a7c15ULL + static_cast<std::uint64_t>(run) + 1;
+    return core::Rng::SplitMix64(x);
+  }
+
+  static LearnerOptions MakeOptions(const TrainConfig& c, int features) {
+    LearnerOptions o;
+    o.sizes.push_back(features);
+    for (const int h : c.hidden) o.sizes.push_back(h);
+    o.sizes.push_back(core::kNumMoves);
+    o.replay_capacity = c.replay_capacity;
+    o.batch = c.batch;
+    o.adam.learning_rate = c.learning_rate;
+    o.adam.epsilon = c.adam_epsilon;
+    o.target_sync = c.target_sync;
+    o.huber = c.huber;
+    o.double_dqn = c.double_dqn;
+    return o;
+  }
+
+  // SPEC §3's reward, with the optional wasted-drop term (TrainConfig::wasted_drop_penalty).
+  double TrainingReward(const core::Observation& obs, core::Move move, const core::Forest& forest) const {
+    double r = core::Reward(obs, move, forest);
+    if (config_.wasted_drop_penalty > 0.0) {
+      const core::Vec2i d = core::Delta(move);
+      if (obs.image.AtOffset(d.x, d.y) == core::Tree::kOnFire) {
+        const core::Cell cell = core::AgentFrameToCell(forest.height(), obs.p + d);
+        if (forest.HasRetardant(cell.row, cell.col)) {
+          // Undo SPEC's burning-tree term (+1 on the boundary, -2 inside) and charge the waste.
+          const bool boundary = forest.At(cell.row - 1, cell.col) == core::Tree::kHealthy ||
+                                forest.At(cell.row + 1, cell.col) == core::Tree::kHealthy ||
+                                forest.At(cell.row, cell.col - 1) == core::Tree::kHealthy ||
+                                forest.At(cell.row, cell.col + 1) == core::Tree::kHealthy;
+          r -= boundary ? 1.0 : -2.0;
+          r -= config_.wasted_drop_penalty;
+        }
+      }
+    }
+    return r;
+  }
+
+  DqnLearner& learner() { return learner_; }
+  core::Rng& rng() { return rng_; }
+  int episode() const { return episode_; }
+  void set_episode(int e) { episode_ = e; }
+
+  double Epsilon() const {
+    const double frac = std::min(1.0, static_cast<double>(learner_.updates()) / config_.epsilon_updates);
+    return config_.epsilon_start + frac * (config_.epsilon_end - config_.epsilon_start);
+  }
+
+  // Stores heuristic transitions until the replay buffer holds config.prefill of them.
+  void Prefill() {
+    while (learner_.replay().size() < config_.prefill) Episode(/*prefill=*/true);
+  }
+
+  // One training episode; returns its statistics (validation fields unset).
+  EpisodeStats Episode(bool prefill = false) {
+    core::WorldConfig wc;
+    wc.forest.height = wc.forest.width = config_.forest;
+    wc.agents = config_.team_sizes[rng_.UniformInt(config_.team_sizes.size())];
+    wc.fires = config_.fire_sizes[rng_.UniformInt(config_.fire_sizes.size())];
+    wc.t_limit = config_.t_limit;
+    core::Simulation sim(wc, rng_());
+    const int agents = wc.agents;
+    const int f = features_;
+
+    std::vector<NStepChain> chains(agents, NStepChain(config_.n_step, f));
+    MatrixXf feats(f, agents);
+    MlpWorkspace ws(learner_.online(), agents);
+    std::vector<int> active;
+    std::vector<core::Move> moves(agents);
+    double reward_sum = 0.0;
+    double loss_sum = 0.0;
+    std::int64_t loss_count = 0;
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t updates_before = learner_.updates();
+
+    auto feature_span = [&](int k) { return std::span<float>(feats.col(k).data(), f); };
+    while (!sim.Done()) {
+      const std::vector<core::Observation>& obs = sim.Sense();
+      for (int k = 0; k < agents; ++k) WriteFeatures(config_.layout, obs[k], feature_span(k));
+      // Complete the pending transitions of last step with s' = this step's features.
+      for (int k = 0; k < agents; ++k) {
+        if (chains[k].full()) chains[k].EmitOldest(learner_.replay(), feature_span(k), true, config_.gamma);
+        if (!obs[k].memory) {
+          while (chains[k].size() > 0) chains[k].EmitOldest(learner_.replay(), feature_span(k), true, config_.gamma);
+        }
+      }
+      if (prefill && learner_.replay().size() >= config_.prefill) return {};
+
+      // Act: approach while c is false; with c true ask the heuristic with probability epsilon,
+      // else take the greedy move of one batched forward pass over all active agents.
+      active.clear();
+      for (int k = 0; k < agents; ++k) {
+        if (obs[k].memory) {
+          active.push_back(k);
+        } else {
+          moves[k] = core::ApproachMove(obs[k].p, obs[k].q_fire);
+        }
+      }
+      const double eps = prefill ? 1.0 : Epsilon();
+      if (!active.empty()) {
+        const int n = static_cast<int>(active.size());
+        if (eps < 1.0) {
+          for (int i = 0; i < n; ++i) ws.input(n).col(i) = feats.col(active[i]);
+          learner_.online().Forward(n, ws);
+        }
+        const auto q = std::as_const(ws).output(n);
+        for (int i = 0; i < n; ++i) {
+          const int k = active[i];
+          if (rng_.UniformDouble() < eps) {
+            moves[k] = core::HeuristicMove(obs[k]);
+          } else {
+            moves[k] = static_cast<core::Move>(ArgMax(q.col(i).data(), core::kNumMoves));
+          }
+          const double r = TrainingReward(obs[k], moves[k], sim.world().forest());
+          reward_sum += r;
+          chains[k].Push(feature_span(k), core::Index(moves[k]), static_cast<float>(r));
+        }
+      }
+      sim.Act(moves);
+
+      // One gradient update per agent step, once the replay buffer is pre-filled.
+      if (!prefill && learner_.replay().size() >= std::max(config_.prefill, 1)) {
+        for (int u = 0; u < config_.updates_per_step; ++u) {
+          loss_sum += learner_.Update(rng_);
+          ++loss_count;
+        }
+      }
+    }
+    // Episode end: a burnt-out fire is terminal; a t_limit cut bootstraps from the last state.
+    const bool truncated = sim.world().Truncated();
+    const std::vector<core::Observation>& last = sim.Sense();
+    for (int k = 0; k < agents; ++k) {
+      WriteFeatures(config_.layout, last[k], feature_span(k));
+      while (chains[k].size() > 0) {
+        chains[k].EmitOldest(learner_.replay(), feature_span(k), truncated, config_.gamma);
+      }
+    }
+    EpisodeStats s;
+    if (prefill) return s;
+    ++episode_;
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    s.episode = episode_;
+    s.agents = agents;
+    s.fires = wc.fires;
+    s.reward = reward_sum;
+    s.mean_loss = loss_count ? loss_sum / loss_count : 0.0;
+    s.epsilon = Epsilon();
+    s.f = sim.world().forest().HealthyFraction();
+    s.updates = learner_.updates();
+    s.updates_per_s = dt > 0 ? (learner_.updates() - updates_before) / dt : 0.0;
+    return s;
+  }
+
+  void Save(Bytes& b) {
+    b.Put<std::int32_t>(episode_);
+    b.Put<std::int64_t>(learner_.updates());
+    b.Put(rng_.state());
+    b.PutFloats(learner_.online().params());
+    b.PutFloats(learner_.target().params());
+    b.PutFloats(learner_.adam().first_moment());
+    b.PutFloats(learner_.adam().second_moment());
+    b.Put<std::int64_t>(learner_.adam().steps());
+    const ReplayBuffer& r = learner_.replay();
+    b.Put<std::int64_t>(r.size());
+    b.Put<std::int64_t>(r.head());
+    b.Put<std::int64_t>(r.added());
+    for (std::int64_t i = 0; i < r.size(); ++i) {
+      b.PutRaw(r.state(i).data(), sizeof(float) * features_);
+      b.PutRaw(r.next_state(i).data(), sizeof(float) * features_);
+      b.Put<std::uint8_t>(static_cast<std::uint8_t>(r.action(i)));
+      b.Put(r.reward(i));
+      b.Put(r.discount(i));
+    }
+  }
+
+  void Load(Cursor& c) {
+    episode_ = c.Get<std::int32_t>();
+    learner_.set_updates(c.Get<std::int64_t>());
+    rng_.set_state(c.Get<std::array<std::uint64_t, 4>>());
+    c.GetFloats(learner_.online().params());
+    c.GetFloats(learner_.target().params());
+    c.GetFloats(learner_.adam().first_moment());
+    c.GetFloats(learner_.adam().second_moment());
+    learner_.adam().set_steps(c.Get<std::int64_t>());
+    ReplayBuffer& r = learner_.replay();
+    const auto size = c.Get<std::int64_t>();
+    const auto head = c.Get<std::int64_t>();
+    const auto added = c.Get<std::int64_t>();
+    FIREFLEET_THROW_UNLESS(size >= 0 && size <= r.capacity(), "checkpoint: bad replay size ", size);
+    for (std::int64_t i = 0; i < size; ++i) {
+      c.GetRaw(r.mutable_state(i), sizeof(float) * features_);
+      c.GetRaw(r.mutable_next_state(i), sizeof(float) * features_);
+      const auto a = c.Get<std::uint8_t>();
+      const auto rew = c.Get<float>();
+      const auto disc = c.Get<float>();
+      r.SetScalars(i, a, rew, disc);
+    }
+    r.RestoreCounters(size, head, added);
+  }
+
+ private:
+  const TrainConfig& config_;
+  int features_;
+  core::Rng rng_;
+  DqnLearner learner_;
+  int episode_ = 0;
+};
+
+core::WorldConfig ValidationWorld(const TrainConfig& c, const ValidationCell& v) {
+  core::WorldConfig wc;
+  wc.forest.height = wc.forest.width = c.forest;
+  wc.forest.p_spread = v.p_spread;
+  wc.forest.beta = v.beta;
+  wc.agents = v.agents;
+  wc.fires = v.fires;
+  wc.capacity = v.capacity;
+  wc.refill = v.refill;
+  return wc;
+}
+
+QModel MakeModel(const TrainConfig& c, const Mlp& net, const std::string& extra) {
+  QModel m;
+  m.layout = c.layout;
+  m.camera_h = 3;
+  m.camera_w = 3;
+  m.net = net;
+  m.notes = "firefleet train\n" + Describe(c) + extra;
+  return m;
+}
+
+}  // namespace
+
+TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
+  config.Validate();
+  ScopedFlushDenormals ftz;
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t config_hash = [&] {
+    const std::string d = Describe(config);
+    return Fnv1a64({reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
+  }();
+
+  TrainResult result;
+  bool have_best = false;
+  std::vector<float> best_params;
+  int first_run = 0;
+  double wall_before = 0.0;
+  std::int64_t updates_done = 0;  // updates of finished runs
+  std::unique_ptr<Run> run;
+
+  // ---- resume ----
+  std::vector<std::uint8_t> blob;
+  if (hooks.resume && !hooks.checkpoint_path.empty()) {
+    std::ifstream in(hooks.checkpoint_path, std::ios::binary);
+    if (in.good()) {
+      blob.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      FIREFLEET_THROW_UNLESS(blob.size() >= 16, "checkpoint ", hooks.checkpoint_path, ": truncated");
+      std::uint64_t stored = 0;
+      std::memcpy(&stored, blob.data() + blob.size() - 8, 8);
+      FIREFLEET_THROW_UNLESS(
+          stored == Fnv1a64(std::span<const std::uint8_t>(blob).first(blob.size() - 8)),
+          "checkpoint ", hooks.checkpoint_path, ": checksum mismatch");
+      Cursor c(std::span<const std::uint8_t>(blob).first(blob.size() - 8), hooks.checkpoint_path);
+      char magic[8];
+      c.GetRaw(magic, 8);
+      FIREFLEET_THROW_UNLESS(std::memcmp(magic, kCheckpointMagic, 8) == 0, "checkpoint ",
+                             hooks.checkpoint_path, ": not a firefleet training checkpoint");
+      FIREFLEET_THROW_UNLESS(c.Get<std::uint64_t>() == config_hash, "checkpoint ",
+                             hooks.checkpoint_path,
+                             ": written by a training with other hyper-parameters");
+      first_run = c.Get<std::int32_t>();
+      wall_before = c.Get<double>();
+      updates_done = c.Get<std::int64_t>();
+      result.episodes = c.Get<std::int32_t>();
+      have_best = c.Get<std::uint8_t>() != 0;
+      result.best_score = c.Get<double>();
+      result.best_run = c.Get<std::int32_t>();
+      result.best_episode = c.Get<std::int32_t>();
+      const auto n = c.Get<std::uint64_t>();
+      best_params.resize(n);
+      c.GetRaw(best_params.data(), n * sizeof(float));
+      run = std::make_unique<Run>(config, first_run);
+      run->Load(c);
+    }
+  }
+
+  auto save_checkpoint = [&](int run_index) {
+    Bytes b;
+    b.PutRaw(kCheckpointMagic, 8);
+    b.Put<std::uint64_t>(config_hash);
+    b.Put<std::int32_t>(run_index);
+    b.Put<double>(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    b.Put<std::int64_t>(updates_done);
+    b.Put<std::int32_t>(result.episodes);
+    b.Put<std::uint8_t>(have_best ? 1 : 0);
+    b.Put<double>(result.best_score);
+    b.Put<std::int32_t>(result.best_run);
+    b.Put<std::int32_t>(result.best_episode);
+    b.Put<std::uint64_t>(best_params.size());
+    b.PutRaw(best_params.data(), best_params.size() * sizeof(float));
+    run->Save(b);
+    b.Put<std::uint64_t>(Fnv1a64(b.data));
+    const std::string tmp = hooks.checkpoint_path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      FIREFLEET_THROW_UNLESS(out.good(), "cannot write checkpoint ", tmp);
+      out.write(reinterpret_cast<const char*>(b.data.data()), static_cast<std::streamsize>(b.data.size()));
+      FIREFLEET_THROW_UNLESS(out.good(), "error writing checkpoint ", tmp);
+    }
+    FIREFLEET_THROW_UNLESS(std::rename(tmp.c_str(), hooks.checkpoint_path.c_str()) == 0,
+                           "cannot rename ", tmp, " to ", hooks.checkpoint_path);
+  };
+
+  // Greedy validation of the current online network on held-out seeds.
+  auto validate = [&](const Mlp& net, EpisodeStats& s) {
+    auto model = std::make_shared<const QModel>(MakeModel(config, net, ""));
+    const core::PolicyFactory factory = [model] { return std::make_unique<MadqnPolicy>(model); };
+    double score = 0.0;
+    for (size_t i = 0; i < config.validation_cells.size(); ++i) {
+      const ValidationCell& v = config.validation_cells[i];
+      const core::EvalSummary e =
+          core::Evaluate(ValidationWorld(config, v), factory,
+                         config.validation_seed + 1'000'000 * i, config.validation_episodes,
+                         config.threads);
+      s.validation_wins.push_back(e.win);
+      score += e.win - v.target_win;
+    }
+    s.validated = true;
+    s.validation_score = score / config.validation_cells.size();
+  };
+
+  Mlp last_net(std::vector<int>{1, 1});
+  for (int r = first_run; r < config.runs; ++r) {
+    if (!run) {
+      run = std::make_unique<Run>(config, r);
+      run->Prefill();
+    }
+    while (run->episode() < config.episodes) {
+      EpisodeStats s = run->Episode();
+      s.run = r;
+      ++result.episodes;
+      if (config.validate_every > 0 && s.episode >= config.validate_after &&
+          (s.episode % config.validate_every == 0 || s.episode == config.episodes)) {
+        validate(run->learner().online(), s);
+        if (!have_best || s.validation_score > result.best_score) {
+          have_best = true;
+          s.new_best = true;
+          result.best_score = s.validation_score;
+          result.best_run = r;
+          result.best_episode = s.episode;
+          const std::span<const float> p = run->learner().online().params();
+          best_params.assign(p.begin(), p.end());
+        }
+      }
+      if (hooks.on_episode) hooks.on_episode(s);
+      if (!hooks.checkpoint_path.empty() && hooks.checkpoint_every > 0 &&
+          s.episode % hooks.checkpoint_every == 0) {
+        save_checkpoint(r);
+      }
+    }
+    updates_done += run->learner().updates();
+    last_net = run->learner().online();
+    run.reset();
+  }
+
+  result.updates = updates_done;
+  result.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (have_best) {
+    Mlp best = last_net;
+    std::copy(best_params.begin(), best_params.end(), best.params().begin());
+    result.selected = true;
+    std::ostringstream extra;
+    extra << "selected = run " << result.best_run << " episode " << result.best_episode
+          << " validation_score " << result.best_score << "\n";
+    result.model = MakeModel(config, best, extra.str());
+  } else {
+    result.model = MakeModel(config, last_net, "selected = final network of the last run\n");
+  }
+  return result;
+}
+
+}  // namespace firefleet::learning

@@ -1,0 +1,128 @@
+// Multi-agent DQN training (SPEC §3): one Q-network shared by every agent, trained centrally from
+// the transitions of all agents with c = true, executed greedily and decentrally.
+//
+// Reads like CleanRL's dqn.py: the hyper-parameters are one struct (TrainConfig, printed by
+// Describe()), the loop in dqn_trainer.cc runs prefill -> act (epsilon = "ask the heuristic")
+// -> store -> one gradient step per agent step -> target sync every N updates, and every random
+// draw comes from generators seeded by TrainConfig::seed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/core/agent.h"
+#include "runtime/core/learning/features.h"
+#include "runtime/core/learning/model_file.h"
+
+namespace firefleet::learning {
+
+// One evaluation setting for checkpoint selection (held-out seeds, greedy policy).
+struct ValidationCell {
+  int agents = 10;
+  int fires = 4;
+  int capacity = 0;  // 0 = unlimited
+  core::RefillMode refill = core::RefillMode::kStation;
+  double p_spread = 0.2763;
+  double beta = 0.9048;
+  double target_win = 0.0;  // the win fraction to beat (the paper's MADQN number)
+};
+
+struct TrainConfig {
+  std::string algo = "madqn-paper";  // label stored in the model notes
+
+  // ---- environment (training episodes) ----
+  int forest = 50;                       // side of the square lattice
+  int t_limit = 100;                     // model updates per training episode
+  std::vector<int> team_sizes = {10};    // each episode draws its team size uniformly from these
+  std::vector<int> fire_sizes = {4};     // ... and its F x F initial fire from these
+
+  // ---- network ----
+  FeatureLayout layout = FeatureLayout::kPaper;
+  std::vector<int> hidden = {2048, 2048};  // hidden widths (the reference code: 2 x 2048)
+
+  // ---- DQN ----
+  int episodes = 110;                  // training episodes per run
+  int runs = 1;                        // independent runs (seeds seed, seed+1, ...); best kept
+  std::uint64_t seed = 0;
+  std::int64_t replay_capacity = 1'000'000;
+  int prefill = 5000;                  // heuristic transitions stored before learning starts
+  int batch = 32;
+  float learning_rate = 1e-4f;
+  float adam_epsilon = 1e-8f;
+  float gamma = 0.95f;
+  int target_sync = 6000;              // updates between target-network copies
+  double epsilon_start = 1.0;          // P(ask the heuristic) ...
+  double epsilon_end = 0.15;
+  int epsilon_updates = 20000;         // ... annealed linearly over this many updates
+  bool huber = false;                  // Huber (delta 1) instead of squared TD error
+  bool double_dqn = false;             // online argmax, target evaluation
+  int n_step = 1;                      // n-step returns
+  int updates_per_step = 1;            // gradient updates per agent step
+  // Training-only reward change (centralised training may use the true world state): a move onto
+  // a burning tree that already received retardant in this model-update interval (so the drop is
+  // wasted) earns -wasted_drop_penalty instead of SPEC §3's burning-tree term. 0 = SPEC reward.
+  double wasted_drop_penalty = 0.0;
+
+  // ---- checkpoint selection on held-out validation seeds ----
+  int validate_every = 0;              // episodes between validations; 0 = keep the final network
+  int validate_after = 0;              // first episode (1-based) that may be validated
+  int validation_episodes = 100;       // per cell
+  std::uint64_t validation_seed = 1'000'000'000;  // disjoint from evaluation seeds 0..
+  std::vector<ValidationCell> validation_cells;
+  int threads = 1;                     // worker threads for validation episodes
+
+  // The faithful SPEC §3 configuration ("madqn-paper").
+  static TrainConfig Paper();
+  // firefleet's learner ("madqn-plus"): Double DQN, Huber, n-step, extended features, a mix of
+  // team and fire sizes, several runs and checkpoint selection on validation seeds.
+  static TrainConfig Plus();
+  // Throws firefleet::Error naming the first bad value.
+  void Validate() const;
+};
+
+// Multi-line "name = value" dump of every hyper-parameter (printed at start, stored in models).
+std::string Describe(const TrainConfig& config);
+
+// Reported after every training episode.
+struct EpisodeStats {
+  int run = 0;                 // 0-based
+  int episode = 0;             // 1-based within the run
+  int agents = 0;
+  int fires = 0;
+  double reward = 0.0;         // sum of rewards of all transitions of the episode
+  double mean_loss = 0.0;      // mean TD loss of the episode's updates
+  double epsilon = 0.0;        // at the end of the episode
+  double f = 0.0;              // healthy fraction at the end (t_limit cap)
+  std::int64_t updates = 0;    // gradient updates so far in this run
+  double updates_per_s = 0.0;  // over this episode
+  bool validated = false;
+  double validation_score = 0.0;               // mean over cells of (win - target_win)
+  std::vector<double> validation_wins;         // per validation cell
+  bool new_best = false;
+};
+
+struct TrainResult {
+  int episodes = 0;               // training episodes over all runs
+  std::int64_t updates = 0;       // gradient updates over all runs
+  double wall_s = 0.0;            // including time before a resume
+  bool selected = false;          // true when the model was chosen by validation
+  double best_score = 0.0;
+  int best_run = 0;
+  int best_episode = 0;
+  QModel model;                   // the network to ship
+};
+
+struct TrainHooks {
+  std::function<void(const EpisodeStats&)> on_episode;  // progress (may be empty)
+  std::string checkpoint_path;    // empty = no checkpoints
+  int checkpoint_every = 10;      // episodes
+  bool resume = false;            // continue from checkpoint_path if it exists
+};
+
+// Runs config.runs independent trainings and returns the selected (or the last final) network.
+TrainResult Train(const TrainConfig& config, const TrainHooks& hooks = {});
+
+}  // namespace firefleet::learning

@@ -1,0 +1,76 @@
+#include "runtime/core/learning/features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::learning {
+
+const char* FeatureLayoutName(FeatureLayout layout) {
+  switch (layout) {
+    case FeatureLayout::kPaper: return "paper";
+    case FeatureLayout::kExtended: return "extended";
+  }
+  return "?";
+}
+
+FeatureLayout ParseFeatureLayout(const std::string& name) {
+  if (name == "paper") return FeatureLayout::kPaper;
+  if (name == "extended") return FeatureLayout::kExtended;
+  FIREFLEET_THROW_UNLESS(false, "unknown feature layout '", name,
+                         "' (expected paper or extended)");
+  return FeatureLayout::kPaper;
+}
+
+bool IsKnownFeatureLayout(std::uint32_t id) {
+  return id == static_cast<std::uint32_t>(FeatureLayout::kPaper) ||
+         id == static_cast<std::uint32_t>(FeatureLayout::kExtended);
+}
+
+int FeatureSize(FeatureLayout layout, int camera_h, int camera_w) {
+  switch (layout) {
+    case FeatureLayout::kPaper: return core::FeatureSize(camera_h, camera_w);
+    case FeatureLayout::kExtended: return 2 * camera_h * camera_w + 17;
+  }
+  return 0;
+}
+
+void WriteFeatures(FeatureLayout layout, const core::Observation& obs, std::span<float> out) {
+  const int h = obs.image.h;
+  const int w = obs.image.w;
+  FIREFLEET_THROW_UNLESS(static_cast<int>(out.size()) == FeatureSize(layout, h, w),
+                         "feature buffer has ", out.size(), " floats, layout ",
+                         FeatureLayoutName(layout), " needs ", FeatureSize(layout, h, w));
+  if (layout == FeatureLayout::kPaper) {
+    core::MakeFeatures(obs, out);
+    return;
+  }
+  const int n = h * w;
+  for (int i = 0; i < n; ++i) {
+    out[i] = obs.image.pixels[i] == core::Tree::kOnFire ? 1.0f : 0.0f;
+    out[n + i] = obs.image.pixels[i] == core::Tree::kBurnt ? 1.0f : 0.0f;
+  }
+  int k = 2 * n;
+  const core::Vec2d v = core::RotationVector(obs.p, obs.q_fire);
+  out[k++] = static_cast<float>(v.x);
+  out[k++] = static_cast<float>(v.y);
+  out[k++] = core::MustYield(obs) ? 1.0f : 0.0f;
+  core::Vec2d u{0.0, 0.0};
+  float djx = 0.0f;
+  float djy = 0.0f;
+  if (obs.nearest) {
+    u = core::Unit(obs.p.x - obs.nearest->p.x, obs.p.y - obs.nearest->p.y);
+    djx = std::clamp((obs.nearest->p.x - obs.p.x) / 2.0f, -1.0f, 1.0f);
+    djy = std::clamp((obs.nearest->p.y - obs.p.y) / 2.0f, -1.0f, 1.0f);
+  }
+  out[k++] = static_cast<float>(u.x);
+  out[k++] = static_cast<float>(u.y);
+  out[k++] = djx;
+  out[k++] = djy;
+  out[k++] = static_cast<float>(std::hypot(obs.p.x - obs.q_fire.x, obs.p.y - obs.q_fire.y) / 25.0);
+  const int heuristic = core::Index(core::HeuristicMove(obs));
+  for (int m = 0; m < core::kNumMoves; ++m) out[k++] = m == heuristic ? 1.0f : 0.0f;
+}
+
+}  // namespace firefleet::learning

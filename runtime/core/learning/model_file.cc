@@ -1,0 +1,204 @@
+#include "runtime/core/learning/model_file.h"
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::learning {
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "model files are little-endian");
+
+constexpr std::uint32_t kActivationRelu = 1;  // ReLU hidden layers, linear output
+constexpr std::uint32_t kMaxLayers = 16;
+constexpr std::uint32_t kMaxWidth = 1 << 16;
+constexpr std::uint32_t kMaxNotes = 1 << 16;
+
+class Writer {
+ public:
+  void U32(std::uint32_t v) { Raw(&v, sizeof v); }
+  void U64(std::uint64_t v) { Raw(&v, sizeof v); }
+  void Raw(const void* p, size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    bytes.insert(bytes.end(), b, b + n);
+  }
+  std::vector<std::uint8_t> bytes;
+};
+
+class Reader {
+ public:
+  Reader(std::span<const std::uint8_t> bytes, const std::string& name) : bytes_(bytes), name_(name) {}
+  void Raw(void* p, size_t n, const char* what) {
+    FIREFLEET_THROW_UNLESS(pos_ + n <= bytes_.size(), "model file ", name_, ": truncated (",
+                           bytes_.size(), " bytes) while reading ", what, " at byte ", pos_);
+    std::memcpy(p, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
+  std::uint32_t U32(const char* what) {
+    std::uint32_t v;
+    Raw(&v, sizeof v, what);
+    return v;
+  }
+  std::uint64_t U64(const char* what) {
+    std::uint64_t v;
+    Raw(&v, sizeof v, what);
+    return v;
+  }
+  size_t pos() const { return pos_; }
+
+ private:
+  std::span<const std::uint8_t> bytes_;
+  const std::string& name_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const std::uint8_t b : bytes) {
+    h ^= b;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string DefaultModelPath() { return std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_default.ffm"; }
+
+std::vector<std::uint8_t> SerializeModel(const QModel& model) {
+  const std::vector<int>& sizes = model.net.sizes();
+  const int features = FeatureSize(model.layout, model.camera_h, model.camera_w);
+  FIREFLEET_THROW_UNLESS(sizes.front() == features, "model: network input ", sizes.front(),
+                         " != ", features, " features of layout ", FeatureLayoutName(model.layout));
+  FIREFLEET_THROW_UNLESS(sizes.back() == core::kNumMoves, "model: network output ", sizes.back(),
+                         " != ", core::kNumMoves, " moves");
+  FIREFLEET_THROW_UNLESS(model.notes.size() <= kMaxNotes, "model: notes longer than ", kMaxNotes);
+  Writer w;
+  w.Raw(kModelMagic, sizeof kModelMagic);
+  w.U32(kModelVersion);
+  w.U32(static_cast<std::uint32_t>(model.layout));
+  w.U32(static_cast<std::uint32_t>(features));
+  w.U32(static_cast<std::uint32_t>(model.camera_h));
+  w.U32(static_cast<std::uint32_t>(model.camera_w));
+  w.U32(static_cast<std::uint32_t>(core::kNumMoves));
+  w.U32(kActivationRelu);
+  w.U32(static_cast<std::uint32_t>(sizes.size()));
+  for (const int s : sizes) w.U32(static_cast<std::uint32_t>(s));
+  w.U64(static_cast<std::uint64_t>(model.net.num_params()));
+  w.U32(static_cast<std::uint32_t>(model.notes.size()));
+  w.Raw(model.notes.data(), model.notes.size());
+  const std::span<const float> params = model.net.params();
+  w.Raw(params.data(), params.size_bytes());
+  w.U64(Fnv1a64(w.bytes));
+  return std::move(w.bytes);
+}
+
+QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) {
+  Reader r(bytes, name);
+  char magic[sizeof kModelMagic];
+  r.Raw(magic, sizeof magic, "the magic number");
+  FIREFLEET_THROW_UNLESS(std::memcmp(magic, kModelMagic, sizeof magic) == 0, "model file ", name,
+                         ": not a firefleet model (bad magic number)");
+  const std::uint32_t version = r.U32("the version");
+  FIREFLEET_THROW_UNLESS(version == kModelVersion, "model file ", name, ": format version ",
+                         version, " is not supported (this build reads version ", kModelVersion,
+                         ")");
+  const std::uint32_t layout_id = r.U32("the feature layout");
+  const std::uint32_t features = r.U32("the feature size");
+  const std::uint32_t camera_h = r.U32("the camera height");
+  const std::uint32_t camera_w = r.U32("the camera width");
+  const std::uint32_t actions = r.U32("the action count");
+  const std::uint32_t activation = r.U32("the activation");
+  const std::uint32_t num_sizes = r.U32("the layer count");
+  FIREFLEET_THROW_UNLESS(num_sizes >= 2 && num_sizes <= kMaxLayers + 1, "model file ", name,
+                         ": bad layer count ", num_sizes);
+  std::vector<int> sizes(num_sizes);
+  for (std::uint32_t i = 0; i < num_sizes; ++i) {
+    const std::uint32_t s = r.U32("the layer sizes");
+    FIREFLEET_THROW_UNLESS(s >= 1 && s <= kMaxWidth, "model file ", name, ": layer ", i,
+                           " has bad size ", s);
+    sizes[i] = static_cast<int>(s);
+  }
+  const std::uint64_t num_params = r.U64("the parameter count");
+  const std::uint32_t notes_size = r.U32("the notes length");
+  FIREFLEET_THROW_UNLESS(notes_size <= kMaxNotes, "model file ", name, ": notes length ",
+                         notes_size, " exceeds ", kMaxNotes);
+  // Total size the header announces; check it before touching the payload.
+  const std::uint64_t expected = r.pos() + notes_size + num_params * sizeof(float) + 8;
+  FIREFLEET_THROW_UNLESS(num_params < (1ULL << 32) && bytes.size() >= expected, "model file ",
+                         name, ": truncated (", bytes.size(), " bytes, the header announces ",
+                         expected, ")");
+  FIREFLEET_THROW_UNLESS(bytes.size() == expected, "model file ", name, ": ",
+                         bytes.size() - expected, " unexpected bytes after the checksum");
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + expected - 8, 8);
+  const std::uint64_t actual = Fnv1a64(bytes.first(expected - 8));
+  FIREFLEET_THROW_UNLESS(stored == actual, "model file ", name,
+                         ": checksum mismatch (the file is corrupted)");
+
+  // Semantics: the architecture must agree with the declared feature layout and action set.
+  FIREFLEET_THROW_UNLESS(IsKnownFeatureLayout(layout_id), "model file ", name,
+                         ": unknown feature layout id ", layout_id);
+  const auto layout = static_cast<FeatureLayout>(layout_id);
+  FIREFLEET_THROW_UNLESS(camera_h >= 1 && camera_h <= core::kMaxCameraSide && camera_h % 2 == 1 &&
+                             camera_w >= 1 && camera_w <= core::kMaxCameraSide && camera_w % 2 == 1,
+                         "model file ", name, ": bad camera ", camera_h, " x ", camera_w);
+  const int want = FeatureSize(layout, static_cast<int>(camera_h), static_cast<int>(camera_w));
+  FIREFLEET_THROW_UNLESS(static_cast<int>(features) == want, "model file ", name,
+                         ": feature size ", features, " does not match layout ",
+                         FeatureLayoutName(layout), " with a ", camera_h, " x ", camera_w,
+                         " camera (", want, ")");
+  FIREFLEET_THROW_UNLESS(sizes.front() == want, "model file ", name, ": network input ",
+                         sizes.front(), " does not match the feature size ", want);
+  FIREFLEET_THROW_UNLESS(actions == core::kNumMoves && sizes.back() == core::kNumMoves,
+                         "model file ", name, ": network has ", sizes.back(), " outputs for ",
+                         actions, " actions, expected ", core::kNumMoves);
+  FIREFLEET_THROW_UNLESS(activation == kActivationRelu, "model file ", name,
+                         ": unknown activation id ", activation);
+  QModel model;
+  model.layout = layout;
+  model.camera_h = static_cast<int>(camera_h);
+  model.camera_w = static_cast<int>(camera_w);
+  model.net = Mlp(sizes);
+  FIREFLEET_THROW_UNLESS(static_cast<std::uint64_t>(model.net.num_params()) == num_params,
+                         "model file ", name, ": ", num_params,
+                         " parameters stored, the architecture needs ", model.net.num_params());
+  model.notes.resize(notes_size);
+  r.Raw(model.notes.data(), notes_size, "the notes");
+  std::span<float> params = model.net.params();
+  r.Raw(params.data(), params.size_bytes(), "the weights");
+  for (const float p : params) {
+    FIREFLEET_THROW_UNLESS(std::isfinite(p), "model file ", name, ": non-finite weight");
+  }
+  return model;
+}
+
+void SaveModel(const std::string& path, const QModel& model) {
+  const std::vector<std::uint8_t> bytes = SerializeModel(model);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    FIREFLEET_THROW_UNLESS(out.good(), "cannot write model file ", tmp);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    FIREFLEET_THROW_UNLESS(out.good(), "error writing model file ", tmp);
+  }
+  FIREFLEET_THROW_UNLESS(std::rename(tmp.c_str(), path.c_str()) == 0, "cannot rename ", tmp,
+                         " to ", path);
+}
+
+QModel LoadModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  FIREFLEET_THROW_UNLESS(in.good(), "model file ", path, ": cannot open it");
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  return ParseModel(bytes, path);
+}
+
+}  // namespace firefleet::learning
