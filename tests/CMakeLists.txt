@@ -1,6 +1,7 @@
 # GoogleTest suite: tests/<area>/<unit>_test.cc.
 include(GoogleTest)
 add_subdirectory(core)
+add_subdirectory(viz)
 if(FIREFLEET_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
