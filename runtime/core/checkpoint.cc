@@ -34,9 +34,9 @@ class Writer {
   template <typename T>
   void Put(T value) {
     static_assert(std::is_trivially_copyable_v<T>);
-    std::uint8_t raw[sizeof(T)];
-    std::memcpy(raw, &value, sizeof(T));  // little-endian hosts only (x86-64, aarch64)
-    bytes_.insert(bytes_.end(), raw, raw + sizeof(T));
+    const size_t at = bytes_.size();
+    bytes_.resize(at + sizeof(T));
+    std::memcpy(bytes_.data() + at, &value, sizeof(T));  // little-endian hosts (x86-64, aarch64)
   }
   std::vector<std::uint8_t>& bytes() { return bytes_; }
 
