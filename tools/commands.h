@@ -9,5 +9,6 @@ int RunSim(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunTable2(int argc, char** argv);
 int RunRender(int argc, char** argv);
+int RunPlot(int argc, char** argv);
 
 }  // namespace firefleet::tools

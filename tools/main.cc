@@ -23,6 +23,7 @@ constexpr Command kCommands[] = {
     {"eval", "Monte Carlo evaluation over N in-process episodes", firefleet::tools::RunEval},
     {"table2", "the paper's Table II beside our numbers", firefleet::tools::RunTable2},
     {"render", "draw an episode as PNG and animated GIF", firefleet::tools::RunRender},
+    {"plot", "PNG charts of eval / table2 JSON (f distribution, Table II)", firefleet::tools::RunPlot},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -7,7 +7,8 @@ add_library(firefleet_viz
   episode_renderer.cc
   episode_view.cc
   gif_writer.cc
+  plots.cc
 )
 target_link_libraries(firefleet_viz
-  PUBLIC firefleet_core
+  PUBLIC firefleet_core nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CAIRO)
