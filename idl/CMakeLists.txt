@@ -1,5 +1,5 @@
 # firefleet_idl: C++ types and Fast DDS type support generated from the IDL files by fastddsgen.
-# Generated code lives only in the build tree.
+# Generated code lives only in the build tree. The command is the STYLE.md one plus -typeobject.
 set(FIREFLEET_IDL_FILES
   agent.idl
   sensor.idl
@@ -14,15 +14,18 @@ set(idl_inputs)
 foreach(idl ${FIREFLEET_IDL_FILES})
   get_filename_component(stem ${idl} NAME_WE)
   list(APPEND idl_inputs ${CMAKE_CURRENT_SOURCE_DIR}/${idl})
-  # fastddsgen 2.3.0 writes <stem>.{h,cxx} (types) and <stem>PubSubTypes.{h,cxx} (type support).
-  list(APPEND idl_sources ${idl_out}/${stem}.cxx ${idl_out}/${stem}PubSubTypes.cxx)
-  list(APPEND idl_headers ${idl_out}/${stem}.h ${idl_out}/${stem}PubSubTypes.h)
+  # fastddsgen 2.3.0 writes <stem>.{h,cxx} (types), <stem>PubSubTypes.{h,cxx} (type support)
+  # and, with -typeobject, <stem>TypeObject.{h,cxx} (needed by content-filtered topics).
+  list(APPEND idl_sources
+    ${idl_out}/${stem}.cxx ${idl_out}/${stem}PubSubTypes.cxx ${idl_out}/${stem}TypeObject.cxx)
+  list(APPEND idl_headers
+    ${idl_out}/${stem}.h ${idl_out}/${stem}PubSubTypes.h ${idl_out}/${stem}TypeObject.h)
 endforeach()
 
 add_custom_command(
   OUTPUT ${idl_sources} ${idl_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${idl_out}
-  COMMAND ${FASTDDSGEN} -replace -d ${idl_out} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_inputs}
+  COMMAND ${FASTDDSGEN} -replace -typeobject -d ${idl_out} -I ${CMAKE_CURRENT_SOURCE_DIR} ${idl_inputs}
   DEPENDS ${idl_inputs}
   COMMENT "fastddsgen: generating C++ for ${FIREFLEET_IDL_FILES}"
   VERBATIM
@@ -34,3 +37,5 @@ target_include_directories(firefleet_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gene
 target_link_libraries(firefleet_idl PUBLIC fastcdr fastrtps)
 # Generated code is not ours to lint.
 target_compile_options(firefleet_idl PRIVATE -w)
+# Fast-CDR 1.0 headers are ambiguous under C++20's rewritten comparisons in the TypeObject code.
+set_target_properties(firefleet_idl PROPERTIES CXX_STANDARD 17)

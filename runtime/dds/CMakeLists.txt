@@ -9,3 +9,10 @@ add_library(firefleet_dds
 target_link_libraries(firefleet_dds
   PUBLIC firefleet_core firefleet_idl
   PRIVATE fastrtps fastcdr Threads::Threads)
+
+# Command-line helpers shared by the node mains and `firefleet launch`.
+add_library(firefleet_dds_options
+  dds_options.cc
+)
+target_link_libraries(firefleet_dds_options
+  PUBLIC firefleet_dds Boost::program_options)

@@ -153,6 +153,13 @@ int WriterBase::matched() const {
   return status.current_count;
 }
 
+bool WriterBase::WaitForAcks(int timeout_ms) {
+  const eprosima::fastrtps::Duration_t timeout(timeout_ms / 1000,
+                                               static_cast<std::uint32_t>(timeout_ms % 1000) *
+                                                   1000000u);
+  return impl_->writer->wait_for_acknowledgments(timeout) == ReturnCode_t::RETCODE_OK;
+}
+
 bool WriterBase::WriteRaw(const void* sample) {
   return impl_->writer->write(const_cast<void*>(sample));
 }

@@ -86,6 +86,9 @@ class WriterBase {
 
   // Number of readers currently matched.
   int matched() const;
+  // Reliable writers: blocks until every matched reader acknowledged what was written, or
+  // `timeout_ms` passes. Returns false on timeout.
+  bool WaitForAcks(int timeout_ms);
 
  protected:
   bool WriteRaw(const void* sample);

@@ -4,12 +4,31 @@
 #include "firefleet/msg/sensorPubSubTypes.h"
 #include "firefleet/msg/stationPubSubTypes.h"
 #include "firefleet/msg/worldPubSubTypes.h"
+#include "firefleet/msg/agentTypeObject.h"
+#include "firefleet/msg/sensorTypeObject.h"
+#include "firefleet/msg/stationTypeObject.h"
+#include "firefleet/msg/worldTypeObject.h"
 
 namespace firefleet::dds {
+
+namespace {
+// Content filters (the camera topic's "agent_id = %0") need the TypeObjects registered.
+void RegisterTypeObjects() {
+  static const bool done = [] {
+    ::registeragentTypes();
+    ::registersensorTypes();
+    ::registerstationTypes();
+    ::registerworldTypes();
+    return true;
+  }();
+  (void)done;
+}
+}  // namespace
 
 #define FIREFLEET_TOPIC_TYPE(T)                                 \
   template <>                                                   \
   eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::T>() { \
+    RegisterTypeObjects();                                      \
     return new msg::T##PubSubType();                            \
   }
 

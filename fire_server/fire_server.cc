@@ -1,0 +1,337 @@
+#include "fire_server/fire_server.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "runtime/core/check.h"
+#include "runtime/dds/convert.h"
+#include "runtime/dds/topics.h"
+
+namespace firefleet::fire_server {
+
+namespace {
+
+using dds::Clock;
+using Participant12 = std::array<std::uint8_t, 12>;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// What the server knows about one agent id.
+struct Slot {
+  bool bound = false;        // an owner participant announced this id
+  Participant12 owner{};
+  bool ready = false;        // the owner said its discovery is done
+  bool alive = false;        // waited for in lock-step
+  Clock::time_point last_seen{};
+  bool have_command = false;  // a valid command for the current step arrived
+  msg::AgentCommand command;
+};
+
+}  // namespace
+
+struct FireServer::Impl {
+  FireServerOptions options;
+  dds::Participant participant;
+  dds::Writer<msg::WorldTick> tick_writer;
+  dds::Writer<msg::CameraImage> camera_writer;
+  dds::Writer<msg::ForestFrame> forest_writer;
+  dds::Writer<msg::FireAlert> alert_writer;
+  dds::Writer<msg::EpisodeResult> result_writer;
+  dds::Reader<msg::AgentCommand> command_reader;
+  dds::Reader<msg::AgentStatus> status_reader;
+  dds::RejectLog rejects{"fire_server"};
+  std::vector<Slot> slots;
+  std::uint32_t episode = 0;
+  std::int64_t tau = 0;
+  bool limited = false;
+  bool trace = std::getenv("FIREFLEET_TRACE") != nullptr;  // debugging: poses and moves
+
+  explicit Impl(const FireServerOptions& o)
+      : options(o),
+        participant([&] {
+          dds::ParticipantOptions p = o.dds;
+          p.name = "fire_server";
+          return p;
+        }()),
+        tick_writer(participant, dds::kTickTopic, dds::kTickQos),
+        camera_writer(participant, dds::kCameraTopic, dds::kCameraQos),
+        forest_writer(participant, dds::kForestTopic, dds::kForestQos),
+        alert_writer(participant, dds::kFireAlertTopic, dds::kFireAlertQos),
+        result_writer(participant, dds::kResultTopic, dds::kResultQos),
+        command_reader(participant, dds::kCommandTopic, dds::kCommandReaderQos),
+        status_reader(participant, dds::kStatusTopic, dds::kStatusQos),
+        slots(o.world.agents),
+        limited(o.world.capacity > 0) {}
+
+  bool IsOwner(const Slot& s, const dds::SampleMeta& meta) const {
+    return s.bound && s.owner == meta.participant();
+  }
+
+  // Reads every status sample: binds agent ids to participants and tracks readiness.
+  void DrainStatus() {
+    msg::AgentStatus st;
+    dds::SampleMeta meta;
+    while (status_reader.Take(st, &meta)) {
+      if (st.agent_id() >= slots.size()) {
+        rejects.Count(dds::Reject::kUnknownAgent, dds::kStatusTopic,
+                      "agent_id " + std::to_string(st.agent_id()));
+        continue;
+      }
+      Slot& s = slots[st.agent_id()];
+      if (s.bound && !IsOwner(s, meta)) {
+        if (s.alive) {
+          rejects.Count(dds::Reject::kNotOwner, dds::kStatusTopic,
+                        "agent_id " + std::to_string(st.agent_id()) +
+                            " is owned by another participant");
+          continue;
+        }
+        // The old owner went silent: a restarted agent takes the id over.
+        std::fprintf(stderr, "fire_server: agent %u rejoined from a new participant\n",
+                     st.agent_id());
+      }
+      s.bound = true;
+      s.owner = meta.participant();
+      s.ready = st.ready();
+      s.last_seen = Clock::now();
+      if (s.ready) s.alive = true;
+    }
+  }
+
+  // Reads every command; keeps the valid ones for the current step.
+  void DrainCommands() {
+    msg::AgentCommand c;
+    dds::SampleMeta meta;
+    while (command_reader.Take(c, &meta)) {
+      const dds::Reject r =
+          dds::CheckCommand(c, episode, tau, static_cast<int>(slots.size()), limited);
+      if (r == dds::Reject::kUnknownAgent) {
+        rejects.Count(r, dds::kCommandTopic, "agent_id " + std::to_string(c.agent_id()));
+        continue;
+      }
+      Slot& s = slots[c.agent_id()];
+      if (!IsOwner(s, meta)) {
+        rejects.Count(dds::Reject::kNotOwner, dds::kCommandTopic,
+                      "agent_id " + std::to_string(c.agent_id()) + " from a non-owner");
+        continue;
+      }
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kCommandTopic,
+                      "agent " + std::to_string(c.agent_id()) + " episode " +
+                          std::to_string(c.episode()) + " tau " + std::to_string(c.tau()) +
+                          " move (" + std::to_string(c.dx()) + "," + std::to_string(c.dy()) +
+                          ") at episode " + std::to_string(episode) + " tau " +
+                          std::to_string(tau));
+        continue;
+      }
+      if (s.have_command) {
+        rejects.Count(dds::Reject::kDuplicate, dds::kCommandTopic,
+                      "agent " + std::to_string(c.agent_id()) + " tau " + std::to_string(tau));
+        continue;
+      }
+      s.have_command = true;
+      s.command = c;
+      s.last_seen = Clock::now();
+      if (!s.alive) {
+        std::fprintf(stderr, "fire_server: agent %u is back (tau %lld)\n", c.agent_id(),
+                     static_cast<long long>(tau));
+      }
+      s.alive = true;
+    }
+  }
+
+  bool AllAliveCommanded() const {
+    for (const Slot& s : slots) {
+      if (s.alive && !s.have_command) return false;
+    }
+    return true;
+  }
+
+  // Waits for the agents to announce themselves ready (or the join timeout). Returns the number
+  // of ready agents.
+  int WaitForAgents(const std::atomic<bool>& stop) {
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::milliseconds(options.join_timeout_ms);
+    dds::Waker& waker = participant.waker();
+    while (!stop.load()) {
+      const std::uint64_t seen = waker.generation();
+      DrainStatus();
+      const int ready = static_cast<int>(
+          std::count_if(slots.begin(), slots.end(), [](const Slot& s) { return s.ready; }));
+      if (ready == static_cast<int>(slots.size()) || Clock::now() >= deadline) return ready;
+      waker.WaitUntil(seen, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+    }
+    return 0;
+  }
+
+  // Collects this step's commands until every live agent answered or `deadline`.
+  void CollectCommands(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop) {
+    dds::Waker& waker = participant.waker();
+    while (!stop.load()) {
+      const std::uint64_t seen = waker.generation();
+      DrainStatus();
+      DrainCommands();
+      const Clock::time_point now = Clock::now();
+      if (now >= deadline) return;
+      if (!wait_full && AllAliveCommanded()) return;
+      waker.WaitUntil(seen, std::min(deadline, now + std::chrono::milliseconds(100)));
+    }
+  }
+
+  void PublishStep(const core::World& world) {
+    for (int k = 0; k < world.num_agents(); ++k) {
+      camera_writer.Write(dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
+    }
+    msg::WorldTick tick;
+    tick.episode(episode);
+    tick.t(world.t());
+    tick.tau(tau);
+    tick.u_limit(world.config().u_limit);
+    tick.agents(world.num_agents());
+    tick.healthy(world.forest().healthy());
+    tick.on_fire(world.forest().on_fire());
+    tick.burnt(world.forest().burnt());
+    tick_writer.Write(tick);
+  }
+
+  ServerEpisode RunEpisode(int index, const std::atomic<bool>& stop, bool* finished) {
+    *finished = false;
+    ServerEpisode out;
+    episode = static_cast<std::uint32_t>(index);
+    tau = 0;
+    const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index);
+    core::World world(options.world, seed);
+
+    msg::FireAlert alert;
+    alert.episode(episode);
+    alert.qx(world.q_fire().x);
+    alert.qy(world.q_fire().y);
+    alert_writer.Write(alert);
+    forest_writer.Write(dds::ToForestFrame(episode, 0, world.forest()));
+
+    const Clock::time_point join_start = Clock::now();
+    out.joined = WaitForAgents(stop);
+    out.discovery_s = SecondsSince(join_start);
+    if (options.progress || out.joined < world.num_agents()) {
+      std::fprintf(stderr, "fire_server: episode %u (seed %llu): %d/%d agents ready after %.2f s\n",
+                   episode, static_cast<unsigned long long>(seed), out.joined, world.num_agents(),
+                   out.discovery_s);
+    }
+    const std::uint32_t rejected_before = rejects.total();
+    std::vector<core::Decision> decisions(world.num_agents());
+    const Clock::time_point start = Clock::now();
+    const bool paced = options.tau_period_ms > 0;
+    int last_progress_t = -1;
+    while (!world.Done() && !stop.load()) {
+      for (Slot& s : slots) s.have_command = false;
+      const Clock::time_point step_start = Clock::now();
+      PublishStep(world);
+      const Clock::time_point deadline =
+          paced ? start + std::chrono::milliseconds(options.tau_period_ms) * (tau + 1)
+                : step_start + std::chrono::milliseconds(options.command_timeout_ms);
+      CollectCommands(deadline, paced, stop);
+      if (stop.load()) break;
+      const Clock::time_point now = Clock::now();
+      for (int k = 0; k < world.num_agents(); ++k) {
+        Slot& s = slots[k];
+        if (s.have_command) {
+          decisions[k] = dds::ToDecision(s.command);
+          continue;
+        }
+        decisions[k] = core::Decision{};  // no command: hover
+        if (s.bound) ++out.missed_commands;
+        if (s.alive && now - s.last_seen > std::chrono::milliseconds(options.agent_timeout_ms)) {
+          s.alive = false;
+          std::fprintf(stderr,
+                       "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n",
+                       k, options.agent_timeout_ms, static_cast<long long>(tau));
+        }
+      }
+      if (trace) {
+        for (int k = 0; k < world.num_agents(); ++k) {
+          const core::Vec2i d = core::Delta(decisions[k].move);
+          std::fprintf(stderr, "trace %lld %d %d %d %d %d %d\n", static_cast<long long>(tau), k,
+                       world.pose(k).x, world.pose(k).y, d.x, d.y, decisions[k].drop ? 1 : 0);
+        }
+      }
+      const bool updated = world.Step(decisions);
+      tau = world.tau();
+      if (updated) {
+        forest_writer.Write(dds::ToForestFrame(episode, tau, world.forest()));
+        if (options.progress && (world.t() % 10 == 0 || world.Done()) &&
+            world.t() != last_progress_t) {
+          last_progress_t = world.t();
+          std::fprintf(stderr,
+                       "fire_server: episode %u  t %4d  tau %6lld  on fire %4d  healthy %.4f  "
+                       "%.0f steps/s\n",
+                       episode, world.t(), static_cast<long long>(tau), world.forest().on_fire(),
+                       world.forest().HealthyFraction(), tau / std::max(1e-9, SecondsSince(start)));
+        }
+      }
+    }
+    out.wall_s = SecondsSince(start);
+    out.result = core::ResultOf(world, seed);
+    out.rejected = rejects.total() - rejected_before;
+    if (!world.Done()) return out;
+    *finished = true;
+    PublishStep(world);  // final tick and images, so that monitors see the end state
+    msg::EpisodeResult r;
+    r.episode(episode);
+    r.seed(seed);
+    r.f(out.result.f);
+    r.healthy(out.result.healthy);
+    r.on_fire(out.result.on_fire);
+    r.burnt(out.result.burnt);
+    r.t_final(out.result.t_final);
+    r.tau_final(out.result.tau_final);
+    r.drops(out.result.drops);
+    r.truncated(out.result.truncated);
+    r.forest_digest(out.result.forest_digest);
+    r.rejected(out.rejected);
+    r.missed_commands(out.missed_commands);
+    r.last(index + 1 == options.episodes);
+    result_writer.Write(r);
+    return out;
+  }
+};
+
+FireServer::FireServer(const FireServerOptions& options) {
+  options.world.Validate();
+  FIREFLEET_THROW_UNLESS(options.episodes >= 1, "--episodes must be >= 1, got ", options.episodes);
+  FIREFLEET_THROW_UNLESS(options.tau_period_ms >= 0, "--tau-period must be >= 0, got ",
+                         options.tau_period_ms);
+  FIREFLEET_THROW_UNLESS(options.command_timeout_ms >= 1, "--command-timeout must be >= 1 ms, got ",
+                         options.command_timeout_ms);
+  FIREFLEET_THROW_UNLESS(options.agent_timeout_ms >= 1, "--agent-timeout must be >= 1 ms, got ",
+                         options.agent_timeout_ms);
+  FIREFLEET_THROW_UNLESS(options.join_timeout_ms >= 0, "--join-timeout must be >= 0 ms, got ",
+                         options.join_timeout_ms);
+  FIREFLEET_THROW_UNLESS(options.world.forest.height <= dds::kMaxForestSide &&
+                             options.world.forest.width <= dds::kMaxForestSide,
+                         "the DDS runtime carries forests up to ", dds::kMaxForestSide, " x ",
+                         dds::kMaxForestSide, ", got ", options.world.forest.height);
+  impl_ = std::make_unique<Impl>(options);
+}
+
+FireServer::~FireServer() = default;
+
+std::vector<ServerEpisode> FireServer::Run(const std::atomic<bool>& stop) {
+  std::vector<ServerEpisode> done;
+  for (int i = 0; i < impl_->options.episodes && !stop.load(); ++i) {
+    bool finished = false;
+    ServerEpisode e = impl_->RunEpisode(i, stop, &finished);
+    if (!finished) break;
+    done.push_back(e);
+  }
+  // Let every reader receive the results before the participant goes away.
+  impl_->result_writer.WaitForAcks(2000);
+  return done;
+}
+
+std::string FireServer::RejectSummary() const { return impl_->rejects.Summary(); }
+
+}  // namespace firefleet::fire_server

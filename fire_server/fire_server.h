@@ -1,0 +1,59 @@
+// fire_server: the world process. Owns the forest, the world generator, the clock and the true
+// agent poses (a core::World); publishes ticks, per-agent camera images, forest frames, the fire
+// alert and episode results; applies the agents' commands, lock-step (default) or paced.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "runtime/core/simulator.h"
+#include "runtime/core/world.h"
+#include "runtime/dds/participant.h"
+
+namespace firefleet::fire_server {
+
+struct FireServerOptions {
+  core::WorldConfig world;
+  std::uint64_t seed = 0;       // episode i uses seed + i
+  int episodes = 1;
+  dds::ParticipantOptions dds;
+  int tau_period_ms = 0;        // 0 = lock-step; > 0 = paced: one step every tau_period_ms
+  int command_timeout_ms = 2000;  // lock-step: longest wait for the commands of one step
+  int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for
+  int join_timeout_ms = 60000;  // longest wait for every agent to announce itself ready
+  bool progress = false;        // progress lines on stderr
+};
+
+// What one episode gave, as fire_server saw it.
+struct ServerEpisode {
+  core::EpisodeResult result;
+  std::uint32_t rejected = 0;          // received samples rejected during the episode
+  std::uint32_t missed_commands = 0;   // agent-steps without a valid command (hover)
+  int joined = 0;                      // agents ready when the episode started
+  double discovery_s = 0.0;            // time from server start (or episode end) to all ready
+  double wall_s = 0.0;                 // stepping time
+};
+
+class FireServer {
+ public:
+  // Creates the DDS participant and endpoints; throws firefleet::Error on bad options.
+  explicit FireServer(const FireServerOptions& options);
+  ~FireServer();
+  FireServer(const FireServer&) = delete;
+  FireServer& operator=(const FireServer&) = delete;
+
+  // Runs every episode. Returns the finished episodes (fewer when `stop` became true).
+  std::vector<ServerEpisode> Run(const std::atomic<bool>& stop);
+
+  // Samples rejected so far, by reason ("bad_move=3 ...").
+  std::string RejectSummary() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace firefleet::fire_server

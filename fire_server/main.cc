@@ -1,0 +1,85 @@
+// fire_server: the world process (see fire_server.h).
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "fire_server/fire_server.h"
+#include "runtime/dds/dds_options.h"
+#include "runtime/dds/stop_signal.h"
+#include "tools/world_options.h"
+
+namespace {
+
+namespace po = boost::program_options;
+using firefleet::fire_server::FireServer;
+using firefleet::fire_server::FireServerOptions;
+
+int Main(int argc, char** argv) {
+  firefleet::tools::CommonOptions world;
+  FireServerOptions o;
+  po::options_description desc("fire_server options");
+  firefleet::tools::AddWorldOptions(desc, world);
+  firefleet::dds::AddDdsOptions(desc, o.dds);
+  // clang-format off
+  desc.add_options()
+      ("episodes", po::value(&o.episodes)->default_value(1), "episodes; episode i uses seed + i")
+      ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
+       "paced mode: one agent step every MS milliseconds (0 = lock-step)")
+      ("command-timeout", po::value(&o.command_timeout_ms)->default_value(2000),
+       "lock-step: longest wait (ms) for the commands of one step; a missing one means hover")
+      ("agent-timeout", po::value(&o.agent_timeout_ms)->default_value(3000),
+       "an agent silent this long (ms) is no longer waited for")
+      ("join-timeout", po::value(&o.join_timeout_ms)->default_value(60000),
+       "longest wait (ms) for all agents to be ready before an episode")
+      ("progress", po::bool_switch(&o.progress), "progress lines on stderr");
+  // clang-format on
+  po::variables_map vm;
+  if (!firefleet::dds::ParseNodeCommandLine(
+          argc, argv, desc,
+          "usage: fire_server [options]\n"
+          "The world: forest, clock and true poses; steps the episode with the uav_agent\n"
+          "processes over DDS and writes the results (--json).",
+          vm)) {
+    return 0;
+  }
+  firefleet::tools::FinishWorldOptions(world);
+  o.world = world.world;
+  o.seed = static_cast<std::uint64_t>(world.seed);
+
+  firefleet::dds::StopSignal stop;  // before any DDS thread exists
+  FireServer server(o);
+  const auto episodes = server.Run(stop.flag());
+
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& e : episodes) {
+    nlohmann::json j = firefleet::tools::ToJson(e.result);
+    j["rejected"] = e.rejected;
+    j["missed_commands"] = e.missed_commands;
+    j["joined"] = e.joined;
+    j["discovery_s"] = e.discovery_s;
+    j["wall_s"] = e.wall_s;
+    j["tau_per_s"] = e.wall_s > 0 ? e.result.tau_final / e.wall_s : 0.0;
+    list.push_back(j);
+    std::printf("episode %u: f %.4f  t_final %d  tau_final %lld  digest %s  rejected %u  missed %u\n",
+                static_cast<unsigned>(list.size() - 1), e.result.f, e.result.t_final,
+                static_cast<long long>(e.result.tau_final), e.result.forest_digest.c_str(),
+                e.rejected, e.missed_commands);
+  }
+  std::fflush(stdout);
+  nlohmann::json out = {{"episodes", list},
+                        {"rejects", server.RejectSummary()},
+                        {"config", firefleet::tools::WorldToJson(world)},
+                        {"stopped", stop.stop()}};
+  firefleet::tools::WriteJson(out, world.json);
+  if (stop.stop()) {
+    std::fprintf(stderr, "fire_server: stopped by signal after %zu episode(s)\n", episodes.size());
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return firefleet::dds::RunMain("fire_server", Main, argc, argv);
+}

@@ -1,0 +1,50 @@
+#include "runtime/dds/dds_options.h"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::dds {
+
+namespace po = boost::program_options;
+
+void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
+  // clang-format off
+  desc.add_options()
+      ("domain", po::value(&out.domain_id)->default_value(0), "DDS domain id (0..232)")
+      ("profile", po::value(&out.profile_file),
+       "Fast DDS XML profile file (default: $FIREFLEET_DDS_PROFILE or "
+       "deploy/profiles/firefleet_local.xml)")
+      ("profile-name", po::value(&out.profile_name)->default_value(kDefaultProfileName),
+       "participant profile in that file (firefleet_local | firefleet_ds_client)");
+  // clang-format on
+}
+
+bool ParseNodeCommandLine(int argc, char** argv, const po::options_description& desc,
+                          const char* usage, po::variables_map& vm) {
+  po::options_description all(desc);
+  all.add_options()("help,h", "show this help");
+  po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+  if (vm.count("help")) {
+    std::cout << usage << "\n\n" << all << "\n";
+    return false;
+  }
+  po::notify(vm);
+  return true;
+}
+
+int RunMain(const char* program, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const po::error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 1;
+  }
+}
+
+}  // namespace firefleet::dds

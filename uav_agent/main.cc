@@ -1,0 +1,69 @@
+// uav_agent: the onboard process of one UAV (see uav_agent.h).
+#include <cstdio>
+
+#include "runtime/dds/dds_options.h"
+#include "runtime/dds/stop_signal.h"
+#include "uav_agent/uav_agent.h"
+
+namespace {
+
+namespace po = boost::program_options;
+using firefleet::uav_agent::UavAgent;
+using firefleet::uav_agent::UavAgentOptions;
+
+int Main(int argc, char** argv) {
+  UavAgentOptions o;
+  std::string refill = "station";
+  po::options_description desc("uav_agent options");
+  // clang-format off
+  desc.add_options()
+      ("id", po::value(&o.id)->required(), "this agent's id K (0 <= K < agents)")
+      ("agents", po::value(&o.agents)->default_value(10), "number of UAVs C in the fleet")
+      ("policy", po::value(&o.policy)->default_value("heuristic"), "heuristic | madqn")
+      ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
+      ("capacity", po::value(&o.capacity)->default_value(0), "retardant capacity d (0 = unlimited)")
+      ("refill", po::value(&refill)->default_value("station"), "station | never | legacy")
+      ("beacon-wait", po::value(&o.beacon_wait_ms)->default_value(500),
+       "longest wait (ms) for the other agents' beacons of a step")
+      ("peer-timeout", po::value(&o.peer_timeout_ms)->default_value(2000),
+       "drop a peer from the nearest-agent choice after this long (ms) without its beacon")
+      ("refill-wait", po::value(&o.refill_wait_ms)->default_value(500),
+       "longest wait (ms) for a refill grant before hovering for the step")
+      ("join-timeout", po::value(&o.join_timeout_ms)->default_value(60000),
+       "longest wait (ms) for discovery before announcing ready")
+      ("idle-timeout", po::value(&o.idle_timeout_ms)->default_value(0),
+       "exit when no camera image arrives for this long (ms; 0 = never)")
+      ("verbose", po::bool_switch(&o.verbose), "log episodes and discovery on stderr");
+  // clang-format on
+  firefleet::dds::AddDdsOptions(desc, o.dds);
+  po::variables_map vm;
+  if (!firefleet::dds::ParseNodeCommandLine(
+          argc, argv, desc,
+          "usage: uav_agent --id K [options]\n"
+          "One UAV: reads its camera image, the fire alert and the beacons, sends its commands\n"
+          "to fire_server and asks base_station for refills.",
+          vm)) {
+    return 0;
+  }
+  o.refill = firefleet::core::ParseRefillMode(refill);
+
+  firefleet::dds::StopSignal stop;  // before any DDS thread exists
+  UavAgent agent(o);
+  const auto stats = agent.Run(stop.flag());
+  if (o.verbose || stats.rejected > 0) {
+    std::fprintf(stderr,
+                 "uav_agent %d: %lld steps, %lld stale beacons, %lld refills, %lld hover steps, "
+                 "rejected: %s\n",
+                 o.id, static_cast<long long>(stats.steps),
+                 static_cast<long long>(stats.stale_beacons),
+                 static_cast<long long>(stats.refills), static_cast<long long>(stats.hover_steps),
+                 agent.RejectSummary().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return firefleet::dds::RunMain("uav_agent", Main, argc, argv);
+}

@@ -1,0 +1,394 @@
+#include "uav_agent/uav_agent.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <vector>
+
+#include "runtime/core/check.h"
+#include "runtime/core/learning/policy_factory.h"
+#include "runtime/core/simulator.h"
+#include "runtime/dds/convert.h"
+#include "runtime/dds/topics.h"
+
+namespace firefleet::uav_agent {
+
+namespace {
+
+using dds::Clock;
+using std::chrono::milliseconds;
+
+// What this agent has heard from one other agent.
+struct Peer {
+  bool heard = false;  // a beacon of the current episode arrived
+  std::uint32_t episode = 0;
+  std::int64_t tau = -1;
+  core::Vec2i p;
+  Clock::time_point last_heard{};
+  bool used = false;  // used in the nearest-agent choice at the previous step
+};
+
+enum class GrantAnswer { kNone, kGranted, kRefused };
+
+}  // namespace
+
+struct UavAgent::Impl {
+  UavAgentOptions options;
+  dds::Participant participant;
+  dds::Reader<msg::CameraImage> camera_reader;
+  dds::Reader<msg::FireAlert> alert_reader;
+  dds::Reader<msg::Beacon> beacon_reader;
+  dds::Reader<msg::RefillGrant> grant_reader;
+  dds::Reader<msg::EpisodeResult> result_reader;
+  dds::Writer<msg::Beacon> beacon_writer;
+  dds::Writer<msg::AgentCommand> command_writer;
+  dds::Writer<msg::AgentStatus> status_writer;
+  dds::Writer<msg::RefillRequest> request_writer;
+  dds::RejectLog rejects;
+  std::unique_ptr<core::Policy> policy;
+  core::MoveChooser chooser;
+  std::vector<core::Move> moves;
+
+  std::optional<core::AgentBrain> brain;
+  bool in_episode = false;
+  std::uint32_t episode = 0;
+  std::int64_t last_tau = -1;
+  Clock::time_point episode_start{};
+  std::vector<std::pair<std::uint32_t, core::Vec2d>> alerts;  // (episode, q_fire)
+  std::optional<msg::CameraImage> pending;                     // newest unprocessed image
+  Clock::time_point last_camera{};
+  std::vector<Peer> peers;
+  msg::Beacon beacon;
+  bool have_beacon = false;
+  Clock::time_point last_beacon_send{};
+  std::uint32_t request_seq = 0;
+  bool request_open = false;
+  GrantAnswer answer = GrantAnswer::kNone;
+  bool last_result = false;
+  int nearest_id = -1;
+  UavAgentStats stats;
+
+  explicit Impl(const UavAgentOptions& o)
+      : options(o),
+        participant([&] {
+          dds::ParticipantOptions p = o.dds;
+          p.name = "uav_agent_" + std::to_string(o.id);
+          return p;
+        }()),
+        camera_reader(participant, dds::kCameraTopic, dds::kCameraQos,
+                      "agent_id = %0",
+                      {std::to_string(o.id)}),
+        alert_reader(participant, dds::kFireAlertTopic, dds::kFireAlertQos),
+        beacon_reader(participant, dds::kBeaconTopic, dds::kBeaconQos),
+        grant_reader(participant, dds::kRefillGrantTopic, dds::kRefillQos),
+        result_reader(participant, dds::kResultTopic, dds::kResultQos),
+        beacon_writer(participant, dds::kBeaconTopic, dds::kBeaconQos),
+        command_writer(participant, dds::kCommandTopic, dds::kCommandWriterQos),
+        status_writer(participant, dds::kStatusTopic, dds::kStatusQos),
+        request_writer(participant, dds::kRefillRequestTopic, dds::kRefillQos),
+        rejects("uav_agent " + std::to_string(o.id)),
+        policy(core::MakePolicy(o.policy, o.model)),
+        peers(o.agents) {}
+
+  bool Newer(const msg::CameraImage& a, const msg::CameraImage& b) const {
+    return a.episode() != b.episode() ? a.episode() > b.episode() : a.tau() > b.tau();
+  }
+
+  void Drain() {
+    msg::CameraImage cam;
+    while (camera_reader.Take(cam)) {
+      if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // not filtered
+      core::Image image;
+      core::Vec2i p;
+      dds::Reject r =
+          dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
+      if (r == dds::Reject::kNone && in_episode) {
+        if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
+        else if (cam.episode() == episode && cam.tau() <= last_tau) r = dds::Reject::kStaleTau;
+      }
+      if (r == dds::Reject::kNone && cam.tau() < 0) r = dds::Reject::kBadValue;
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kCameraTopic,
+                      "episode " + std::to_string(cam.episode()) + " tau " +
+                          std::to_string(cam.tau()));
+        continue;
+      }
+      if (!pending || Newer(cam, *pending)) pending = cam;
+      last_camera = Clock::now();
+    }
+    msg::FireAlert alert;
+    while (alert_reader.Take(alert)) {
+      const dds::Reject r = dds::CheckFireAlert(alert);
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kFireAlertTopic, "episode " + std::to_string(alert.episode()));
+        continue;
+      }
+      alerts.emplace_back(alert.episode(), core::Vec2d{alert.qx(), alert.qy()});
+      if (alerts.size() > 8) alerts.erase(alerts.begin());
+    }
+    msg::Beacon b;
+    while (beacon_reader.Take(b)) {
+      dds::Reject r = dds::CheckBeacon(b, b.episode(), options.agents, options.id);
+      if (r == dds::Reject::kNone && in_episode && b.episode() < episode) {
+        r = dds::Reject::kWrongEpisode;
+      }
+      if (r != dds::Reject::kNone) {
+        // Our own beacons come back on the same topic: not a rejection worth counting.
+        if (b.agent_id() != static_cast<std::uint32_t>(options.id)) {
+          rejects.Count(r, dds::kBeaconTopic, "agent_id " + std::to_string(b.agent_id()));
+        }
+        continue;
+      }
+      Peer& peer = peers[b.agent_id()];
+      if (peer.heard && peer.episode == b.episode() && b.tau() < peer.tau) continue;  // old
+      peer.heard = true;
+      peer.episode = b.episode();
+      peer.tau = b.tau();
+      peer.p = {b.x(), b.y()};
+      peer.last_heard = Clock::now();
+    }
+    msg::RefillGrant g;
+    while (grant_reader.Take(g)) {
+      if (g.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // someone else's
+      const dds::Reject r = dds::CheckRefillGrant(g, options.id, episode);
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kRefillGrantTopic, "seq " + std::to_string(g.request_seq()));
+        continue;
+      }
+      if (request_open && g.request_seq() == request_seq && answer == GrantAnswer::kNone) {
+        answer = g.granted() ? GrantAnswer::kGranted : GrantAnswer::kRefused;
+      }
+    }
+    msg::EpisodeResult res;
+    while (result_reader.Take(res)) {
+      if (res.last() && (!in_episode || res.episode() >= episode)) last_result = true;
+    }
+  }
+
+  void SendBeaconIfDue(bool force) {
+    if (!have_beacon) return;
+    const Clock::time_point now = Clock::now();
+    if (force || now - last_beacon_send >= milliseconds(options.resend_ms)) {
+      beacon_writer.Write(beacon);
+      last_beacon_send = now;
+    }
+  }
+
+  // Waits until `done()` or `deadline`, draining readers and re-sending the beacon.
+  template <typename Done>
+  void WaitFor(Done done, Clock::time_point deadline, const std::atomic<bool>& stop) {
+    dds::Waker& waker = participant.waker();
+    while (!stop.load()) {
+      const std::uint64_t seen = waker.generation();
+      Drain();
+      if (done()) return;
+      const Clock::time_point now = Clock::now();
+      if (now >= deadline) return;
+      SendBeaconIfDue(false);
+      waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
+                                      now + milliseconds(100)}));
+    }
+  }
+
+  bool PeerAlive(const Peer& peer, Clock::time_point now) const {
+    const Clock::time_point since =
+        peer.heard && peer.episode == episode ? peer.last_heard : episode_start;
+    return now - since <= milliseconds(options.peer_timeout_ms);
+  }
+
+  void PublishStatus(bool ready, std::int64_t tau) {
+    msg::AgentStatus st;
+    st.agent_id(options.id);
+    st.episode(episode);
+    st.tau(tau);
+    st.tank(brain ? (brain->unlimited() ? -1 : brain->tank()) : options.capacity);
+    st.memory(brain ? brain->memory() : false);
+    st.needs_refill(brain ? brain->needs_refill() : false);
+    st.nearest_id(nearest_id);
+    st.policy(policy->name());
+    st.ready(ready);
+    st.rejected(rejects.total());
+    status_writer.Write(st);
+  }
+
+  void SendRefillRequest(std::int64_t tau) {
+    msg::RefillRequest req;
+    req.agent_id(options.id);
+    req.episode(episode);
+    req.request_seq(request_seq);
+    req.tau(tau);
+    request_writer.Write(req);
+  }
+
+  void Step(const msg::CameraImage& cam, const std::atomic<bool>& stop) {
+    const Clock::time_point now = Clock::now();
+    if (!in_episode || cam.episode() != episode) {
+      in_episode = true;
+      episode = cam.episode();
+      brain.emplace(options.id, options.capacity, options.refill);
+      request_seq = 0;
+      request_open = false;
+      episode_start = now;
+      for (Peer& p : peers) {
+        if (p.heard && p.episode != episode) p.heard = false;
+        p.used = false;
+      }
+      if (options.verbose) std::fprintf(stderr, "uav_agent %d: episode %u\n", options.id, episode);
+    }
+    const std::int64_t tau = cam.tau();
+    last_tau = tau;
+    core::Observation obs;
+    obs.id = options.id;
+    dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &obs.image, &obs.p);
+    for (const auto& [e, q] : alerts) {
+      if (e == episode) obs.q_fire = q;
+    }
+    beacon = dds::ToBeacon(options.id, episode, tau, obs.p);
+    have_beacon = true;
+    SendBeaconIfDue(true);
+
+    // A pending refill: wait (bounded) for the station's answer; hover while there is none.
+    if (brain->needs_refill()) {
+      if (!request_open) {
+        ++request_seq;
+        request_open = true;
+        answer = GrantAnswer::kNone;
+      }
+      SendRefillRequest(tau);
+      WaitFor([&] { return answer != GrantAnswer::kNone; },
+              Clock::now() + milliseconds(options.refill_wait_ms), stop);
+      if (answer == GrantAnswer::kGranted) {
+        brain->Refill();
+        ++stats.refills;
+        request_open = false;
+      } else {
+        if (answer == GrantAnswer::kRefused) request_open = false;
+        ++stats.hover_steps;
+      }
+    }
+
+    // Beacons of this step from every peer believed alive (bounded wait).
+    WaitFor(
+        [&] {
+          const Clock::time_point t = Clock::now();
+          for (int j = 0; j < options.agents; ++j) {
+            if (j == options.id) continue;
+            const Peer& peer = peers[j];
+            if (!PeerAlive(peer, t)) continue;
+            if (!peer.heard || peer.episode != episode || peer.tau < tau) return false;
+          }
+          return true;
+        },
+        Clock::now() + milliseconds(options.beacon_wait_ms), stop);
+    std::vector<core::Beacon> heard;
+    heard.reserve(options.agents);
+    const Clock::time_point t = Clock::now();
+    for (int j = 0; j < options.agents; ++j) {
+      if (j == options.id) continue;
+      Peer& peer = peers[j];
+      const bool usable = peer.heard && peer.episode == episode && PeerAlive(peer, t);
+      if (usable) {
+        if (peer.tau < tau) ++stats.stale_beacons;
+        heard.push_back({j, peer.p});
+      } else if (peer.used) {
+        std::fprintf(stderr, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
+                     options.id, j, options.peer_timeout_ms, static_cast<long long>(tau));
+      }
+      peer.used = usable;
+    }
+    heard.push_back({options.id, obs.p});  // NearestAgent skips self_id
+    obs.nearest = core::NearestAgent(options.id, obs.p, heard);
+    nearest_id = obs.nearest ? obs.nearest->id : -1;
+
+    obs = brain->Sense(obs);
+    chooser.Choose(std::span<const core::Observation>(&obs, 1), *policy, moves);
+    const core::Decision d = brain->Commit(obs, moves[0]);
+    command_writer.Write(dds::ToCommand(options.id, episode, tau, d));
+    ++stats.steps;
+    if (brain->needs_refill() && !request_open) {
+      ++request_seq;
+      request_open = true;
+      answer = GrantAnswer::kNone;
+      SendRefillRequest(tau);
+    }
+    PublishStatus(true, tau);
+  }
+};
+
+UavAgent::UavAgent(const UavAgentOptions& options) {
+  FIREFLEET_THROW_UNLESS(options.agents >= 1 && options.agents <= dds::kMaxAgents,
+                         "--agents must be in [1, ", dds::kMaxAgents, "], got ", options.agents);
+  FIREFLEET_THROW_UNLESS(options.id >= 0 && options.id < options.agents, "--id must be in [0, ",
+                         options.agents, "), got ", options.id);
+  FIREFLEET_THROW_UNLESS(options.capacity >= 0, "--capacity must be >= 0, got ", options.capacity);
+  FIREFLEET_THROW_UNLESS(options.beacon_wait_ms >= 0 && options.peer_timeout_ms >= 0 &&
+                             options.refill_wait_ms >= 0 && options.resend_ms >= 1 &&
+                             options.join_timeout_ms >= 0 && options.idle_timeout_ms >= 0,
+                         "agent timeouts must be >= 0 ms (resend >= 1)");
+  FIREFLEET_THROW_UNLESS(options.camera_h >= 1 && options.camera_h <= core::kMaxCameraSide &&
+                             options.camera_w >= 1 && options.camera_w <= core::kMaxCameraSide,
+                         "camera must be at most ", core::kMaxCameraSide, " x ",
+                         core::kMaxCameraSide);
+  impl_ = std::make_unique<Impl>(options);
+}
+
+UavAgent::~UavAgent() = default;
+
+std::string UavAgent::RejectSummary() const { return impl_->rejects.Summary(); }
+
+UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
+  Impl& m = *impl_;
+  const UavAgentOptions& o = m.options;
+  const Clock::time_point start = Clock::now();
+  // Discovery: the server's camera writer and command reader, every peer's beacon endpoints.
+  m.PublishStatus(false, -1);
+  m.WaitFor(
+      [&] {
+        const int peers = o.agents;  // a reader also matches its own participant's writer
+        return m.camera_reader.matched() >= 1 && m.command_writer.matched() >= 1 &&
+               m.beacon_reader.matched() >= peers && m.beacon_writer.matched() >= peers;
+      },
+      start + milliseconds(o.join_timeout_ms), stop);
+  m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
+  if (o.verbose) {
+    std::fprintf(stderr, "uav_agent %d: ready after %.2f s (beacon peers %d/%d)\n", o.id,
+                 m.stats.discovery_s, m.beacon_reader.matched(), o.agents - 1);
+  }
+  m.PublishStatus(true, -1);
+  m.last_camera = Clock::now();
+
+  dds::Waker& waker = m.participant.waker();
+  while (!stop.load()) {
+    const std::uint64_t seen = waker.generation();
+    m.Drain();
+    if (m.last_result) {
+      m.stats.finished = true;
+      break;
+    }
+    if (m.pending) {
+      bool have_alert = false;
+      for (const auto& a : m.alerts) have_alert = have_alert || a.first == m.pending->episode();
+      if (have_alert) {
+        const msg::CameraImage cam = *m.pending;
+        m.pending.reset();
+        m.Step(cam, stop);
+        continue;
+      }
+    }
+    const Clock::time_point now = Clock::now();
+    if (o.idle_timeout_ms > 0 && now - m.last_camera > milliseconds(o.idle_timeout_ms)) {
+      std::fprintf(stderr, "uav_agent %d: no camera image for %d ms, exiting\n", o.id,
+                   o.idle_timeout_ms);
+      break;
+    }
+    m.SendBeaconIfDue(false);
+    waker.WaitUntil(seen, now + milliseconds(std::min(o.resend_ms, 100)));
+  }
+  m.command_writer.WaitForAcks(500);
+  m.stats.rejected = m.rejects.total();
+  return m.stats;
+}
+
+}  // namespace firefleet::uav_agent

@@ -1,0 +1,66 @@
+// uav_agent: the onboard process of one UAV. Senses only its camera image, the fire alert and
+// the other agents' beacons; runs the approach rule and a policy (core::MoveChooser); owns its
+// tank (core::AgentBrain); asks the base station for refills.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "runtime/core/agent.h"
+#include "runtime/dds/participant.h"
+
+namespace firefleet::uav_agent {
+
+struct UavAgentOptions {
+  int id = 0;                  // this agent's id, 0 <= id < agents
+  int agents = 10;             // C: ids of the other agents are 0..C-1
+  int capacity = 0;            // retardant capacity d; 0 = unlimited
+  core::RefillMode refill = core::RefillMode::kStation;
+  std::string policy = "heuristic";  // heuristic | madqn
+  std::string model;           // madqn model file; empty = shipped default
+  int camera_h = 3;
+  int camera_w = 3;
+  dds::ParticipantOptions dds;
+  int beacon_wait_ms = 500;    // longest wait for the other live agents' beacons of a step
+  int peer_timeout_ms = 2000;  // a peer unheard this long is dropped from the nearest choice
+  int refill_wait_ms = 500;    // longest wait for a refill grant before hovering for a step
+  int resend_ms = 50;          // re-broadcast the current beacon this often while waiting
+  int join_timeout_ms = 60000; // longest wait for discovery before announcing ready anyway
+  int idle_timeout_ms = 0;     // exit when no camera image arrives this long (0 = never)
+  bool verbose = false;
+};
+
+// What the agent did, for logs and tests.
+struct UavAgentStats {
+  std::int64_t steps = 0;          // commands sent
+  std::int64_t stale_beacons = 0;  // steps where a live peer's beacon was late (old position)
+  std::int64_t refills = 0;        // grants applied
+  std::int64_t hover_steps = 0;    // steps spent waiting for a refill
+  std::uint32_t rejected = 0;      // received samples rejected
+  double discovery_s = 0.0;        // start to ready
+  bool finished = false;           // saw the last episode's result
+};
+
+class UavAgent {
+ public:
+  // Creates the participant and endpoints; throws firefleet::Error on bad options.
+  explicit UavAgent(const UavAgentOptions& options);
+  ~UavAgent();
+  UavAgent(const UavAgent&) = delete;
+  UavAgent& operator=(const UavAgent&) = delete;
+
+  // Announces itself, then acts on every camera image until the last episode's result arrives,
+  // the idle timeout passes or `stop` becomes true.
+  UavAgentStats Run(const std::atomic<bool>& stop);
+
+  // Rejected samples by reason.
+  std::string RejectSummary() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace firefleet::uav_agent
