@@ -11,8 +11,10 @@ add_executable(firefleet
   main.cc
   plot_command.cc
   render_command.cc
+  plot_command.cc
+  render_command.cc
   sim_command.cc
   table2_command.cc
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)
-target_link_libraries(firefleet PRIVATE firefleet_viz)
+target_link_libraries(firefleet PRIVATE firefleet_viz firefleet_viz_commands)

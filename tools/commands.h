@@ -10,5 +10,8 @@ int RunEval(int argc, char** argv);
 int RunTable2(int argc, char** argv);
 int RunRender(int argc, char** argv);
 int RunPlot(int argc, char** argv);
+int RunRecord(int argc, char** argv);
+int RunReplay(int argc, char** argv);
+int RunMonitor(int argc, char** argv);
 
 }  // namespace firefleet::tools

@@ -24,6 +24,9 @@ constexpr Command kCommands[] = {
     {"table2", "the paper's Table II beside our numbers", firefleet::tools::RunTable2},
     {"render", "draw an episode as PNG and animated GIF", firefleet::tools::RunRender},
     {"plot", "PNG charts of eval / table2 JSON (f distribution, Table II)", firefleet::tools::RunPlot},
+    {"record", "record every firefleet topic into one SQLite file", firefleet::tools::RunRecord},
+    {"replay", "publish a recording back at 1x or faster", firefleet::tools::RunReplay},
+    {"monitor", "live terminal view of a running deployment", firefleet::tools::RunMonitor},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -1,12 +1,14 @@
 // firefleet render: an episode as a PNG of its final state and an animated GIF, drawn like the
 // paper's Fig. 1 and 6. The episode is run in-process from the common world options (the same
-// episode `sim` and `launch` run for those options).
+// episode `sim` and `launch` run for those options), or read from a recording (--recording).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
 #include "runtime/core/check.h"
 #include "runtime/core/learning/policy_factory.h"
 #include "tools/commands.h"
+#include "tools/viz/dds/recording_view.h"
 #include "tools/viz/episode_renderer.h"
 #include "tools/world_options.h"
 
@@ -19,6 +21,8 @@ int RunRender(int argc, char** argv) {
   viz::GifOptions anim;
   bool no_trajectories = false;
   long long at_tau = -1;
+  std::string recording;
+  long long episode = -1;
   po::options_description desc("render options");
   AddWorldOptions(desc, o);
   // clang-format off
@@ -31,7 +35,10 @@ int RunRender(int argc, char** argv) {
       ("delay-cs", po::value(&anim.delay_cs)->default_value(8), "GIF frame time, 1/100 s")
       ("tau", po::value(&at_tau), "draw the PNG at this agent step instead of the end")
       ("no-trajectories", po::bool_switch(&no_trajectories), "do not draw the agents' paths")
-      ("title", po::value(&title), "header text (default: the options of the run)");
+      ("title", po::value(&title), "header text (default: the options of the run)")
+      ("recording", po::value(&recording),
+       "draw an episode of this recording (firefleet record) instead of running one")
+      ("episode", po::value(&episode), "with --recording: the episode number (default: the first)");
   // clang-format on
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
@@ -47,6 +54,29 @@ int RunRender(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(at_tau >= -1, "--tau must be >= 0, got ", at_tau);
   if (!vm.count("frame-steps")) anim.steps_per_frame = o.world.u_limit;
   render.trajectories = !no_trajectories;
+  FIREFLEET_THROW_UNLESS(episode >= -1, "--episode must be >= 0, got ", episode);
+
+  if (!recording.empty()) {
+    const viz::RecordingReader reader(recording);
+    viz::EpisodeView view = viz::ViewOfRecording(reader, episode);
+    if (!title.empty()) view.title = title;
+    if (!vm.count("frame-steps") && view.forests.size() >= 2) {
+      // One GIF frame per model update, as for an in-process run.
+      anim.steps_per_frame = static_cast<int>(
+          std::max<std::int64_t>(1, view.forests[1].tau - view.forests[0].tau));
+    }
+    std::printf("recording: %s\nagents: %d\nt_final: %d\ntau_final: %lld\n", recording.c_str(),
+                view.agents(), view.forests.back().t, static_cast<long long>(view.final_tau()));
+    if (!png.empty()) {
+      viz::WritePng(view, png, render, at_tau);
+      std::printf("png: %s\n", png.c_str());
+    }
+    if (!gif.empty()) {
+      const int frames = viz::WriteGif(view, gif, render, anim);
+      std::printf("gif: %s (%d frames)\n", gif.c_str(), frames);
+    }
+    return 0;
+  }
 
   std::unique_ptr<core::Policy> policy;
   if (o.world.agents > 0) policy = core::MakePolicy(o.policy, o.model);

@@ -1,0 +1,108 @@
+// firefleet record: an ordinary DDS participant that subscribes to every firefleet topic and
+// stores every sample, with its arrival time, in one SQLite file (tools/viz/recording.h).
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "runtime/core/check.h"
+#include "runtime/dds/stop_signal.h"
+#include "tools/commands.h"
+#include "tools/viz/dds/participant_options.h"
+#include "tools/viz/dds/topic_bridge.h"
+#include "tools/viz/recording.h"
+#include "tools/world_options.h"
+
+namespace firefleet::tools {
+
+int RunRecord(int argc, char** argv) {
+  dds::ParticipantOptions dds_options;
+  dds_options.name = "firefleet_record";
+  std::string out;
+  double duration_s = 0;
+  bool until_result = false;
+  bool overwrite = false;
+  int commit_ms = 200;
+  po::options_description desc("record options");
+  viz::AddParticipantOptions(desc, dds_options);
+  // clang-format off
+  desc.add_options()
+      ("out,o", po::value(&out), "recording file to create (SQLite)")
+      ("duration", po::value(&duration_s)->default_value(0), "stop after S seconds (0 = at SIGINT/SIGTERM)")
+      ("until-result", po::bool_switch(&until_result),
+       "stop 1 s after the result of the last episode (EpisodeResult.last)")
+      ("commit-ms", po::value(&commit_ms)->default_value(200),
+       "commit interval: a killed recorder loses at most this much")
+      ("overwrite", po::bool_switch(&overwrite), "replace an existing file");
+  // clang-format on
+  po::variables_map vm;
+  if (!ParseCommandLine(argc, argv, desc,
+                        "usage: firefleet record --out FILE [options]\n"
+                        "Subscribes to every firefleet topic and stores every sample with its "
+                        "arrival time in FILE.",
+                        vm)) {
+    return 0;
+  }
+  FIREFLEET_THROW_UNLESS(!out.empty(), "--out is required");
+  FIREFLEET_THROW_UNLESS(duration_s >= 0, "--duration must be >= 0, got ", duration_s);
+  FIREFLEET_THROW_UNLESS(commit_ms >= 1 && commit_ms <= 60000, "--commit-ms must be 1..60000, got ",
+                         commit_ms);
+
+  const std::vector<viz::TopicSpec>& topics = viz::AllTopics();
+  viz::RecordingWriter writer(out, {{"domain", std::to_string(dds_options.domain_id)},
+                                    {"profile_name", dds_options.profile_name},
+                                    {"recorder", "firefleet record"}},
+                              overwrite);
+  for (const viz::TopicSpec& t : topics) writer.AddTopic(t.name, t.type);
+  writer.Commit();
+
+  dds::StopSignal stop;  // before any DDS thread exists
+  dds::Participant participant(dds_options);
+  viz::TopicTap tap(participant, 1000);
+  const int result_topic = viz::TopicIndex(dds::kResultTopic);
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last_commit = start, last_report = start;
+  std::optional<Clock::time_point> last_result_at;
+  std::vector<std::int64_t> per_topic(topics.size(), 0);
+  auto sink = [&](int topic, const std::array<std::uint8_t, 16>& guid,
+                  const std::vector<std::uint8_t>& cdr) {
+    const Clock::time_point now = Clock::now();
+    writer.Append(topic, std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count(),
+                  guid.data(), guid.size(), cdr.data(), cdr.size());
+    ++per_topic[topic];
+    if (until_result && topic == result_topic) {
+      msg::EpisodeResult r;
+      if (viz::DecodeSample(cdr, &r) && r.last()) last_result_at = now;
+    }
+  };
+  std::fprintf(stderr, "record: domain %d -> %s (%zu topics)\n", dds_options.domain_id,
+               out.c_str(), topics.size());
+  while (!stop.stop()) {
+    const std::uint64_t seen = participant.waker().generation();
+    tap.Drain(sink);
+    const Clock::time_point now = Clock::now();
+    if (now - last_commit >= std::chrono::milliseconds(commit_ms)) {
+      writer.Commit();
+      last_commit = now;
+    }
+    if (now - last_report >= std::chrono::seconds(2)) {
+      std::fprintf(stderr, "record: %lld samples, %.1f s\n", static_cast<long long>(writer.samples()),
+                   std::chrono::duration<double>(now - start).count());
+      last_report = now;
+    }
+    if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
+    if (last_result_at && now - *last_result_at >= std::chrono::seconds(1)) break;
+    participant.waker().WaitUntil(seen, std::min(now + std::chrono::milliseconds(50),
+                                                 last_commit + std::chrono::milliseconds(commit_ms)));
+  }
+  tap.Drain(sink);
+  writer.Commit();
+  std::printf("recording: %s\nsamples: %lld\n", out.c_str(), static_cast<long long>(writer.samples()));
+  for (size_t i = 0; i < topics.size(); ++i) {
+    if (per_topic[i] > 0) std::printf("  %-36s %lld\n", topics[i].name.c_str(), static_cast<long long>(per_topic[i]));
+  }
+  return 0;
+}
+
+}  // namespace firefleet::tools

@@ -1,0 +1,196 @@
+#include "tools/viz/dds/topic_bridge.h"
+
+#include <cstring>
+
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::viz {
+namespace {
+
+using eprosima::fastdds::dds::TopicDataType;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+
+// Recorders and players use a deeper history than the nodes; everything else is the topic's QoS.
+dds::TopicQos Deeper(dds::TopicQos q, int depth) {
+  q.depth = std::max(q.depth, depth);
+  return q;
+}
+
+template <typename T>
+std::vector<std::uint8_t> Encode(TopicDataType& type, const T& sample) {
+  SerializedPayload_t payload(type.m_typeSize);
+  FIREFLEET_THROW_UNLESS(type.serialize(const_cast<T*>(&sample), &payload),
+                         "cannot serialize a ", type.getName(), " sample");
+  return {payload.data, payload.data + payload.length};
+}
+
+template <typename T>
+bool Decode(TopicDataType& type, const std::vector<std::uint8_t>& cdr, T* out) {
+  if (cdr.size() < 4 || cdr.size() > type.m_typeSize) return false;
+  SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));
+  std::memcpy(payload.data, cdr.data(), cdr.size());
+  payload.length = static_cast<std::uint32_t>(cdr.size());
+  try {
+    return type.deserialize(&payload, out);
+  } catch (...) {
+    // Fast-CDR throws on truncated or inconsistent data: a corrupt sample, not a crash.
+    return false;
+  }
+}
+
+}  // namespace
+
+// One topic: its type support, and a reader or a writer.
+class Channel {
+ public:
+  virtual ~Channel() = default;
+  virtual int Drain(int topic, const TopicTap::Sink& sink) = 0;
+  virtual bool Publish(const std::vector<std::uint8_t>& cdr) = 0;
+  virtual int matched() const = 0;
+};
+
+namespace {
+
+template <typename T>
+class ReaderChannel final : public Channel {
+ public:
+  ReaderChannel(dds::Participant& p, const char* topic, dds::TopicQos qos)
+      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos) {}
+  int Drain(int topic, const TopicTap::Sink& sink) override {
+    int n = 0;
+    dds::SampleMeta meta;
+    while (reader_.Take(sample_, &meta)) {
+      sink(topic, meta.writer_guid, Encode(*type_, sample_));
+      ++n;
+    }
+    return n;
+  }
+  bool Publish(const std::vector<std::uint8_t>&) override { return false; }
+  int matched() const override { return reader_.matched(); }
+
+ private:
+  std::unique_ptr<TopicDataType> type_;  // for serializing taken samples
+  dds::Reader<T> reader_;
+  T sample_;
+};
+
+template <typename T>
+class WriterChannel final : public Channel {
+ public:
+  WriterChannel(dds::Participant& p, const char* topic, dds::TopicQos qos)
+      : type_(dds::NewTopicType<T>()), writer_(p, topic, qos) {}
+  int Drain(int, const TopicTap::Sink&) override { return 0; }
+  bool Publish(const std::vector<std::uint8_t>& cdr) override {
+    FIREFLEET_THROW_UNLESS(Decode(*type_, cdr, &sample_), "corrupt ", type_->getName(),
+                           " sample (", cdr.size(), " bytes)");
+    return writer_.Write(sample_);
+  }
+  int matched() const override { return writer_.matched(); }
+
+ private:
+  std::unique_ptr<TopicDataType> type_;
+  dds::Writer<T> writer_;
+  T sample_;
+};
+
+// Calls make.template operator()<T>(name, qos) for every topic, in AllTopics() order.
+template <typename Make>
+void ForEachTopic(Make&& make) {
+  make.template operator()<msg::WorldTick>(dds::kTickTopic, dds::kTickQos);
+  make.template operator()<msg::ForestFrame>(dds::kForestTopic, dds::kForestQos);
+  make.template operator()<msg::EpisodeResult>(dds::kResultTopic, dds::kResultQos);
+  make.template operator()<msg::CameraImage>(dds::kCameraTopic, dds::kCameraQos);
+  make.template operator()<msg::FireAlert>(dds::kFireAlertTopic, dds::kFireAlertQos);
+  make.template operator()<msg::Beacon>(dds::kBeaconTopic, dds::kBeaconQos);
+  // Commands: the writers' durability; a reader with the server's deeper history.
+  make.template operator()<msg::AgentCommand>(dds::kCommandTopic, dds::kCommandReaderQos);
+  make.template operator()<msg::AgentStatus>(dds::kStatusTopic, dds::kStatusQos);
+  make.template operator()<msg::RefillRequest>(dds::kRefillRequestTopic, dds::kRefillQos);
+  make.template operator()<msg::RefillGrant>(dds::kRefillGrantTopic, dds::kRefillQos);
+  make.template operator()<msg::StationInfo>(dds::kStationInfoTopic, dds::kStationInfoQos);
+}
+
+}  // namespace
+
+const std::vector<TopicSpec>& AllTopics() {
+  static const std::vector<TopicSpec> kTopics = [] {
+    std::vector<TopicSpec> v;
+    ForEachTopic([&]<typename T>(const char* name, dds::TopicQos) {
+      std::unique_ptr<TopicDataType> t(dds::NewTopicType<T>());
+      v.push_back({name, t->getName()});
+    });
+    return v;
+  }();
+  return kTopics;
+}
+
+int TopicIndex(const std::string& name) {
+  const std::vector<TopicSpec>& all = AllTopics();
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (all[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TopicTap::TopicTap(dds::Participant& participant, int depth) {
+  ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
+    channels_.push_back(std::make_unique<ReaderChannel<T>>(participant, name, Deeper(qos, depth)));
+  });
+}
+
+TopicTap::~TopicTap() = default;
+
+int TopicTap::Drain(const Sink& sink) {
+  int n = 0;
+  for (size_t i = 0; i < channels_.size(); ++i) n += channels_[i]->Drain(static_cast<int>(i), sink);
+  return n;
+}
+
+int TopicTap::matched(int topic) const { return channels_.at(topic)->matched(); }
+
+TopicPlayer::TopicPlayer(dds::Participant& participant, int depth) {
+  ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
+    channels_.push_back(std::make_unique<WriterChannel<T>>(participant, name, Deeper(qos, depth)));
+  });
+}
+
+TopicPlayer::~TopicPlayer() = default;
+
+bool TopicPlayer::Publish(int topic, const std::vector<std::uint8_t>& cdr) {
+  FIREFLEET_THROW_UNLESS(topic >= 0 && topic < static_cast<int>(channels_.size()),
+                         "unknown topic index ", topic);
+  return channels_[topic]->Publish(cdr);
+}
+
+int TopicPlayer::matched(int topic) const { return channels_.at(topic)->matched(); }
+
+#define FIREFLEET_VIZ_CODEC(T)                                                     \
+  template <>                                                                      \
+  bool DecodeSample<msg::T>(const std::vector<std::uint8_t>& cdr, msg::T* out) {   \
+    static thread_local std::unique_ptr<TopicDataType> type(dds::NewTopicType<msg::T>()); \
+    return Decode(*type, cdr, out);                                                \
+  }                                                                                \
+  template <>                                                                      \
+  std::vector<std::uint8_t> EncodeSample<msg::T>(const msg::T& sample) {           \
+    static thread_local std::unique_ptr<TopicDataType> type(dds::NewTopicType<msg::T>()); \
+    return Encode(*type, sample);                                                  \
+  }
+
+FIREFLEET_VIZ_CODEC(WorldTick)
+FIREFLEET_VIZ_CODEC(ForestFrame)
+FIREFLEET_VIZ_CODEC(EpisodeResult)
+FIREFLEET_VIZ_CODEC(CameraImage)
+FIREFLEET_VIZ_CODEC(FireAlert)
+FIREFLEET_VIZ_CODEC(Beacon)
+FIREFLEET_VIZ_CODEC(AgentCommand)
+FIREFLEET_VIZ_CODEC(AgentStatus)
+FIREFLEET_VIZ_CODEC(RefillRequest)
+FIREFLEET_VIZ_CODEC(RefillGrant)
+FIREFLEET_VIZ_CODEC(StationInfo)
+
+#undef FIREFLEET_VIZ_CODEC
+
+}  // namespace firefleet::viz

@@ -1,0 +1,32 @@
+// Stand-ins for the viz commands that need DDS, in a build configured with
+// FIREFLEET_WITH_DDS=OFF: each fails with one clear line.
+#include "runtime/core/check.h"
+#include "tools/commands.h"
+#include "tools/viz/dds/recording_view.h"
+
+namespace firefleet {
+namespace tools {
+
+int RunRecord(int, char**) {
+  FIREFLEET_THROW_UNLESS(false, "this firefleet was built without DDS (FIREFLEET_WITH_DDS=OFF)");
+  return 1;
+}
+int RunReplay(int argc, char** argv) { return RunRecord(argc, argv); }
+int RunMonitor(int argc, char** argv) { return RunRecord(argc, argv); }
+
+}  // namespace tools
+
+namespace viz {
+
+std::vector<std::uint32_t> RecordedEpisodes(const RecordingReader&) {
+  FIREFLEET_THROW_UNLESS(false, "reading recordings needs DDS types; this firefleet was built "
+                                "without DDS (FIREFLEET_WITH_DDS=OFF)");
+  return {};
+}
+EpisodeView ViewOfRecording(const RecordingReader& r, std::int64_t) {
+  RecordedEpisodes(r);
+  return {};
+}
+
+}  // namespace viz
+}  // namespace firefleet
