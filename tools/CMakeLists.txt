@@ -8,6 +8,7 @@ target_link_libraries(firefleet_tools_common
 
 add_executable(firefleet
   eval_command.cc
+  launch_command.cc
   main.cc
   plot_command.cc
   render_command.cc
@@ -17,4 +18,5 @@ add_executable(firefleet
   table2_command.cc
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)
+target_link_libraries(firefleet PRIVATE firefleet_dds_options)  # launch
 target_link_libraries(firefleet PRIVATE firefleet_viz firefleet_viz_commands)

@@ -1,0 +1,415 @@
+// firefleet launch: the same episode as `sim`, run as separate OS processes over DDS: one
+// fire_server, one base_station and one uav_agent per UAV, started by fork/exec and stopped by
+// PID. Waits for the episode(s), prints the outcome and writes the CONTRACT JSON (the `sim`
+// fields plus processes, wall_s, tau_per_s). On Ctrl-C, SIGTERM or any child failing it stops
+// every child it started and cleans the Fast DDS shared memory they left.
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "runtime/core/check.h"
+#include "runtime/dds/dds_options.h"
+#include "tools/commands.h"
+#include "tools/world_options.h"
+
+namespace firefleet::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;     // waitpid status once exited
+  bool essential = true;  // its failure stops the deployment
+};
+
+struct LaunchOptions {
+  dds::ParticipantOptions dds;
+  int episodes = 1;
+  int tau_period_ms = 0;
+  int beacon_wait_ms = 0;     // 0 = scaled with the number of agents
+  int command_timeout_ms = 0;  // 0 = derived from the beacon wait
+  int join_timeout_ms = 120000;
+  int stock = -1;
+  std::string bin_dir;
+  std::string log_dir;
+  bool discovery_server = false;
+  int discovery_port = 11811;
+  bool quiet = false;
+};
+
+std::string SelfDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  FIREFLEET_THROW_UNLESS(!ec, "cannot find the firefleet executable: ", ec.message());
+  return exe.parent_path().string();
+}
+
+sigset_t LaunchSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGCHLD);
+  return set;
+}
+
+// fork/exec `argv` with stdout/stderr to `log` (empty = inherit). Returns the child's PID.
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  FIREFLEET_THROW_UNLESS(pid >= 0, "fork failed: ", std::strerror(errno));
+  if (pid == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (!log.empty()) {
+      FILE* f = std::fopen(log.c_str(), "w");
+      if (f != nullptr) {
+        dup2(fileno(f), STDOUT_FILENO);
+        dup2(fileno(f), STDERR_FILENO);
+      }
+    }
+    execv(args[0], args.data());
+    std::fprintf(stderr, "firefleet launch: cannot exec %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string DescribeStatus(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+class Fleet {
+ public:
+  ~Fleet() { StopAll(2000); }
+
+  void Add(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
+           bool essential = true) {
+    Child c;
+    c.name = name;
+    c.pid = Spawn(argv, log);
+    c.running = true;
+    c.essential = essential;
+    children_.push_back(c);
+  }
+
+  // Reaps exited children. Returns the first essential child that failed, or null.
+  const Child* Reap() {
+    const Child* failed = nullptr;
+    for (Child& c : children_) {
+      if (!c.running) continue;
+      int status = 0;
+      const pid_t r = waitpid(c.pid, &status, WNOHANG);
+      if (r == c.pid) {
+        c.running = false;
+        c.status = status;
+        const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+        if (!ok) abnormal_ = true;
+        if (!ok && c.essential && failed == nullptr) failed = &c;
+      }
+    }
+    return failed;
+  }
+
+  const Child* Find(const std::string& name) const {
+    for (const Child& c : children_) {
+      if (c.name == name) return &c;
+    }
+    return nullptr;
+  }
+
+  int running() const {
+    return static_cast<int>(std::count_if(children_.begin(), children_.end(),
+                                          [](const Child& c) { return c.running; }));
+  }
+  int size() const { return static_cast<int>(children_.size()); }
+  bool abnormal() const { return abnormal_; }
+
+  // Waits up to `ms` for every child to exit by itself.
+  void WaitAll(int ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (running() > 0 && std::chrono::steady_clock::now() < deadline) {
+      Reap();
+      usleep(20000);
+    }
+  }
+
+  // SIGTERM to every running child (by PID), then SIGKILL after `grace_ms`.
+  void StopAll(int grace_ms) {
+    Reap();
+    if (running() == 0) return;
+    for (const Child& c : children_) {
+      if (c.running) kill(c.pid, SIGTERM);
+    }
+    WaitAll(grace_ms);
+    for (Child& c : children_) {
+      if (!c.running) continue;
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, &c.status, 0);
+      c.running = false;
+      abnormal_ = true;
+    }
+  }
+
+ private:
+  std::vector<Child> children_;
+  bool abnormal_ = false;
+};
+
+// Removes shared-memory segments left by processes that died (`fastdds shm clean`).
+void CleanSharedMemory() {
+  const pid_t pid = Spawn({"/usr/bin/env", "fastdds", "shm", "clean"}, "/dev/null");
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
+
+}  // namespace
+
+int RunLaunch(int argc, char** argv) {
+  CommonOptions o;
+  LaunchOptions l;
+  po::options_description desc("launch options");
+  AddWorldOptions(desc, o);
+  dds::AddDdsOptions(desc, l.dds);
+  // clang-format off
+  desc.add_options()
+      ("episodes", po::value(&l.episodes)->default_value(1), "episodes; episode i uses seed + i")
+      ("tau-period", po::value(&l.tau_period_ms)->default_value(0),
+       "paced mode: one agent step every MS milliseconds (0 = lock-step)")
+      ("beacon-wait", po::value(&l.beacon_wait_ms)->default_value(0),
+       "agents' longest wait (ms) for beacons per step (0 = 500 + 10 per agent)")
+      ("command-timeout", po::value(&l.command_timeout_ms)->default_value(0),
+       "server's longest wait (ms) for a step's commands (0 = derived from --beacon-wait)")
+      ("join-timeout", po::value(&l.join_timeout_ms)->default_value(120000),
+       "longest wait (ms) for discovery before the first step")
+      ("stock", po::value(&l.stock)->default_value(-1), "refills the station can grant (-1 = unlimited)")
+      ("bin-dir", po::value(&l.bin_dir), "where fire_server, uav_agent, base_station are "
+       "(default: next to firefleet)")
+      ("logs", po::value(&l.log_dir), "directory for the children's logs (default: a temp dir)")
+      ("discovery-server", po::bool_switch(&l.discovery_server),
+       "start `fastdds discovery` on 127.0.0.1 and use the firefleet_ds_client profile")
+      ("discovery-port", po::value(&l.discovery_port)->default_value(11811),
+       "port of that discovery server")
+      ("quiet", po::bool_switch(&l.quiet), "no progress lines");
+  // clang-format on
+  po::variables_map vm;
+  if (!ParseCommandLine(argc, argv, desc,
+                        "usage: firefleet launch [options]\n"
+                        "Runs the episode of `firefleet sim` as separate processes over DDS:\n"
+                        "fire_server, base_station and one uav_agent per UAV.",
+                        vm)) {
+    return 0;
+  }
+  FinishWorldOptions(o);
+  FIREFLEET_THROW_UNLESS(o.policy != "madqn" || o.world.agents > 0, "madqn needs agents");
+  FIREFLEET_THROW_UNLESS(l.episodes >= 1, "--episodes must be >= 1, got ", l.episodes);
+  FIREFLEET_THROW_UNLESS(l.tau_period_ms >= 0, "--tau-period must be >= 0, got ", l.tau_period_ms);
+  FIREFLEET_THROW_UNLESS(l.beacon_wait_ms >= 0 && l.command_timeout_ms >= 0,
+                         "timeouts must be >= 0");
+  if (l.discovery_server && l.dds.profile_name == dds::kDefaultProfileName) {
+    l.dds.profile_name = "firefleet_ds_client";
+  }
+  const int agents = o.world.agents;
+  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms : 500 + 10 * agents;
+  const int refill_wait = 500;
+  const int command_timeout =
+      l.command_timeout_ms > 0 ? l.command_timeout_ms : 2 * (beacon_wait + refill_wait) + 1000;
+  const int agent_timeout = command_timeout + 1000;
+  const int peer_timeout = 4 * beacon_wait;
+
+  const std::string bin = l.bin_dir.empty() ? SelfDir() : l.bin_dir;
+  for (const char* exe : {"fire_server", "uav_agent", "base_station"}) {
+    FIREFLEET_THROW_UNLESS(access((bin + "/" + exe).c_str(), X_OK) == 0, "no executable ", bin,
+                           "/", exe, " (build it, or pass --bin-dir)");
+  }
+  std::string work = l.log_dir;
+  if (work.empty()) {
+    char tmpl[] = "/tmp/firefleet-launch-XXXXXX";
+    FIREFLEET_THROW_UNLESS(mkdtemp(tmpl) != nullptr, "cannot create a temp dir");
+    work = tmpl;
+  } else {
+    fs::create_directories(work);
+  }
+  const std::string server_json = work + "/fire_server.json";
+  std::remove(server_json.c_str());
+
+  // Signals are handled synchronously below (sigtimedwait); children get a clean mask.
+  const sigset_t signals = LaunchSignals();
+  sigset_t old_mask;
+  sigprocmask(SIG_BLOCK, &signals, &old_mask);
+
+  std::vector<std::string> dds_args = {"--domain", std::to_string(l.dds.domain_id),
+                                       "--profile-name", l.dds.profile_name};
+  if (!l.dds.profile_file.empty()) {
+    dds_args.push_back("--profile");
+    dds_args.push_back(l.dds.profile_file);
+  }
+  auto with_dds = [&](std::vector<std::string> a) {
+    a.insert(a.end(), dds_args.begin(), dds_args.end());
+    return a;
+  };
+
+  const double start = NowSeconds();
+  int exit_code = 0;
+  {
+    Fleet fleet;
+    if (l.discovery_server) {
+      fleet.Add("discovery_server",
+                {"/usr/bin/env", "fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p",
+                 std::to_string(l.discovery_port)},
+                work + "/discovery_server.log", false);
+      usleep(500000);
+    }
+    const int capacity_per_grant = o.world.capacity > 0 ? o.world.capacity : 1;
+    fleet.Add("base_station",
+              with_dds({bin + "/base_station", "--station-x", std::to_string(o.world.station.x),
+                        "--station-y", std::to_string(o.world.station.y), "--capacity",
+                        std::to_string(capacity_per_grant), "--stock", std::to_string(l.stock)}),
+              work + "/base_station.log");
+    for (int k = 0; k < agents; ++k) {
+      std::vector<std::string> a = {bin + "/uav_agent",
+                                    "--id", std::to_string(k),
+                                    "--agents", std::to_string(agents),
+                                    "--policy", o.policy,
+                                    "--capacity", std::to_string(o.world.capacity),
+                                    "--refill", o.refill,
+                                    "--beacon-wait", std::to_string(beacon_wait),
+                                    "--peer-timeout", std::to_string(peer_timeout),
+                                    "--refill-wait", std::to_string(refill_wait),
+                                    "--join-timeout", std::to_string(l.join_timeout_ms)};
+      if (!o.model.empty()) {
+        a.push_back("--model");
+        a.push_back(o.model);
+      }
+      fleet.Add("uav_agent " + std::to_string(k), with_dds(a),
+                work + "/uav_agent_" + std::to_string(k) + ".log");
+    }
+    std::vector<std::string> s = {bin + "/fire_server",
+                                  "--forest", std::to_string(o.world.forest.height),
+                                  "--fires", std::to_string(o.world.fires),
+                                  "--agents", std::to_string(agents),
+                                  "--policy", o.policy,
+                                  "--capacity", std::to_string(o.world.capacity),
+                                  "--refill", o.refill,
+                                  "--p-spread", std::to_string(o.world.forest.p_spread),
+                                  "--beta", std::to_string(o.world.forest.beta),
+                                  "--delta-beta", std::to_string(o.world.forest.delta_beta),
+                                  "--u-limit", std::to_string(o.world.u_limit),
+                                  "--station-x", std::to_string(o.world.station.x),
+                                  "--station-y", std::to_string(o.world.station.y),
+                                  "--t-limit", std::to_string(o.world.t_limit),
+                                  "--seed", std::to_string(o.seed),
+                                  "--episodes", std::to_string(l.episodes),
+                                  "--tau-period", std::to_string(l.tau_period_ms),
+                                  "--command-timeout", std::to_string(command_timeout),
+                                  "--agent-timeout", std::to_string(agent_timeout),
+                                  "--join-timeout", std::to_string(l.join_timeout_ms),
+                                  "--json", server_json};
+    if (!l.quiet) s.push_back("--progress");
+    fleet.Add("fire_server", with_dds(s), "");
+    if (!l.quiet) {
+      std::fprintf(stderr,
+                   "launch: started %d processes (fire_server, base_station, %d uav_agent) on DDS "
+                   "domain %d; logs in %s\n",
+                   fleet.size(), agents, l.dds.domain_id, work.c_str());
+    }
+
+    // Supervise: the server's exit ends the run; a signal or a failing child stops everything.
+    bool interrupted = false;
+    const Child* failed = nullptr;
+    while (true) {
+      const timespec slice{0, 200'000'000};
+      const int sig = sigtimedwait(&signals, nullptr, &slice);
+      if (sig == SIGINT || sig == SIGTERM) {
+        interrupted = true;
+        break;
+      }
+      failed = fleet.Reap();
+      if (failed != nullptr) break;
+      const Child* server = fleet.Find("fire_server");
+      if (!server->running) break;
+    }
+    if (interrupted) {
+      std::fprintf(stderr, "launch: interrupted; stopping %d processes\n", fleet.running());
+      fleet.StopAll(3000);
+      exit_code = 130;
+    } else if (failed != nullptr) {
+      std::fprintf(stderr, "launch: error: %s (pid %d) failed with %s; stopping the rest (logs in %s)\n",
+                   failed->name.c_str(), failed->pid, DescribeStatus(failed->status).c_str(),
+                   work.c_str());
+      fleet.StopAll(3000);
+      exit_code = 1;
+    } else {
+      // The server finished: agents and station exit on the last result; then stop leftovers.
+      fleet.WaitAll(5000);
+      fleet.StopAll(2000);
+    }
+    if (fleet.abnormal()) CleanSharedMemory();
+  }
+  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+  const double wall = NowSeconds() - start;
+  if (exit_code != 0) return exit_code;
+
+  std::ifstream in(server_json);
+  FIREFLEET_THROW_UNLESS(in.good(), "fire_server wrote no result (", server_json, ")");
+  const nlohmann::json server = nlohmann::json::parse(in);
+  const nlohmann::json& list = server.at("episodes");
+  FIREFLEET_THROW_UNLESS(static_cast<int>(list.size()) == l.episodes, "fire_server finished ",
+                         list.size(), " of ", l.episodes, " episodes");
+  double stepping_s = 0.0;
+  long long steps = 0;
+  double sum_f = 0.0;
+  for (const nlohmann::json& e : list) {
+    stepping_s += e.at("wall_s").get<double>();
+    steps += e.at("tau_final").get<long long>();
+    sum_f += e.at("f").get<double>();
+  }
+  nlohmann::json j = list.at(0);
+  const double f = j.at("f").get<double>();
+  const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
+  j["outcome"] = outcome;
+  j["processes"] = agents + 2;
+  j["wall_s"] = wall;
+  j["tau_per_s"] = stepping_s > 0 ? steps / stepping_s : 0.0;
+  j["agent_steps_per_s"] = stepping_s > 0 ? steps * agents / stepping_s : 0.0;
+  j["rejects"] = server.at("rejects");
+  j["config"] = WorldToJson(o);
+  if (l.episodes > 1) {
+    j["episodes"] = list;
+    j["mean_f"] = sum_f / l.episodes;
+  }
+  std::printf("seed: %lld\nagents: %d\npolicy: %s\nprocesses: %d\nf: %.4f\noutcome: %s\n"
+              "healthy: %d\non_fire: %d\nburnt: %d\nt_final: %d\ntau_final: %lld\n"
+              "forest_digest: %s\nwall_s: %.2f\ntau_per_s: %.1f\n",
+              o.seed, agents, o.policy.c_str(), agents + 2, f, outcome,
+              j.at("healthy").get<int>(), j.at("on_fire").get<int>(), j.at("burnt").get<int>(),
+              j.at("t_final").get<int>(), j.at("tau_final").get<long long>(),
+              j.at("forest_digest").get<std::string>().c_str(), wall,
+              j.at("tau_per_s").get<double>());
+  if (l.episodes > 1) std::printf("episodes: %d\nmean_f: %.4f\n", l.episodes, sum_f / l.episodes);
+  WriteJson(j, o.json);
+  return 0;
+}
+
+}  // namespace firefleet::tools
