@@ -12,8 +12,6 @@ add_executable(firefleet
   main.cc
   plot_command.cc
   render_command.cc
-  plot_command.cc
-  render_command.cc
   sim_command.cc
   table2_command.cc
 )
