@@ -69,6 +69,11 @@ struct UavAgent::Impl {
   bool last_result = false;
   int nearest_id = -1;
   UavAgentStats stats;
+  static constexpr std::int64_t kStatusEvery = 20;
+  bool status_memory = false;
+  bool status_refill = false;
+  int status_tank = 0;
+  std::int64_t status_tau = -1000;
 
   explicit Impl(const UavAgentOptions& o)
       : options(o),
@@ -313,7 +318,17 @@ struct UavAgent::Impl {
       answer = GrantAnswer::kNone;
       SendRefillRequest(tau);
     }
-    PublishStatus(true, tau);
+    // Status is for monitors and liveness, not for the step: send it when the agent's state
+    // changes and at least every kStatusEvery steps, to keep the per-step message count low.
+    const bool changed = brain->memory() != status_memory || brain->needs_refill() != status_refill ||
+                         brain->tank() != status_tank;
+    if (changed || tau - status_tau >= kStatusEvery) {
+      status_memory = brain->memory();
+      status_refill = brain->needs_refill();
+      status_tank = brain->tank();
+      status_tau = tau;
+      PublishStatus(true, tau);
+    }
   }
 };
 

@@ -1,12 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  firefleet's default Fast DDS profile: every packet stays on this host.
-  - Transports: shared memory, plus UDPv4 bound to 127.0.0.1 only (interfaceWhiteList).
-    The builtin transports (UDP on every interface) are off.
-  - Discovery: SIMPLE, unicast only. No multicast locator at all (the host's loopback has no
-    multicast flag): participants announce themselves to the initial peer 127.0.0.1 on the
-    well-known ports of participant ids 0 .. maxInitialPeersRange-1 (160: enough for 100 agents
-    plus the server, the station, launch, monitors and tests).
+  firefleet's Fast DDS profiles: every packet stays on this host.
+  - firefleet_local (default): the shared-memory transport only, discovery included (SPDP goes
+    to the shared-memory "multicast" port of the domain). No socket is opened at all, so no
+    packet can leave the host whatever the interfaces; the builtin transports are off.
+  - firefleet_udp_loopback: shared memory plus UDPv4 bound to 127.0.0.1 only
+    (interfaceWhiteList). No multicast locator (the host's loopback has no multicast flag):
+    participants announce themselves to the initial peer 127.0.0.1 on the well-known ports of
+    participant ids 0 .. maxInitialPeersRange-1 (160: 100 agents plus server, station, tools).
+  - firefleet_ds_client: a client of a Discovery Server on 127.0.0.1:11811 (100+ processes).
   - mutation_tries raised so that 100+ participants on one host find free ports.
   - Short leases so that a killed process is noticed within seconds.
   - Data-sharing is turned off per writer/reader in code (runtime/dds/participant.cc): Fast DDS
@@ -31,6 +33,38 @@
     </transport_descriptors>
 
     <participant profile_name="firefleet_local" is_default_profile="true">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>firefleet_shm</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <leaseDuration>
+              <sec>6</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <nanosec>200000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+          <mutation_tries>1000</mutation_tries>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      The same over UDP on 127.0.0.1 as well (shared memory is still preferred between local
+      participants): for tools that only speak UDP. Discovery by unicast to the initial peer
+      127.0.0.1, participant ids 0..159.
+    -->
+    <participant profile_name="firefleet_udp_loopback">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
