@@ -29,7 +29,7 @@ int RunRecord(int argc, char** argv) {
       ("out,o", po::value(&out), "recording file to create (SQLite)")
       ("duration", po::value(&duration_s)->default_value(0), "stop after S seconds (0 = at SIGINT/SIGTERM)")
       ("until-result", po::bool_switch(&until_result),
-       "stop 1 s after the result of the last episode (EpisodeResult.last)")
+       "stop after the result of the last episode (EpisodeResult.last) and 1 s without samples")
       ("commit-ms", po::value(&commit_ms)->default_value(200),
        "commit interval: a killed recorder loses at most this much")
       ("overwrite", po::bool_switch(&overwrite), "replace an existing file");
@@ -64,10 +64,12 @@ int RunRecord(int argc, char** argv) {
   const Clock::time_point start = Clock::now();
   Clock::time_point last_commit = start, last_report = start;
   std::optional<Clock::time_point> last_result_at;
+  Clock::time_point last_sample_at = start;
   std::vector<std::int64_t> per_topic(topics.size(), 0);
   auto sink = [&](int topic, const std::array<std::uint8_t, 16>& guid,
                   const std::vector<std::uint8_t>& cdr) {
     const Clock::time_point now = Clock::now();
+    last_sample_at = now;
     writer.Append(topic, std::chrono::duration_cast<std::chrono::nanoseconds>(now - start).count(),
                   guid.data(), guid.size(), cdr.data(), cdr.size());
     ++per_topic[topic];
@@ -92,7 +94,9 @@ int RunRecord(int argc, char** argv) {
       last_report = now;
     }
     if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
-    if (last_result_at && now - *last_result_at >= std::chrono::seconds(1)) break;
+    // After the last result, stop once every topic has been quiet for a second (reliable
+    // samples repaired late still arrive).
+    if (last_result_at && now - std::max(*last_result_at, last_sample_at) >= std::chrono::seconds(1)) break;
     participant.waker().WaitUntil(seen, std::min(now + std::chrono::milliseconds(50),
                                                  last_commit + std::chrono::milliseconds(commit_ms)));
   }

@@ -76,7 +76,12 @@ int RunReplay(int argc, char** argv) {
   while (!stop.stop() && Clock::now() < wait_until) {
     bool all = true;
     for (size_t i = 0; i < used.size(); ++i) all = all && (!used[i] || player.matched(static_cast<int>(i)) > 0);
-    if (all) break;
+    if (all) {
+      // Our writers know the readers now; give the readers a moment to know our writers too,
+      // or they would drop the first samples (best-effort) or ask for them late.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
@@ -103,6 +108,13 @@ int RunReplay(int argc, char** argv) {
     return true;
   });
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  // Reliable readers may still be catching up: wait (bounded) until they acknowledged it all.
+  const auto acks_until = Clock::now() + std::chrono::seconds(10);
+  for (size_t i = 0; i < used.size() && !stop.stop(); ++i) {
+    if (!used[i]) continue;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(acks_until - Clock::now());
+    if (left.count() > 0) player.WaitForAcks(static_cast<int>(i), static_cast<int>(left.count()));
+  }
   const Clock::time_point linger_end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                           std::chrono::duration<double>(linger_s));
   while (!stop.stop() && Clock::now() < linger_end) {

@@ -9,3 +9,17 @@ add_executable(viz_tests
 )
 target_link_libraries(viz_tests PRIVATE firefleet_viz firefleet_core PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(viz_tests DISCOVERY_TIMEOUT 60)
+
+# Recordings, replay and the monitor need the DDS types (and, for the process tests, the
+# firefleet executable and unshare/tmux).
+if(FIREFLEET_WITH_DDS)
+  add_executable(viz_dds_tests
+    dds_process_test.cc
+    recording_test.cc
+    synthetic_recording.cc
+  )
+  target_link_libraries(viz_dds_tests PRIVATE firefleet_viz_dds GTest::gtest_main)
+  target_compile_definitions(viz_dds_tests PRIVATE FIREFLEET_BIN="$<TARGET_FILE:firefleet>")
+  add_dependencies(viz_dds_tests firefleet)
+  gtest_discover_tests(viz_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+endif()

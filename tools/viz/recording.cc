@@ -38,6 +38,7 @@ RecordingWriter::RecordingWriter(const std::string& path,
   // (kill -9); only an OS crash or power loss can lose the last commits.
   Exec("PRAGMA journal_mode=WAL");
   Exec("PRAGMA synchronous=NORMAL");
+  Exec("BEGIN");
   Exec("CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)");
   Exec("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, type TEXT NOT NULL)");
   Exec("CREATE TABLE samples(seq INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL REFERENCES "
@@ -59,6 +60,7 @@ RecordingWriter::RecordingWriter(const std::string& path,
                            "': ", ErrorText(db_));
   }
   sqlite3_finalize(st);
+  in_transaction_ = true;  // the schema is committed with the topics (Commit())
   FIREFLEET_THROW_UNLESS(
       sqlite3_prepare_v2(db_,
                          "INSERT INTO samples(topic_id, t_ns, writer, data) VALUES(?, ?, ?, ?)",

@@ -50,6 +50,7 @@ class Channel {
   virtual int Drain(int topic, const TopicTap::Sink& sink) = 0;
   virtual bool Publish(const std::vector<std::uint8_t>& cdr) = 0;
   virtual int matched() const = 0;
+  virtual bool WaitForAcks(int) { return true; }
 };
 
 namespace {
@@ -89,6 +90,7 @@ class WriterChannel final : public Channel {
     return writer_.Write(sample_);
   }
   int matched() const override { return writer_.matched(); }
+  bool WaitForAcks(int timeout_ms) override { return writer_.WaitForAcks(timeout_ms); }
 
  private:
   std::unique_ptr<TopicDataType> type_;
@@ -166,6 +168,10 @@ bool TopicPlayer::Publish(int topic, const std::vector<std::uint8_t>& cdr) {
 }
 
 int TopicPlayer::matched(int topic) const { return channels_.at(topic)->matched(); }
+
+bool TopicPlayer::WaitForAcks(int topic, int timeout_ms) {
+  return channels_.at(topic)->WaitForAcks(timeout_ms);
+}
 
 #define FIREFLEET_VIZ_CODEC(T)                                                     \
   template <>                                                                      \

@@ -62,6 +62,9 @@ class TopicPlayer {
   bool Publish(int topic, const std::vector<std::uint8_t>& cdr);
   // Readers currently matched on topic `topic`.
   int matched(int topic) const;
+  // Reliable topics: blocks until every matched reader acknowledged all samples of `topic`, or
+  // `timeout_ms` passes. Returns false on timeout.
+  bool WaitForAcks(int topic, int timeout_ms);
 
  private:
   std::vector<std::unique_ptr<Channel>> channels_;

@@ -1,0 +1,158 @@
+// The viz commands as real processes over DDS, each test inside a private network namespace
+// (unshare -n) on a domain of its own: record -> replay -> record keeps every sample, a recorder
+// killed with SIGKILL leaves a readable recording, and the monitor's screen shows the agents.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "runtime/dds/topics.h"
+#include "tests/viz/synthetic_recording.h"
+#include "tools/viz/dds/recording_view.h"
+#include "tools/viz/dds/topic_bridge.h"
+#include "tools/viz/recording.h"
+
+namespace firefleet::viz {
+namespace {
+
+const std::string kFirefleet = FIREFLEET_BIN;
+
+std::string TempPath(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("firefleet_dds_process_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// A domain id no other test of this run uses.
+int Domain(int offset) { return 100 + (getpid() % 20) * 5 + offset; }
+
+// Runs `script` with bash inside a new network namespace with only loopback up. Returns the
+// exit status, or -1 when namespaces are not available here.
+int RunIsolated(const std::string& script) {
+  static const bool can_unshare = std::system("unshare -n true >/dev/null 2>&1") == 0;
+  if (!can_unshare) return -1;
+  const std::string file = TempPath("script.sh");
+  {
+    std::ofstream out(file);
+    out << "set -u\nip link set lo up\nF='" << kFirefleet << "'\n" << script << "\n";
+  }
+  const int rc = std::system(("unshare -n bash " + file).c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Per topic: the samples of each instance (keyed topics) or all of them (unkeyed), in order.
+using SampleSets = std::map<std::string, std::map<std::vector<std::uint8_t>, std::vector<std::vector<std::uint8_t>>>>;
+SampleSets Load(const std::string& path) {
+  static const std::set<std::string> kKeyed = {dds::kCameraTopic, dds::kBeaconTopic,
+                                               dds::kCommandTopic, dds::kStatusTopic,
+                                               dds::kRefillRequestTopic, dds::kRefillGrantTopic};
+  RecordingReader r(path);
+  SampleSets out;
+  r.ForEach([&](const RecordedSample& s) {
+    const std::string& topic = r.topics()[s.topic].name;
+    std::vector<std::uint8_t> key;
+    // The key (agent_id) is the first member, right after the 4-byte encapsulation header.
+    if (kKeyed.count(topic) && s.data.size() >= 8) key.assign(s.data.begin() + 4, s.data.begin() + 8);
+    out[topic][key].push_back(s.data);
+    return true;
+  });
+  return out;
+}
+
+TEST(RecordReplay, RecordReplayRecordGivesTheSameSamples) {
+  const std::string a = TempPath("a.db"), b = TempPath("b.db");
+  core::WorldConfig config;
+  config.agents = 4;
+  // About 3,000 samples per second, several times a 10-agent launch run.
+  const testing::SyntheticRun run = testing::WriteSyntheticRecording(a, config, 3, 4'000'000);
+  const int d = Domain(0);
+  const int rc = RunIsolated(
+      "$F record --domain " + std::to_string(d) + " --out " + b +
+      " --overwrite --until-result --duration 40 > " + b + ".log 2>&1 &\nR=$!\n"
+      "$F replay --domain " + std::to_string(d) + " --in " + a + " --speed 1 --wait 10 > " + a +
+      ".log 2>&1\nP=$?\nwait $R\nexit $((P + $?))");
+  if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
+  ASSERT_EQ(rc, 0) << Slurp(a + ".log") << Slurp(b + ".log");
+  const SampleSets want = Load(a), got = Load(b);
+  EXPECT_EQ(RecordingReader(b).CountSamples(), run.samples);
+  ASSERT_EQ(want.size(), got.size());
+  for (const auto& [topic, instances] : want) {
+    ASSERT_TRUE(got.count(topic)) << topic;
+    EXPECT_EQ(instances.size(), got.at(topic).size()) << topic;
+    size_t want_n = 0, got_n = 0;
+    for (const auto& [key, v] : instances) want_n += v.size();
+    for (const auto& [key, v] : got.at(topic)) got_n += v.size();
+    EXPECT_TRUE(instances == got.at(topic))
+        << "samples differ on " << topic << ": " << want_n << " recorded, " << got_n
+        << " re-recorded";
+  }
+}
+
+TEST(RecordReplay, KilledRecorderKeepsWhatItCommitted) {
+  const std::string a = TempPath("long.db"), c = TempPath("killed.db");
+  core::WorldConfig config;
+  const testing::SyntheticRun run = testing::WriteSyntheticRecording(a, config, 3, 20'000'000);
+  const int d = Domain(1);
+  // Kill the recorder early in a ~4.5 s replay.
+  const int rc = RunIsolated(
+      "$F record --domain " + std::to_string(d) + " --out " + c +
+      " --overwrite --commit-ms 100 > " + c + ".log 2>&1 &\nR=$!\n"
+      "$F replay --domain " + std::to_string(d) + " --in " + a +
+      " --wait 10 --linger 0 > /dev/null 2>&1 &\nP=$!\n"
+      // Kill once the write-ahead log holds some 100 kB of committed samples.
+      "for i in $(seq 200); do [ \"$(stat -c %s " + c + "-wal 2>/dev/null || echo 0)\" -gt 100000 ] && break; "
+      "sleep 0.05; done\nkill -9 $R\nkill $P\nwait $P\nexit 0");
+  if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
+  ASSERT_EQ(rc, 0);
+  RecordingReader r(c);
+  const std::int64_t n = r.CountSamples();
+  EXPECT_GT(n, 100);
+  EXPECT_LT(n, run.samples);
+  // What survived decodes and draws: frames of the start of the episode.
+  const EpisodeView view = ViewOfRecording(r);
+  EXPECT_GE(view.forests.size(), 1u);
+  EXPECT_EQ(view.agents(), config.agents);
+}
+
+TEST(Monitor, ScreenUnderTmuxShowsTheAgents) {
+  if (std::system("command -v tmux >/dev/null 2>&1") != 0) GTEST_SKIP() << "tmux not installed";
+  const std::string a = TempPath("mon.db"), screen = TempPath("screen.txt");
+  core::WorldConfig config;
+  config.agents = 6;
+  testing::WriteSyntheticRecording(a, config, 4, 3'000'000);
+  const int d = Domain(2);
+  const std::string sock = "firefleet_viz_test_" + std::to_string(getpid());
+  const int rc = RunIsolated(
+      "tmux -L " + sock + " -f /dev/null new-session -d -x 150 -y 90 \"$F monitor --domain " +
+      std::to_string(d) + " --duration 20 --until-result; sleep 30\"\n"
+      "$F replay --domain " + std::to_string(d) + " --in " + a + " --wait 10 > /dev/null 2>&1\n"
+      "sleep 1.6\ntmux -L " + sock + " capture-pane -p > " + screen + "\n"
+      "tmux -L " + sock + " kill-server\nexit 0");
+  if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
+  ASSERT_EQ(rc, 0);
+  const std::string text = Slurp(screen);
+  EXPECT_NE(text.find("agent  pos"), std::string::npos) << text;
+  for (int k = 0; k < config.agents; ++k) {
+    EXPECT_NE(text.find("    " + std::to_string(k) + "  ("), std::string::npos)
+        << "agent " << k << " missing:\n" << text;
+  }
+  EXPECT_NE(text.find("result: episode 0  seed 4"), std::string::npos) << text;
+  EXPECT_NE(text.find("forest t "), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace firefleet::viz
