@@ -102,25 +102,33 @@ TEST(Simulation, SameOptionsAndSeedGiveTheSameEpisode) {
   EXPECT_EQ(a.on_fire, 0);
 }
 
+// Steps `sim` with the heuristic until the episode ends, calling `after_step()` after each step.
+template <typename AfterStep>
+void RunHeuristic(Simulation& sim, AfterStep after_step) {
+  HeuristicPolicy policy;
+  MoveChooser chooser;
+  std::vector<Move> moves;
+  while (!sim.Done()) {
+    chooser.Choose(sim.Sense(), policy, moves);
+    sim.Act(moves);
+    after_step();
+  }
+}
+
 TEST(Simulation, StationModeAgentsComeBackFull) {
   WorldConfig config;
   config.agents = 10;
   config.capacity = 2;
   config.refill = RefillMode::kStation;
   Simulation sim(config, 4);
-  HeuristicPolicy policy;
-  MoveChooser chooser;
-  std::vector<Move> moves;
   bool saw_return = false;
-  while (!sim.Done()) {
-    chooser.Choose(sim.Sense(), policy, moves);
-    sim.Act(moves);
+  RunHeuristic(sim, [&] {
     for (const AgentBrain& b : sim.brains()) {
       ASSERT_GE(b.tank(), 1);  // refilled at once, never observed empty
       ASSERT_LE(b.tank(), 2);
       if (sim.world().pose(b.id()) == config.station && !b.memory()) saw_return = true;
     }
-  }
+  });
   EXPECT_TRUE(saw_return);
 }
 
@@ -130,13 +138,7 @@ TEST(Simulation, NeverModeEmptiesTheTeamOverTime) {
   config.capacity = 1;
   config.refill = RefillMode::kNever;
   Simulation sim(config, 4);
-  HeuristicPolicy policy;
-  MoveChooser chooser;
-  std::vector<Move> moves;
-  while (!sim.Done()) {
-    chooser.Choose(sim.Sense(), policy, moves);
-    sim.Act(moves);
-  }
+  RunHeuristic(sim, [] {});
   int parked = 0;
   for (const AgentBrain& b : sim.brains()) {
     if (b.parked()) {
