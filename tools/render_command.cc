@@ -13,6 +13,17 @@
 #include "tools/world_options.h"
 
 namespace firefleet::tools {
+namespace {
+
+// The GIF shows only recent paths unless --trail was given: whole paths of a long episode
+// cover the lattice.
+viz::RenderOptions GifRenderOptions(viz::RenderOptions o, const po::variables_map& vm,
+                                    const viz::GifOptions& anim) {
+  if (!vm.count("trail") || vm["trail"].defaulted()) o.trail_steps = 6 * anim.steps_per_frame;
+  return o;
+}
+
+}  // namespace
 
 int RunRender(int argc, char** argv) {
   CommonOptions o;
@@ -35,6 +46,9 @@ int RunRender(int argc, char** argv) {
       ("delay-cs", po::value(&anim.delay_cs)->default_value(8), "GIF frame time, 1/100 s")
       ("tau", po::value(&at_tau), "draw the PNG at this agent step instead of the end")
       ("no-trajectories", po::bool_switch(&no_trajectories), "do not draw the agents' paths")
+      ("trail", po::value(&render.trail_steps)->default_value(0),
+       "draw only the last N agent steps of each path (0 = the whole path; default: the PNG "
+       "shows the whole path, the GIF the last 6 model updates)")
       ("title", po::value(&title), "header text (default: the options of the run)")
       ("recording", po::value(&recording),
        "draw an episode of this recording (firefleet record) instead of running one")
@@ -55,6 +69,9 @@ int RunRender(int argc, char** argv) {
   if (!vm.count("frame-steps")) anim.steps_per_frame = o.world.u_limit;
   render.trajectories = !no_trajectories;
   FIREFLEET_THROW_UNLESS(episode >= -1, "--episode must be >= 0, got ", episode);
+  FIREFLEET_THROW_UNLESS(render.trail_steps >= 0, "--trail must be >= 0, got ", render.trail_steps);
+  FIREFLEET_THROW_UNLESS(render.cell_px >= 2 && render.cell_px <= 64, "--cell-px must be 2..64, got ",
+                         render.cell_px);
 
   if (!recording.empty()) {
     const viz::RecordingReader reader(recording);
@@ -72,7 +89,7 @@ int RunRender(int argc, char** argv) {
       std::printf("png: %s\n", png.c_str());
     }
     if (!gif.empty()) {
-      const int frames = viz::WriteGif(view, gif, render, anim);
+      const int frames = viz::WriteGif(view, gif, GifRenderOptions(render, vm, anim), anim);
       std::printf("gif: %s (%d frames)\n", gif.c_str(), frames);
     }
     return 0;
@@ -100,7 +117,7 @@ int RunRender(int argc, char** argv) {
     std::printf("png: %s\n", png.c_str());
   }
   if (!gif.empty()) {
-    const int frames = viz::WriteGif(view, gif, render, anim);
+    const int frames = viz::WriteGif(view, gif, GifRenderOptions(render, vm, anim), anim);
     std::printf("gif: %s (%d frames)\n", gif.c_str(), frames);
   }
   nlohmann::json j = ToJson(r);

@@ -66,6 +66,7 @@ void CheckOptions(const RenderOptions& o) {
                          o.cell_px);
   FIREFLEET_THROW_UNLESS(o.margin_cells >= 0 && o.margin_cells <= 64,
                          "margin must be 0..64 cells, got ", o.margin_cells);
+  FIREFLEET_THROW_UNLESS(o.trail_steps >= 0, "--trail must be >= 0, got ", o.trail_steps);
   FIREFLEET_THROW_UNLESS(o.header_px >= 0 && o.header_px <= 200, "header must be 0..200 px, got ",
                          o.header_px);
 }
@@ -156,10 +157,11 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
     for (int k = 0; k < agents; ++k) {
       SetColour(cr, kAgentColours[k % kNumAgentColours]);
       core::Vec2i prev{};
-      for (std::int64_t i = 0; i <= last; ++i) {
+      const std::int64_t first = o.trail_steps > 0 ? std::max<std::int64_t>(0, last - o.trail_steps) : 0;
+      for (std::int64_t i = first; i <= last; ++i) {
         const core::Vec2i p = view.poses[static_cast<size_t>(i)][k];
         const core::Cell c = layout.CellOf(p);
-        const bool jump = i == 0 || std::abs(p.x - prev.x) > 1 || std::abs(p.y - prev.y) > 1;
+        const bool jump = i == first || std::abs(p.x - prev.x) > 1 || std::abs(p.y - prev.y) > 1;
         if (jump) {
           cairo_move_to(cr, layout.CentreX(c.col), layout.CentreY(c.row));
         } else {

@@ -30,6 +30,7 @@ struct RenderOptions {
   int margin_cells = 2;    // empty cells drawn around the lattice (agents may fly outside it)
   int max_outside = 12;    // agents farther than this many cells out are drawn at that distance
   bool trajectories = true;
+  int trail_steps = 0;     // draw only the last this many steps of each path (0 = all of it)
   bool antialias = true;   // the GIF is always drawn without, so it needs no dithering
   int header_px = 24;      // text strip above the lattice (0 = none)
 };
