@@ -14,6 +14,7 @@
 
 #include "runtime/dds/topics.h"
 #include "tests/viz/synthetic_recording.h"
+#include "tests/viz/temp_dir.h"
 #include "tools/viz/dds/recording_view.h"
 #include "tools/viz/dds/topic_bridge.h"
 #include "tools/viz/recording.h"
@@ -23,12 +24,7 @@ namespace {
 
 const std::string kFirefleet = FIREFLEET_BIN;
 
-std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("firefleet_dds_process_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("dds", name); }
 
 // A domain id no other test of this run uses.
 int Domain(int offset) { return 100 + (getpid() % 20) * 5 + offset; }

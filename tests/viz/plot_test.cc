@@ -9,17 +9,13 @@
 #include <string>
 
 #include "runtime/core/check.h"
+#include "tests/viz/temp_dir.h"
 #include "tools/viz/plots.h"
 
 namespace firefleet::viz {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("firefleet_plot_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("plot", name); }
 
 unsigned PixelAt(cairo_surface_t* s, int x, int y) {
   const unsigned char* d = cairo_image_surface_get_data(s);

@@ -12,6 +12,7 @@
 #include "runtime/core/check.h"
 #include "runtime/dds/topics.h"
 #include "tests/viz/synthetic_recording.h"
+#include "tests/viz/temp_dir.h"
 #include "tools/viz/dds/monitor_state.h"
 #include "tools/viz/dds/recording_view.h"
 #include "tools/viz/dds/topic_bridge.h"
@@ -21,12 +22,7 @@
 namespace firefleet::viz {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("firefleet_recording_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("recording", name); }
 
 std::string ErrorOf(const std::function<void()>& f) {
   try {

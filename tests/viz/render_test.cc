@@ -13,6 +13,7 @@
 #include "runtime/core/check.h"
 #include "runtime/core/simulator.h"
 #include "tests/viz/gif_decoder.h"
+#include "tests/viz/temp_dir.h"
 #include "tools/viz/episode_renderer.h"
 
 namespace firefleet::viz {
@@ -20,12 +21,7 @@ namespace {
 
 using core::Tree;
 
-std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("firefleet_viz_test_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+std::string TempPath(const std::string& name) { return testing::TempPath("render", name); }
 
 // The uncontrolled fire (no agents) on 50 x 50, seed 7.
 EpisodeView NoAgentEpisode(core::WorldConfig* config_out = nullptr) {
