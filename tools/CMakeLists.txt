@@ -14,6 +14,7 @@ add_executable(firefleet
   render_command.cc
   sim_command.cc
   table2_command.cc
+  train_command.cc
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)
 target_link_libraries(firefleet PRIVATE firefleet_dds_options)  # launch

@@ -14,5 +14,6 @@ int RunPlot(int argc, char** argv);
 int RunRecord(int argc, char** argv);
 int RunReplay(int argc, char** argv);
 int RunMonitor(int argc, char** argv);
+int RunTrain(int argc, char** argv);
 
 }  // namespace firefleet::tools

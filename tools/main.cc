@@ -28,6 +28,7 @@ constexpr Command kCommands[] = {
     {"record", "record every firefleet topic into one SQLite file", firefleet::tools::RunRecord},
     {"replay", "publish a recording back at 1x or faster", firefleet::tools::RunReplay},
     {"monitor", "live terminal view of a running deployment", firefleet::tools::RunMonitor},
+    {"train", "MADQN training (writes a model file)", firefleet::tools::RunTrain},
 };
 
 void PrintUsage(std::FILE* out) {

@@ -36,7 +36,7 @@ DqnLearner::DqnLearner(const LearnerOptions& options, core::Rng& init_rng)
       ws_online_(online_, options.batch),
       ws_next_(online_, options.batch),
       ws_target_(online_, options.batch),
-      grad_(online_.num_params()),
+      grad_(VectorXf::Zero(online_.num_params())),
       actions_(options.batch),
       rewards_(options.batch),
       discounts_(options.batch),
@@ -76,8 +76,9 @@ double DqnLearner::Update(core::Rng& rng) {
   online_.Forward(n, ws_online_);
   const double loss = TdLoss(std::as_const(ws_online_).output(n), actions_, targets_,
                              options_.huber, ws_online_.output_grad(n));
-  online_.Backward(n, ws_online_, grad_);
-  adam_.Step(online_.params(), grad_);
+  const std::span<float> grad(grad_.data(), static_cast<size_t>(grad_.size()));
+  online_.Backward(n, ws_online_, grad);
+  adam_.Step(online_.params(), grad);
 
   ++updates_;
   if (updates_ % options_.target_sync == 0) SyncTarget();

@@ -56,7 +56,7 @@ class DqnLearner {
   MlpWorkspace ws_online_;   // Q(s, .) and back-propagation
   MlpWorkspace ws_next_;     // online Q(s', .) for Double DQN
   MlpWorkspace ws_target_;   // target Q(s', .)
-  std::vector<float> grad_;
+  VectorXf grad_;  // aligned like the parameters, so results do not depend on heap layout
   std::vector<int> actions_;
   std::vector<float> rewards_;
   std::vector<float> discounts_;

@@ -27,19 +27,23 @@ TrainConfig TrainConfig::Plus() {
   TrainConfig c;
   c.algo = "madqn-plus";
   c.layout = FeatureLayout::kExtended;
-  c.hidden = {128, 128};
+  c.hidden = {64, 64};
   c.team_sizes = {10, 10, 50};
   c.fire_sizes = {4, 4, 10};
-  c.episodes = 150;
+  c.episodes = 300;
   c.runs = 3;
   c.huber = true;
   c.double_dqn = true;
   c.n_step = 3;
   c.learning_rate = 2.5e-4f;
   c.target_sync = 2000;
-  c.validate_every = 5;
-  c.validate_after = 30;
+  c.validate_every = 10;
+  c.validate_after = 60;
   c.validation_episodes = 100;
+  c.final_candidates = 4;
+  c.final_validation_episodes = 300;
+  c.threads = 2;
+  // Validation cells: Table II cells the selection can move (the paper's MADQN win as target).
   using core::RefillMode;
   c.validation_cells = {
       {10, 4, 0, RefillMode::kStation, 0.2763, 0.9048, 0.550},
@@ -47,7 +51,6 @@ TrainConfig TrainConfig::Plus() {
       {10, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.045},
       {50, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.672},
       {10, 4, 10, RefillMode::kLegacy, 0.2763, 0.9048, 0.212},
-      {50, 4, 10, RefillMode::kLegacy, 0.3, 0.92, 0.589},
   };
   return c;
 }
@@ -83,6 +86,12 @@ void TrainConfig::Validate() const {
   FIREFLEET_THROW_UNLESS(validate_every >= 0, "validate-every must be >= 0, got ", validate_every);
   FIREFLEET_THROW_UNLESS(validate_every == 0 || !validation_cells.empty(),
                          "validation needs at least one validation cell");
+  FIREFLEET_THROW_UNLESS(final_candidates >= 1, "final candidates must be >= 1, got ",
+                         final_candidates);
+  FIREFLEET_THROW_UNLESS(final_validation_episodes >= 0,
+                         "final validation episodes must be >= 0, got ", final_validation_episodes);
+  FIREFLEET_THROW_UNLESS(wasted_drop_penalty >= 0.0, "wasted-drop penalty must be >= 0, got ",
+                         wasted_drop_penalty);
   FIREFLEET_THROW_UNLESS(validation_episodes >= 1, "validation episodes must be >= 1, got ",
                          validation_episodes);
 }
@@ -133,7 +142,9 @@ std::string Describe(const TrainConfig& c) {
       << v.capacity << " refill " << core::RefillModeName(v.refill) << " p_spread " << v.p_spread
       << " beta " << v.beta << " target_win " << v.target_win << "\n";
   }
-  o << "threads = " << c.threads << "\n";
+  o << "final_candidates = " << c.final_candidates << "\n"
+    << "final_validation_episodes = " << c.final_validation_episodes << "\n"
+    << "threads = " << c.threads << "\n";
   return o.str();
 }
 
@@ -473,6 +484,27 @@ QModel MakeModel(const TrainConfig& c, const Mlp& net, const std::string& extra)
   return m;
 }
 
+// A validated network kept for the final selection.
+struct Candidate {
+  double score = 0.0;  // screening score
+  int run = 0;
+  int episode = 0;
+  std::vector<float> params;
+};
+
+// Selection score of per-cell win fractions: the mean margin over the targets minus the mean
+// shortfall, so a cell below its target costs twice what a cell above it earns.
+double SelectionScore(const TrainConfig& config, const std::vector<double>& wins) {
+  double margin = 0.0;
+  double shortfall = 0.0;
+  for (size_t i = 0; i < wins.size(); ++i) {
+    const double d = wins[i] - config.validation_cells[i].target_win;
+    margin += d;
+    shortfall += std::max(0.0, -d);
+  }
+  return (margin - shortfall) / std::max<size_t>(1, wins.size());
+}
+
 }  // namespace
 
 TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
@@ -485,8 +517,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
   }();
 
   TrainResult result;
-  bool have_best = false;
-  std::vector<float> best_params;
+  std::vector<Candidate> pool;  // best screening scores, at most final_candidates, best first
   int first_run = 0;
   double wall_before = 0.0;
   std::int64_t updates_done = 0;  // updates of finished runs
@@ -516,13 +547,16 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       wall_before = c.Get<double>();
       updates_done = c.Get<std::int64_t>();
       result.episodes = c.Get<std::int32_t>();
-      have_best = c.Get<std::uint8_t>() != 0;
-      result.best_score = c.Get<double>();
-      result.best_run = c.Get<std::int32_t>();
-      result.best_episode = c.Get<std::int32_t>();
-      const auto n = c.Get<std::uint64_t>();
-      best_params.resize(n);
-      c.GetRaw(best_params.data(), n * sizeof(float));
+      const auto n = c.Get<std::uint32_t>();
+      for (std::uint32_t k = 0; k < n; ++k) {
+        Candidate cand;
+        cand.score = c.Get<double>();
+        cand.run = c.Get<std::int32_t>();
+        cand.episode = c.Get<std::int32_t>();
+        cand.params.resize(c.Get<std::uint64_t>());
+        c.GetRaw(cand.params.data(), cand.params.size() * sizeof(float));
+        pool.push_back(std::move(cand));
+      }
       run = std::make_unique<Run>(config, first_run);
       run->Load(c);
     }
@@ -536,12 +570,14 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
     b.Put<double>(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     b.Put<std::int64_t>(updates_done);
     b.Put<std::int32_t>(result.episodes);
-    b.Put<std::uint8_t>(have_best ? 1 : 0);
-    b.Put<double>(result.best_score);
-    b.Put<std::int32_t>(result.best_run);
-    b.Put<std::int32_t>(result.best_episode);
-    b.Put<std::uint64_t>(best_params.size());
-    b.PutRaw(best_params.data(), best_params.size() * sizeof(float));
+    b.Put<std::uint32_t>(static_cast<std::uint32_t>(pool.size()));
+    for (const Candidate& cand : pool) {
+      b.Put<double>(cand.score);
+      b.Put<std::int32_t>(cand.run);
+      b.Put<std::int32_t>(cand.episode);
+      b.Put<std::uint64_t>(cand.params.size());
+      b.PutRaw(cand.params.data(), cand.params.size() * sizeof(float));
+    }
     run->Save(b);
     b.Put<std::uint64_t>(Fnv1a64(b.data));
     const std::string tmp = hooks.checkpoint_path + ".tmp";
@@ -555,22 +591,18 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
                            "cannot rename ", tmp, " to ", hooks.checkpoint_path);
   };
 
-  // Greedy validation of the current online network on held-out seeds.
-  auto validate = [&](const Mlp& net, EpisodeStats& s) {
+  // Greedy evaluation of `net` on every validation cell (held-out seeds from `seed`).
+  auto validate = [&](const Mlp& net, std::uint64_t seed, int episodes) {
     auto model = std::make_shared<const QModel>(MakeModel(config, net, ""));
     const core::PolicyFactory factory = [model] { return std::make_unique<MadqnPolicy>(model); };
-    double score = 0.0;
+    std::vector<double> wins;
     for (size_t i = 0; i < config.validation_cells.size(); ++i) {
-      const ValidationCell& v = config.validation_cells[i];
       const core::EvalSummary e =
-          core::Evaluate(ValidationWorld(config, v), factory,
-                         config.validation_seed + 1'000'000 * i, config.validation_episodes,
-                         config.threads);
-      s.validation_wins.push_back(e.win);
-      score += e.win - v.target_win;
+          core::Evaluate(ValidationWorld(config, config.validation_cells[i]), factory,
+                         seed + 1'000'000 * i, episodes, config.threads);
+      wins.push_back(e.win);
     }
-    s.validated = true;
-    s.validation_score = score / config.validation_cells.size();
+    return wins;
   };
 
   Mlp last_net(std::vector<int>{1, 1});
@@ -585,15 +617,18 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       ++result.episodes;
       if (config.validate_every > 0 && s.episode >= config.validate_after &&
           (s.episode % config.validate_every == 0 || s.episode == config.episodes)) {
-        validate(run->learner().online(), s);
-        if (!have_best || s.validation_score > result.best_score) {
-          have_best = true;
-          s.new_best = true;
-          result.best_score = s.validation_score;
-          result.best_run = r;
-          result.best_episode = s.episode;
+        s.validation_wins =
+            validate(run->learner().online(), config.validation_seed, config.validation_episodes);
+        s.validated = true;
+        s.validation_score = SelectionScore(config, s.validation_wins);
+        s.new_best = pool.empty() || s.validation_score > pool.front().score;
+        const int keep = std::max(1, config.final_candidates);
+        if (static_cast<int>(pool.size()) < keep || s.validation_score > pool.back().score) {
           const std::span<const float> p = run->learner().online().params();
-          best_params.assign(p.begin(), p.end());
+          pool.push_back({s.validation_score, r, s.episode, {p.begin(), p.end()}});
+          std::stable_sort(pool.begin(), pool.end(),
+                           [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+          if (static_cast<int>(pool.size()) > keep) pool.pop_back();
         }
       }
       if (hooks.on_episode) hooks.on_episode(s);
@@ -607,19 +642,42 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
     run.reset();
   }
 
-  result.updates = updates_done;
-  result.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (have_best) {
-    Mlp best = last_net;
-    std::copy(best_params.begin(), best_params.end(), best.params().begin());
+  // ---- final selection: re-evaluate the pool on fresh validation seeds, keep the best ----
+  std::ostringstream extra;
+  if (!pool.empty()) {
+    Mlp net = last_net;
+    double best = 0.0;
+    int best_k = -1;
+    for (size_t k = 0; k < pool.size(); ++k) {
+      std::copy(pool[k].params.begin(), pool[k].params.end(), net.params().begin());
+      const std::vector<double> final_wins =
+          config.final_validation_episodes > 0
+              ? validate(net, config.validation_seed + 500'000, config.final_validation_episodes)
+              : std::vector<double>{};
+      const double score = final_wins.empty() ? pool[k].score : SelectionScore(config, final_wins);
+      extra << "candidate = run " << pool[k].run << " episode " << pool[k].episode
+            << " screening " << pool[k].score << " final " << score << " wins";
+      for (const double w : final_wins) extra << " " << w;
+      extra << "\n";
+      if (hooks.on_candidate) hooks.on_candidate(pool[k].run, pool[k].episode, pool[k].score, score, final_wins);
+      if (best_k < 0 || score > best) {
+        best = score;
+        best_k = static_cast<int>(k);
+      }
+    }
+    std::copy(pool[best_k].params.begin(), pool[best_k].params.end(), net.params().begin());
     result.selected = true;
-    std::ostringstream extra;
+    result.best_score = best;
+    result.best_run = pool[best_k].run;
+    result.best_episode = pool[best_k].episode;
     extra << "selected = run " << result.best_run << " episode " << result.best_episode
-          << " validation_score " << result.best_score << "\n";
-    result.model = MakeModel(config, best, extra.str());
+          << " score " << best << "\n";
+    result.model = MakeModel(config, net, extra.str());
   } else {
     result.model = MakeModel(config, last_net, "selected = final network of the last run\n");
   }
+  result.updates = updates_done;
+  result.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

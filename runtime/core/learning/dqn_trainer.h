@@ -72,6 +72,8 @@ struct TrainConfig {
   int validation_episodes = 100;       // per cell
   std::uint64_t validation_seed = 1'000'000'000;  // disjoint from evaluation seeds 0..
   std::vector<ValidationCell> validation_cells;
+  int final_candidates = 4;            // best screened networks re-evaluated at the end
+  int final_validation_episodes = 300; // per cell, on fresh seeds; 0 = trust the screening
   int threads = 1;                     // worker threads for validation episodes
 
   // The faithful SPEC §3 configuration ("madqn-paper").
@@ -99,7 +101,7 @@ struct EpisodeStats {
   std::int64_t updates = 0;    // gradient updates so far in this run
   double updates_per_s = 0.0;  // over this episode
   bool validated = false;
-  double validation_score = 0.0;               // mean over cells of (win - target_win)
+  double validation_score = 0.0;               // SelectionScore of validation_wins
   std::vector<double> validation_wins;         // per validation cell
   bool new_best = false;
 };
@@ -120,9 +122,15 @@ struct TrainHooks {
   std::string checkpoint_path;    // empty = no checkpoints
   int checkpoint_every = 10;      // episodes
   bool resume = false;            // continue from checkpoint_path if it exists
+  // Final selection: run, episode, screening score, final score, final per-cell wins.
+  std::function<void(int, int, double, double, const std::vector<double>&)> on_candidate;
 };
 
 // Runs config.runs independent trainings and returns the selected (or the last final) network.
+// With validation on, every validate_every episodes the greedy network plays
+// validation_episodes held-out episodes per validation cell; the final_candidates best by
+// SelectionScore are re-evaluated on final_validation_episodes fresh seeds per cell and the best
+// of those is returned. Score = mean(win - target) - mean(max(0, target - win)).
 TrainResult Train(const TrainConfig& config, const TrainHooks& hooks = {});
 
 }  // namespace firefleet::learning

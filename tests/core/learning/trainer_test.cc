@@ -1,0 +1,132 @@
+// The forest trainer: a fixed seed replays bit for bit, a resumed training equals an
+// uninterrupted one, and configuration errors are named.
+#include "runtime/core/learning/dqn_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "runtime/core/check.h"
+
+namespace firefleet::learning {
+namespace {
+
+TrainConfig Tiny() {
+  TrainConfig c = TrainConfig::Plus();
+  c.hidden = {16};
+  c.episodes = 4;
+  c.runs = 2;
+  c.t_limit = 15;
+  c.team_sizes = {3, 5};
+  c.fire_sizes = {4};
+  c.prefill = 100;
+  c.replay_capacity = 5000;
+  c.epsilon_updates = 200;
+  c.target_sync = 50;
+  c.validate_every = 2;
+  c.validate_after = 2;
+  c.validation_episodes = 2;
+  c.final_validation_episodes = 2;
+  c.final_candidates = 2;
+  c.threads = 1;
+  c.validation_cells.resize(2);
+  for (ValidationCell& v : c.validation_cells) v.agents = 3;
+  return c;
+}
+
+std::vector<std::uint8_t> Params(const TrainResult& r) {
+  return SerializeModel(r.model);
+}
+
+TEST(Train, FixedSeedReplaysExactly) {
+  const TrainResult a = Train(Tiny());
+  const TrainResult b = Train(Tiny());
+  EXPECT_EQ(a.model.notes, b.model.notes);
+  EXPECT_TRUE(std::equal(a.model.net.params().begin(), a.model.net.params().end(),
+                         b.model.net.params().begin()));
+  EXPECT_EQ(Params(a), Params(b));
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_EQ(a.episodes, 8);
+  EXPECT_TRUE(a.selected);
+  TrainConfig other = Tiny();
+  other.seed = 1;
+  EXPECT_NE(Params(Train(other)), Params(a));
+}
+
+TEST(Train, ResumeFromACheckpointEqualsAnUninterruptedRun) {
+  const std::string ckpt = ::testing::TempDir() + "/train_resume.ckpt";
+  std::remove(ckpt.c_str());
+  const TrainResult full = Train(Tiny());
+
+  // Stop after the first checkpoint by training a shorter schedule that writes the same state:
+  // run the same configuration with a hook that aborts after episode 3 of run 1.
+  TrainHooks hooks;
+  hooks.checkpoint_path = ckpt;
+  hooks.checkpoint_every = 1;
+  int seen = 0;
+  hooks.on_episode = [&](const EpisodeStats&) {
+    if (++seen == 3) throw std::runtime_error("interrupted");
+  };
+  EXPECT_THROW(Train(Tiny(), hooks), std::runtime_error);
+  TrainHooks resume;
+  resume.checkpoint_path = ckpt;
+  resume.checkpoint_every = 1;
+  resume.resume = true;
+  const TrainResult resumed = Train(Tiny(), resume);
+  EXPECT_EQ(Params(resumed), Params(full));
+  EXPECT_EQ(resumed.updates, full.updates);
+  EXPECT_EQ(resumed.episodes, full.episodes);
+
+  // A checkpoint of another configuration is refused.
+  TrainConfig other = Tiny();
+  other.learning_rate = 1e-3f;
+  EXPECT_THROW(Train(other, resume), Error);
+  std::remove(ckpt.c_str());
+}
+
+TEST(Train, ModelNotesRecordTheHyperParameters) {
+  const TrainResult r = Train(Tiny());
+  EXPECT_NE(r.model.notes.find("algo = madqn-plus"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("selected = run"), std::string::npos);
+  EXPECT_EQ(r.model.layout, FeatureLayout::kExtended);
+}
+
+TEST(TrainConfig, BadValuesAreNamed) {
+  TrainConfig c = Tiny();
+  c.n_step = 0;
+  try {
+    c.Validate();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("n-step"), std::string::npos);
+  }
+  c = Tiny();
+  c.team_sizes.clear();
+  EXPECT_THROW(c.Validate(), Error);
+  c = Tiny();
+  c.gamma = 1.5f;
+  EXPECT_THROW(c.Validate(), Error);
+}
+
+TEST(TrainConfig, PaperConfigurationIsSpecSection3) {
+  const TrainConfig c = TrainConfig::Paper();
+  EXPECT_EQ(c.episodes, 110);
+  EXPECT_EQ(c.replay_capacity, 1'000'000);
+  EXPECT_EQ(c.prefill, 5000);
+  EXPECT_EQ(c.batch, 32);
+  EXPECT_FLOAT_EQ(c.learning_rate, 1e-4f);
+  EXPECT_FLOAT_EQ(c.gamma, 0.95f);
+  EXPECT_EQ(c.target_sync, 6000);
+  EXPECT_EQ(c.epsilon_updates, 20000);
+  EXPECT_DOUBLE_EQ(c.epsilon_end, 0.15);
+  EXPECT_FALSE(c.huber);
+  EXPECT_FALSE(c.double_dqn);
+  EXPECT_EQ(c.n_step, 1);
+  EXPECT_EQ(c.team_sizes, std::vector<int>{10});
+  EXPECT_EQ(c.fire_sizes, std::vector<int>{4});
+  EXPECT_EQ(c.layout, FeatureLayout::kPaper);
+  EXPECT_EQ(c.validate_every, 0);
+}
+
+}  // namespace
+}  // namespace firefleet::learning
