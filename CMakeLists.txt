@@ -59,3 +59,8 @@ add_subdirectory(tools)
 if(FIREFLEET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# ---- install rules and Debian packages (cpack -G DEB) ------------------------------------------
+if(FIREFLEET_WITH_DDS)
+  include(cmake/packaging.cmake)
+endif()
