@@ -2,6 +2,7 @@
 # RAII readers and writers, topic names and QoS, conversions and validation of messages.
 add_library(firefleet_dds
   convert.cc
+  fault_transport.cc
   participant.cc
   stop_signal.cc
   topics.cc

@@ -18,7 +18,10 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
        "Fast DDS XML profile file (default: $FIREFLEET_DDS_PROFILE or "
        "deploy/profiles/firefleet_local.xml)")
       ("profile-name", po::value(&out.profile_name)->default_value(kDefaultProfileName),
-       "participant profile in that file (firefleet_local | firefleet_ds_client)");
+       "participant profile in that file (firefleet_local | firefleet_ds_client)")
+      ("faults", po::value(&out.faults)->default_value(""),
+       "inject faults on every RTPS message sent: delay=MS,jitter=MS,loss=PCT,dup=PCT,seed=N "
+       "(default: $FIREFLEET_FAULTS)");
   // clang-format on
 }
 

@@ -8,7 +8,7 @@
 
 namespace firefleet::dds {
 
-// Adds --domain, --profile and --profile-name, bound to `out`.
+// Adds --domain, --profile, --profile-name and --faults, bound to `out`.
 void AddDdsOptions(boost::program_options::options_description& desc, ParticipantOptions& out);
 
 // Parses argv into `vm` (unknown options are errors). Returns false when --help was given, after

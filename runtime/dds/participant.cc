@@ -22,6 +22,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "runtime/core/check.h"
+#include "runtime/dds/fault_transport.h"
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -82,6 +83,7 @@ Participant::Participant(const ParticipantOptions& options)
           ReturnCode_t::RETCODE_OK,
       "no participant profile '", options.profile_name, "' in '", file, "'");
   qos.name(options.name);
+  faults_ = ChainFaultTransports(FaultSpecFromFlagOrEnv(options.faults), qos);
   impl_->participant = factory->create_participant(options.domain_id, qos);
   FIREFLEET_THROW_UNLESS(impl_->participant != nullptr, "cannot create DDS participant on domain ",
                          options.domain_id, " with profile '", options.profile_name, "'");
@@ -94,6 +96,7 @@ Participant::Participant(const ParticipantOptions& options)
 Participant::~Participant() {
   if (impl_->participant == nullptr) return;
   impl_->participant->delete_contained_entities();
+  if (faults_) faults_->Stop();  // before Fast DDS destroys the sender resources it holds
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
 

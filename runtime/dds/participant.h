@@ -11,6 +11,10 @@
 
 #include "runtime/dds/waker.h"
 
+namespace firefleet::dds {
+class FaultControl;
+}  // namespace firefleet::dds
+
 namespace eprosima::fastdds::dds {
 class TopicDataType;
 }  // namespace eprosima::fastdds::dds
@@ -27,6 +31,7 @@ struct ParticipantOptions {
   std::string profile_file;                         // empty = $FIREFLEET_DDS_PROFILE or default
   std::string profile_name = kDefaultProfileName;   // <participant profile_name=...>
   std::string name = "firefleet";                   // participant name seen by monitors
+  std::string faults;  // fault-injection spec (runtime/dds/fault_transport.h); "" = $FIREFLEET_FAULTS
 };
 
 // QoS of one topic, applied identically to its writers and readers.
@@ -60,6 +65,8 @@ class Participant {
   // Readers of this participant notify this waker when data or a match arrives.
   Waker& waker() { return waker_; }
   int domain_id() const { return domain_id_; }
+  // The fault transports of this participant (null when no faults are injected).
+  const std::shared_ptr<FaultControl>& faults() const { return faults_; }
 
   struct Impl;
   Impl& impl() { return *impl_; }
@@ -67,6 +74,7 @@ class Participant {
  private:
   int domain_id_;
   Waker waker_;
+  std::shared_ptr<FaultControl> faults_;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,25 @@
+# Fault-injection tests: the Fast DDS fault transport (delay, jitter, loss, duplication), and
+# fire_server restarts from a world checkpoint. Each test runs in its own network namespace
+# (tests/dds/in_netns.sh) on its own DDS domain.
+add_executable(fault_transport_test
+  fault_transport_test.cc
+)
+target_link_libraries(fault_transport_test PRIVATE firefleet_dds firefleet_core GTest::gtest_main)
+
+set(fault_transport_tests
+  FaultSpec.ParsesEveryKeyAndRejectsBadValues
+  FaultTransport.WithoutFaultsEverySampleArrivesQuickly
+  FaultTransport.DelayHoldsEveryMessage
+  FaultTransport.JitterSpreadsTheDelay
+  FaultTransport.LossDropsAboutThatFraction
+  FaultTransport.DuplicatesAreSentTwiceAndDeliveredOnce
+)
+foreach(name ${fault_transport_tests})
+  add_test(NAME ${name}
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:fault_transport_test>
+            --gtest_filter=${name})
+  # UDP on 127.0.0.1 only: the fault transport cannot chain on shared memory.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT
+    FIREFLEET_DDS_PROFILE=${PROJECT_SOURCE_DIR}/deploy/faultlab/firefleet_faults.xml)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60 LABELS faults)
+endforeach()
