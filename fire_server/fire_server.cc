@@ -107,18 +107,9 @@ struct FireServer::Impl {
     msg::AgentCommand c;
     dds::SampleMeta meta;
     while (command_reader.Take(c, &meta)) {
+      // Content first (id, episode, step, move), then who sent it.
       const dds::Reject r =
           dds::CheckCommand(c, episode, tau, static_cast<int>(slots.size()), limited);
-      if (r == dds::Reject::kUnknownAgent) {
-        rejects.Count(r, dds::kCommandTopic, "agent_id " + std::to_string(c.agent_id()));
-        continue;
-      }
-      Slot& s = slots[c.agent_id()];
-      if (!IsOwner(s, meta)) {
-        rejects.Count(dds::Reject::kNotOwner, dds::kCommandTopic,
-                      "agent_id " + std::to_string(c.agent_id()) + " from a non-owner");
-        continue;
-      }
       if (r != dds::Reject::kNone) {
         rejects.Count(r, dds::kCommandTopic,
                       "agent " + std::to_string(c.agent_id()) + " episode " +
@@ -126,6 +117,12 @@ struct FireServer::Impl {
                           " move (" + std::to_string(c.dx()) + "," + std::to_string(c.dy()) +
                           ") at episode " + std::to_string(episode) + " tau " +
                           std::to_string(tau));
+        continue;
+      }
+      Slot& s = slots[c.agent_id()];
+      if (!IsOwner(s, meta)) {
+        rejects.Count(dds::Reject::kNotOwner, dds::kCommandTopic,
+                      "agent_id " + std::to_string(c.agent_id()) + " from a non-owner");
         continue;
       }
       if (s.have_command) {

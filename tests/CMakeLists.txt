@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_subdirectory(core)
 add_subdirectory(viz)
+add_subdirectory(dds)
 if(FIREFLEET_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

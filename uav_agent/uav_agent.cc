@@ -256,14 +256,20 @@ struct UavAgent::Impl {
 
     // A pending refill: wait (bounded) for the station's answer; hover while there is none.
     if (brain->needs_refill()) {
-      if (!request_open) {
+      if (!request_open) {  // a refused request: ask again with a new sequence number
         ++request_seq;
         request_open = true;
         answer = GrantAnswer::kNone;
+        SendRefillRequest(tau);
       }
-      SendRefillRequest(tau);
-      WaitFor([&] { return answer != GrantAnswer::kNone; },
-              Clock::now() + milliseconds(options.refill_wait_ms), stop);
+      // The request went out with the command that emptied the tank; its answer is usually
+      // here already. Ask again only if half the wait passes without one (station restarted).
+      const auto answered = [&] { return answer != GrantAnswer::kNone; };
+      WaitFor(answered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      if (!answered()) {
+        SendRefillRequest(tau);
+        WaitFor(answered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      }
       if (answer == GrantAnswer::kGranted) {
         brain->Refill();
         ++stats.refills;

@@ -12,7 +12,10 @@
 namespace firefleet::dds {
 
 namespace {
-// Content filters (the camera topic's "agent_id = %0") need the TypeObjects registered.
+// Content filters (the camera topic's "agent_id = %0") need the TypeObjects registered
+// locally. They are not sent in discovery (auto_fill_* off): Fast DDS 2.9 crashed in
+// PDP::check_and_notify_type_discovery -> DynamicType::get_all_members building a remote
+// type from them (seen in about 1 of 10 runs).
 void RegisterTypeObjects() {
   static const bool done = [] {
     ::registeragentTypes();
@@ -29,7 +32,10 @@ void RegisterTypeObjects() {
   template <>                                                   \
   eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::T>() { \
     RegisterTypeObjects();                                      \
-    return new msg::T##PubSubType();                            \
+    auto* type = new msg::T##PubSubType();                      \
+    type->auto_fill_type_object(false);                         \
+    type->auto_fill_type_information(false);                    \
+    return type;                                                \
   }
 
 FIREFLEET_TOPIC_TYPE(WorldTick)

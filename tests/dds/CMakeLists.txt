@@ -1,0 +1,32 @@
+# DDS runtime tests: validation unit tests, and multi-process tests that start the real
+# binaries (each in a private network namespace where allowed, on its own DDS domain).
+add_executable(dds_convert_test
+  convert_test.cc
+)
+target_link_libraries(dds_convert_test PRIVATE firefleet_dds GTest::gtest_main)
+gtest_discover_tests(dds_convert_test)
+
+add_executable(dds_multiprocess_test
+  multiprocess_test.cc
+)
+target_link_libraries(dds_multiprocess_test
+  PRIVATE firefleet_dds firefleet_core nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(dds_multiprocess_test PRIVATE
+  FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
+add_dependencies(dds_multiprocess_test fire_server uav_agent base_station firefleet)
+
+# One ctest entry per test, each inside its own network namespace.
+set(dds_multiprocess_tests
+  BaseStationKilledWhileAgentsWaitThenRestarted
+  KilledAgentIsDroppedAndTheEpisodeStillCompletes
+  LateAgentIsWaitedForAndTheDigestMatches
+  LaunchedEpisodeMatchesInProcessDigest
+  LaunchedLimitedCapacityEpisodeMatchesInProcessDigest
+  RogueCommandsChangeNothing
+)
+foreach(name ${dds_multiprocess_tests})
+  add_test(NAME DdsRuntime.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh $<TARGET_FILE:dds_multiprocess_test>
+            --gtest_filter=DdsRuntime.${name})
+  set_tests_properties(DdsRuntime.${name} PROPERTIES TIMEOUT 240 LABELS dds)
+endforeach()

@@ -1,0 +1,143 @@
+// Validation of received samples (runtime/dds/convert.h): what the nodes accept and reject.
+#include "runtime/dds/convert.h"
+
+#include <gtest/gtest.h>
+
+namespace firefleet::dds {
+namespace {
+
+msg::AgentCommand Command(std::uint32_t id, std::uint32_t episode, std::int64_t tau, int dx,
+                          int dy) {
+  msg::AgentCommand c;
+  c.agent_id(id);
+  c.episode(episode);
+  c.tau(tau);
+  c.dx(static_cast<std::int16_t>(dx));
+  c.dy(static_cast<std::int16_t>(dy));
+  return c;
+}
+
+TEST(CheckCommand, AcceptsAValidCommand) {
+  EXPECT_EQ(CheckCommand(Command(3, 0, 7, -1, 1), 0, 7, 10, false), Reject::kNone);
+}
+
+TEST(CheckCommand, RejectsUnknownAgentIds) {
+  EXPECT_EQ(CheckCommand(Command(10, 0, 7, 0, 0), 0, 7, 10, false), Reject::kUnknownAgent);
+  EXPECT_EQ(CheckCommand(Command(0xffffffffu, 0, 7, 0, 0), 0, 7, 10, false),
+            Reject::kUnknownAgent);
+}
+
+TEST(CheckCommand, RejectsOtherStepsAndEpisodes) {
+  EXPECT_EQ(CheckCommand(Command(1, 0, 6, 0, 0), 0, 7, 10, false), Reject::kStaleTau);
+  EXPECT_EQ(CheckCommand(Command(1, 0, 8, 0, 0), 0, 7, 10, false), Reject::kFutureTau);
+  EXPECT_EQ(CheckCommand(Command(1, 1, 7, 0, 0), 0, 7, 10, false), Reject::kWrongEpisode);
+}
+
+TEST(CheckCommand, RejectsMovesOutOfRange) {
+  EXPECT_EQ(CheckCommand(Command(1, 0, 7, 2, 0), 0, 7, 10, false), Reject::kBadMove);
+  EXPECT_EQ(CheckCommand(Command(1, 0, 7, 0, -30000), 0, 7, 10, false), Reject::kBadMove);
+}
+
+TEST(CheckCommand, FlyingToTheStationNeedsALimitedTank) {
+  msg::AgentCommand c = Command(1, 0, 7, 0, 0);
+  c.to_station(true);
+  EXPECT_EQ(CheckCommand(c, 0, 7, 10, false), Reject::kBadValue);
+  EXPECT_EQ(CheckCommand(c, 0, 7, 10, true), Reject::kNone);
+}
+
+TEST(Command, RoundTripsEveryMove) {
+  for (int i = 0; i < core::kNumMoves; ++i) {
+    core::Decision d;
+    d.move = static_cast<core::Move>(i);
+    d.drop = i % 2 == 0;
+    d.to_station = i == 3;
+    const msg::AgentCommand m = ToCommand(2, 0, 5, d);
+    ASSERT_EQ(CheckCommand(m, 0, 5, 4, true), Reject::kNone);
+    const core::Decision back = ToDecision(m);
+    EXPECT_EQ(back.move, d.move);
+    EXPECT_EQ(back.drop, d.drop);
+    EXPECT_EQ(back.to_station, d.to_station);
+  }
+}
+
+TEST(CameraImage, RoundTripsAndRejectsBadImages) {
+  core::Image image;
+  for (int i = 0; i < 9; ++i) image.pixels[i] = static_cast<core::Tree>(i % 3);
+  msg::CameraImage m = ToCameraImage(4, 1, 9, {12, -3}, image);
+  core::Image back;
+  core::Vec2i p;
+  ASSERT_EQ(FromCameraImage(m, 4, 3, 3, &back, &p), Reject::kNone);
+  EXPECT_EQ(p, (core::Vec2i{12, -3}));
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(back.pixels[i], image.pixels[i]);
+
+  EXPECT_EQ(FromCameraImage(m, 5, 3, 3, &back, &p), Reject::kUnknownAgent);
+  EXPECT_EQ(FromCameraImage(m, 4, 5, 5, &back, &p), Reject::kBadSize);
+  msg::CameraImage bad = m;
+  bad.pixels()[4] = 7;
+  EXPECT_EQ(FromCameraImage(bad, 4, 3, 3, &back, &p), Reject::kBadValue);
+  bad = m;
+  bad.pixels().resize(4);
+  EXPECT_EQ(FromCameraImage(bad, 4, 3, 3, &back, &p), Reject::kBadSize);
+  bad = m;
+  bad.x(kMaxCoordinate + 1);
+  EXPECT_EQ(FromCameraImage(bad, 4, 3, 3, &back, &p), Reject::kBadValue);
+}
+
+TEST(CheckBeacon, RejectsOwnUnknownAndFarAwayBeacons) {
+  EXPECT_EQ(CheckBeacon(ToBeacon(2, 0, 3, {1, 1}), 0, 4, 1), Reject::kNone);
+  EXPECT_EQ(CheckBeacon(ToBeacon(1, 0, 3, {1, 1}), 0, 4, 1), Reject::kUnknownAgent);
+  EXPECT_EQ(CheckBeacon(ToBeacon(4, 0, 3, {1, 1}), 0, 4, 1), Reject::kUnknownAgent);
+  EXPECT_EQ(CheckBeacon(ToBeacon(2, 1, 3, {1, 1}), 0, 4, 1), Reject::kWrongEpisode);
+  EXPECT_EQ(CheckBeacon(ToBeacon(2, 0, 3, {kMaxCoordinate + 1, 1}), 0, 4, 1), Reject::kBadValue);
+}
+
+TEST(CheckForestFrame, AcceptsARealFrameAndRejectsInconsistentOnes) {
+  core::ForestParams params;
+  params.height = 6;
+  params.width = 5;
+  const core::Forest forest(params, std::vector<core::Cell>{{2, 2}});
+  msg::ForestFrame m = ToForestFrame(0, 0, forest);
+  EXPECT_EQ(CheckForestFrame(m), Reject::kNone);
+  m.width(6);
+  EXPECT_EQ(CheckForestFrame(m), Reject::kBadSize);
+  m = ToForestFrame(0, 0, forest);
+  m.cells()[0] = 3;
+  EXPECT_EQ(CheckForestFrame(m), Reject::kBadValue);
+}
+
+TEST(CheckRefill, RejectsMalformedRequestsAndOthersGrants) {
+  msg::RefillRequest req;
+  req.agent_id(3);
+  req.request_seq(1);
+  EXPECT_EQ(CheckRefillRequest(req), Reject::kNone);
+  req.request_seq(0);
+  EXPECT_EQ(CheckRefillRequest(req), Reject::kBadValue);
+  req.request_seq(1);
+  req.agent_id(kMaxAgents);
+  EXPECT_EQ(CheckRefillRequest(req), Reject::kUnknownAgent);
+
+  msg::RefillGrant g;
+  g.agent_id(3);
+  g.episode(0);
+  g.granted(true);
+  g.amount(10);
+  EXPECT_EQ(CheckRefillGrant(g, 3, 0), Reject::kNone);
+  EXPECT_EQ(CheckRefillGrant(g, 2, 0), Reject::kUnknownAgent);
+  EXPECT_EQ(CheckRefillGrant(g, 3, 1), Reject::kWrongEpisode);
+  g.amount(0);
+  EXPECT_EQ(CheckRefillGrant(g, 3, 0), Reject::kBadValue);
+}
+
+TEST(RejectLog, CountsByReason) {
+  RejectLog log("test");
+  log.Count(Reject::kBadMove, "t", "x");
+  log.Count(Reject::kBadMove, "t", "x");
+  log.Count(Reject::kStaleTau, "t", "x");
+  log.Count(Reject::kNone, "t", "ignored");
+  EXPECT_EQ(log.total(), 3u);
+  EXPECT_EQ(log.count(Reject::kBadMove), 2u);
+  EXPECT_EQ(log.Summary(), "stale_tau=1 bad_move=2");
+}
+
+}  // namespace
+}  // namespace firefleet::dds

@@ -1,0 +1,330 @@
+// Multi-process tests: the real fire_server, uav_agent and base_station binaries (and
+// `firefleet launch`) on a private DDS domain per test, inside a private network namespace
+// when the machine allows it (see in_netns.sh). They assert on what the processes publish and
+// report, against the in-process reference core::RunEpisode. Domains 201..206 (tests/viz uses
+// 100..199); in_netns.sh also gives each test a private /dev/shm where it can.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/core/policy.h"
+#include "runtime/core/simulator.h"
+#include "runtime/dds/topics.h"
+#include "tests/dds/process_test_util.h"
+
+namespace firefleet {
+namespace {
+
+using testing::BinDir;
+using testing::Process;
+using Clock = std::chrono::steady_clock;
+
+// The small world every test runs: 20 x 20 forest, 2 x 2 fire, 4 agents.
+struct World {
+  int agents = 4;
+  int capacity = 0;
+  long long seed = 1;
+};
+
+core::EpisodeResult InProcess(const World& w) {
+  core::WorldConfig c;
+  c.forest.height = c.forest.width = 20;
+  c.fires = 2;
+  c.agents = w.agents;
+  c.capacity = w.capacity;
+  core::HeuristicPolicy policy;
+  return core::RunEpisode(c, static_cast<std::uint64_t>(w.seed), &policy);
+}
+
+// Timeouts of one deployment (ms).
+struct Timeouts {
+  int beacon_wait = 1000;
+  int peer_timeout = 3000;
+  int refill_wait = 1000;
+  int command_timeout = 4000;
+  int agent_timeout = 5000;
+  int join_timeout = 30000;
+};
+
+std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& t,
+                                    const std::string& json) {
+  return {BinDir() + "/fire_server", "--forest", "20", "--fires", "2",
+          "--agents", std::to_string(w.agents), "--capacity", std::to_string(w.capacity),
+          "--seed", std::to_string(w.seed), "--domain", std::to_string(domain),
+          "--command-timeout", std::to_string(t.command_timeout),
+          "--agent-timeout", std::to_string(t.agent_timeout),
+          "--join-timeout", std::to_string(t.join_timeout), "--json", json};
+}
+
+std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Timeouts& t) {
+  return {BinDir() + "/uav_agent", "--id", std::to_string(id),
+          "--agents", std::to_string(w.agents), "--capacity", std::to_string(w.capacity),
+          "--domain", std::to_string(domain), "--beacon-wait", std::to_string(t.beacon_wait),
+          "--peer-timeout", std::to_string(t.peer_timeout),
+          "--refill-wait", std::to_string(t.refill_wait), "--verbose"};
+}
+
+std::vector<std::string> StationArgs(const World& w, int domain) {
+  return {BinDir() + "/base_station", "--capacity", std::to_string(std::max(1, w.capacity)),
+          "--domain", std::to_string(domain)};
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  return nlohmann::json::parse(testing::ReadFile(path));
+}
+
+// A DDS participant of the test itself, reading the clock and the agents' status.
+class Observer {
+ public:
+  explicit Observer(int domain)
+      : participant_([&] {
+          dds::ParticipantOptions o;
+          o.domain_id = domain;
+          o.name = "test_observer";
+          return o;
+        }()),
+        ticks_(participant_, dds::kTickTopic, dds::kTickQos),
+        status_(participant_, dds::kStatusTopic, dds::kStatusQos) {}
+
+  dds::Participant& participant() { return participant_; }
+
+  // Drains the readers; returns the latest tick's tau (-1 before the first tick).
+  std::int64_t Poll() {
+    msg::WorldTick t;
+    while (ticks_.Take(t)) tau_ = std::max<std::int64_t>(tau_, t.tau());
+    msg::AgentStatus s;
+    while (status_.Take(s)) statuses_.push_back(s);
+    return tau_;
+  }
+  // Polls until the clock reaches `tau` or `ms` pass. Returns the tau reached.
+  std::int64_t WaitForTau(std::int64_t tau, int ms) {
+    const auto deadline = Clock::now() + std::chrono::milliseconds(ms);
+    while (Poll() < tau && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return tau_;
+  }
+  const std::vector<msg::AgentStatus>& statuses() const { return statuses_; }
+
+ private:
+  dds::Participant participant_;
+  dds::Reader<msg::WorldTick> ticks_;
+  dds::Reader<msg::AgentStatus> status_;
+  std::int64_t tau_ = -1;
+  std::vector<msg::AgentStatus> statuses_;
+};
+
+void ExpectSameEpisode(const nlohmann::json& e, const core::EpisodeResult& ref) {
+  EXPECT_EQ(e.at("forest_digest").get<std::string>(), ref.forest_digest);
+  EXPECT_EQ(e.at("t_final").get<int>(), ref.t_final);
+  EXPECT_EQ(e.at("tau_final").get<long long>(), ref.tau_final);
+  EXPECT_DOUBLE_EQ(e.at("f").get<double>(), ref.f);
+}
+
+void RunLaunchAndCompare(const World& w, int domain, const std::string& name) {
+  const std::string dir = testing::TestDir(name);
+  const std::string json = dir + "/launch.json";
+  Process launch({BinDir() + "/firefleet", "launch", "--forest", "20", "--fires", "2", "--agents",
+                  std::to_string(w.agents), "--capacity", std::to_string(w.capacity), "--seed",
+                  std::to_string(w.seed), "--domain", std::to_string(domain), "--quiet",
+                  "--logs", dir, "--json", json},
+                 dir + "/launch.log");
+  ASSERT_TRUE(launch.Wait(120000)) << "launch did not finish";
+  ASSERT_TRUE(launch.exited_ok()) << launch.log();
+  const nlohmann::json j = ReadJson(json);
+  ExpectSameEpisode(j, InProcess(w));
+  EXPECT_EQ(j.at("processes").get<int>(), w.agents + 2);
+  EXPECT_GT(j.at("tau_per_s").get<double>(), 0.0);
+}
+
+TEST(DdsRuntime, LaunchedEpisodeMatchesInProcessDigest) {
+  RunLaunchAndCompare({4, 0, 1}, 201, "launch-unlimited");
+}
+
+TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
+  // capacity 1: every drop empties the tank, so agents keep asking the station for refills.
+  RunLaunchAndCompare({4, 1, 3}, 202, "launch-limited");
+}
+
+TEST(DdsRuntime, KilledAgentIsDroppedAndTheEpisodeStillCompletes) {
+  const World w{4, 0, 4};
+  const int domain = 203;
+  Timeouts t;
+  t.beacon_wait = 300;
+  t.peer_timeout = 1000;
+  t.command_timeout = 1000;
+  t.agent_timeout = 1500;
+  const std::string dir = testing::TestDir("kill-agent");
+  Observer observer(domain);
+  Process station(StationArgs(w, domain), dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < w.agents; ++k) {
+    agents.push_back(std::make_unique<Process>(AgentArgs(w, k, domain, t),
+                                               dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  Process server(ServerArgs(w, domain, t, dir + "/server.json"), dir + "/server.log");
+  const std::int64_t kill_tau = 40;
+  ASSERT_GE(observer.WaitForTau(kill_tau, 60000), kill_tau) << server.log();
+  agents[2]->Kill();
+  ASSERT_TRUE(server.Wait(120000)) << "fire_server did not finish";
+  observer.Poll();
+  testing::CleanSharedMemory();
+  ASSERT_TRUE(server.exited_ok()) << server.log();
+
+  const nlohmann::json e = ReadJson(dir + "/server.json").at("episodes").at(0);
+  EXPECT_GT(e.at("missed_commands").get<int>(), 0);
+  EXPECT_GT(e.at("tau_final").get<long long>(), kill_tau);
+  EXPECT_NE(server.log().find("agent 2 silent"), std::string::npos) << server.log();
+  for (int k : {0, 1, 3}) {
+    ASSERT_TRUE(agents[k]->Wait(10000));
+    EXPECT_NE(agents[k]->log().find("dropped agent 2"), std::string::npos) << agents[k]->log();
+  }
+  // What the survivors publish: well after the timeouts, nobody's nearest agent is agent 2.
+  int late = 0;
+  for (const msg::AgentStatus& s : observer.statuses()) {
+    if (s.agent_id() == 2 || s.tau() < kill_tau + 30) continue;
+    ++late;
+    EXPECT_NE(s.nearest_id(), 2) << "agent " << s.agent_id() << " at tau " << s.tau();
+  }
+  EXPECT_GT(late, 0);
+}
+
+TEST(DdsRuntime, LateAgentIsWaitedForAndTheDigestMatches) {
+  const World w{4, 0, 1};
+  const int domain = 204;
+  const Timeouts t;
+  const std::string dir = testing::TestDir("late-agent");
+  Observer observer(domain);
+  Process station(StationArgs(w, domain), dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < 3; ++k) {
+    agents.push_back(std::make_unique<Process>(AgentArgs(w, k, domain, t),
+                                               dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  Process server(ServerArgs(w, domain, t, dir + "/server.json"), dir + "/server.log");
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // The world has not started without agent 3.
+  EXPECT_EQ(observer.Poll(), -1);
+  agents.push_back(
+      std::make_unique<Process>(AgentArgs(w, 3, domain, t), dir + "/agent3.log"));
+  ASSERT_TRUE(server.Wait(120000)) << "fire_server did not finish";
+  ASSERT_TRUE(server.exited_ok()) << server.log();
+  const nlohmann::json e = ReadJson(dir + "/server.json").at("episodes").at(0);
+  ExpectSameEpisode(e, InProcess(w));
+  EXPECT_EQ(e.at("joined").get<int>(), 4);
+  EXPECT_EQ(e.at("missed_commands").get<int>(), 0);
+  EXPECT_GE(e.at("discovery_s").get<double>(), 1.5);
+}
+
+TEST(DdsRuntime, BaseStationKilledWhileAgentsWaitThenRestarted) {
+  const World w{4, 1, 3};
+  const int domain = 205;
+  Timeouts t;
+  t.beacon_wait = 500;
+  t.refill_wait = 200;
+  t.command_timeout = 3000;
+  const std::string dir = testing::TestDir("station-restart");
+  Observer observer(domain);
+  auto station = std::make_unique<Process>(StationArgs(w, domain), dir + "/station1.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < w.agents; ++k) {
+    agents.push_back(std::make_unique<Process>(AgentArgs(w, k, domain, t),
+                                               dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  Process server(ServerArgs(w, domain, t, dir + "/server.json"), dir + "/server.log");
+  ASSERT_GE(observer.WaitForTau(1, 60000), 1) << server.log();
+  station->Kill();
+  testing::CleanSharedMemory();
+  // Wait until some agent reports that it waits for a refill, then a little longer.
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  bool waiting = false;
+  while (!waiting && Clock::now() < deadline && server.running()) {
+    observer.Poll();
+    for (const msg::AgentStatus& s : observer.statuses()) waiting = waiting || s.needs_refill();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(waiting) << "no agent ran out of retardant";
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  Process station2(StationArgs(w, domain), dir + "/station2.log");
+  ASSERT_TRUE(server.Wait(180000)) << "fire_server did not finish";
+  ASSERT_TRUE(server.exited_ok()) << server.log();
+  ASSERT_TRUE(station2.Wait(10000));
+
+  long long hover = 0;
+  long long refills = 0;
+  const std::regex stats(R"((\d+) refills, (\d+) hover steps)");
+  for (auto& a : agents) {
+    ASSERT_TRUE(a->Wait(10000));
+    std::smatch m;
+    const std::string log = a->log();
+    ASSERT_TRUE(std::regex_search(log, m, stats)) << log;
+    refills += std::stoll(m[1]);
+    hover += std::stoll(m[2]);
+  }
+  EXPECT_GT(hover, 0) << "agents should hover while the station is down";
+  EXPECT_GT(refills, 0) << "the restarted station should have refilled agents";
+  std::smatch m;
+  const std::string log2 = station2.log();
+  ASSERT_TRUE(std::regex_search(log2, m, std::regex(R"(base_station: (\d+) granted)"))) << log2;
+  EXPECT_GT(std::stoi(m[1]), 0);
+}
+
+TEST(DdsRuntime, RogueCommandsChangeNothing) {
+  const World w{4, 0, 1};
+  const int domain = 206;
+  const Timeouts t;
+  const std::string dir = testing::TestDir("rogue");
+  Observer observer(domain);
+  dds::Writer<msg::AgentCommand> rogue(observer.participant(), dds::kCommandTopic,
+                                       dds::kCommandWriterQos);
+  Process station(StationArgs(w, domain), dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < w.agents; ++k) {
+    agents.push_back(std::make_unique<Process>(AgentArgs(w, k, domain, t),
+                                               dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  Process server(ServerArgs(w, domain, t, dir + "/server.json"), dir + "/server.log");
+  ASSERT_GE(observer.WaitForTau(0, 60000), 0) << server.log();
+  auto send = [&](std::uint32_t id, std::uint32_t episode, std::int64_t tau, int dx, int dy) {
+    msg::AgentCommand c;
+    c.agent_id(id);
+    c.episode(episode);
+    c.tau(tau);
+    c.dx(static_cast<std::int16_t>(dx));
+    c.dy(static_cast<std::int16_t>(dy));
+    c.drop(true);
+    rogue.Write(c);
+  };
+  int sent = 0;
+  while (server.running()) {
+    const std::int64_t tau = observer.Poll();
+    const std::uint32_t k = static_cast<std::uint32_t>(sent % w.agents);
+    send(1000 + k, 0, tau, 1, 1);        // unknown agent id
+    send(k, 0, std::max<std::int64_t>(0, tau - 3), -1, 0);  // stale step
+    send(k, 0, tau, 40, -3000);          // huge move
+    send(k, 9, tau, 0, 1);               // another episode
+    send(k, 0, tau, 0, 1);               // a plausible command from a non-owner
+    sent += 5;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(server.exited_ok()) << server.log();
+  ASSERT_GT(sent, 100);
+  const nlohmann::json j = ReadJson(dir + "/server.json");
+  const nlohmann::json& e = j.at("episodes").at(0);
+  ExpectSameEpisode(e, InProcess(w));
+  EXPECT_GT(e.at("rejected").get<int>(), 0);
+  const std::string rejects = j.at("rejects").get<std::string>();
+  for (const char* reason : {"unknown_agent", "stale_tau", "bad_move", "wrong_episode", "not_owner"}) {
+    EXPECT_NE(rejects.find(reason), std::string::npos) << reason << " not in " << rejects;
+  }
+}
+
+}  // namespace
+}  // namespace firefleet
