@@ -8,6 +8,7 @@ target_link_libraries(firefleet_tools_common
 
 add_executable(firefleet
   eval_command.cc
+  dds_bench_command.cc
   launch_command.cc
   main.cc
   plot_command.cc

@@ -36,7 +36,18 @@ struct Child {
   bool running = false;
   int status = 0;     // waitpid status once exited
   bool essential = true;  // its failure stops the deployment
+  long max_rss_kb = 0;    // largest resident set seen while it ran
 };
+
+// Resident set size of a running process in kB (0 if unknown).
+long ResidentKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+  }
+  return 0;
+}
 
 struct LaunchOptions {
   dds::ParticipantOptions dds;
@@ -137,6 +148,32 @@ class Fleet {
       if (c.name == name) return &c;
     }
     return nullptr;
+  }
+
+  // Samples every running child's resident set size.
+  void SampleMemory() {
+    for (Child& c : children_) {
+      if (c.running) c.max_rss_kb = std::max(c.max_rss_kb, ResidentKb(c.pid));
+    }
+  }
+  // {"fire_server": kB, "base_station": kB, "uav_agent_max": kB, "uav_agent_mean": kB}.
+  nlohmann::json MemoryJson() const {
+    nlohmann::json j;
+    long agent_max = 0;
+    double agent_sum = 0;
+    int agents = 0;
+    for (const Child& c : children_) {
+      if (c.name.rfind("uav_agent", 0) == 0) {
+        agent_max = std::max(agent_max, c.max_rss_kb);
+        agent_sum += c.max_rss_kb;
+        ++agents;
+      } else {
+        j[c.name] = c.max_rss_kb;
+      }
+    }
+    j["uav_agent_max"] = agent_max;
+    j["uav_agent_mean"] = agents > 0 ? agent_sum / agents : 0.0;
+    return j;
   }
 
   int running() const {
@@ -272,6 +309,7 @@ int RunLaunch(int argc, char** argv) {
 
   const double start = NowSeconds();
   int exit_code = 0;
+  nlohmann::json memory;
   {
     Fleet fleet;
     if (l.discovery_server) {
@@ -338,7 +376,12 @@ int RunLaunch(int argc, char** argv) {
     // Supervise: the server's exit ends the run; a signal or a failing child stops everything.
     bool interrupted = false;
     const Child* failed = nullptr;
+    double last_sample = 0.0;
     while (true) {
+      if (NowSeconds() - last_sample >= 1.0) {
+        fleet.SampleMemory();
+        last_sample = NowSeconds();
+      }
       const timespec slice{0, 200'000'000};
       const int sig = sigtimedwait(&signals, nullptr, &slice);
       if (sig == SIGINT || sig == SIGTERM) {
@@ -366,6 +409,7 @@ int RunLaunch(int argc, char** argv) {
       fleet.StopAll(2000);
     }
     if (fleet.abnormal()) CleanSharedMemory();
+    memory = fleet.MemoryJson();
   }
   sigprocmask(SIG_SETMASK, &old_mask, nullptr);
   const double wall = NowSeconds() - start;
@@ -394,6 +438,8 @@ int RunLaunch(int argc, char** argv) {
   j["tau_per_s"] = stepping_s > 0 ? steps / stepping_s : 0.0;
   j["agent_steps_per_s"] = stepping_s > 0 ? steps * agents / stepping_s : 0.0;
   j["rejects"] = server.at("rejects");
+  j["discovery_s"] = list.at(0).at("discovery_s");
+  j["rss_kb"] = memory;
   j["config"] = WorldToJson(o);
   if (l.episodes > 1) {
     j["episodes"] = list;
