@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "runtime/core/check.h"
+#include "runtime/core/checkpoint.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/topics.h"
 
@@ -195,13 +198,29 @@ struct FireServer::Impl {
     tick_writer.Write(tick);
   }
 
-  ServerEpisode RunEpisode(int index, const std::atomic<bool>& stop, bool* finished) {
+  void SaveCheckpoint(const core::World& world, std::uint64_t seed) {
+    if (options.checkpoint.empty()) return;
+    core::SaveCheckpointFile(options.checkpoint, core::CaptureCheckpoint(world, episode, seed));
+  }
+
+  // `resume`: the checkpoint of this episode to continue from, if any.
+  ServerEpisode RunEpisode(int index, const std::atomic<bool>& stop, bool* finished,
+                           const std::optional<core::WorldCheckpoint>& resume) {
     *finished = false;
     ServerEpisode out;
     episode = static_cast<std::uint32_t>(index);
     tau = 0;
     const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index);
     core::World world(options.world, seed);
+    if (resume) {
+      core::RestoreCheckpoint(*resume, world);
+      tau = world.tau();
+      out.resumed_tau = tau;
+      std::fprintf(stderr, "fire_server: episode %u resumed from %s at t %d, tau %lld\n", episode,
+                   options.checkpoint.c_str(), world.t(), static_cast<long long>(tau));
+    } else {
+      SaveCheckpoint(world, seed);
+    }
 
     msg::FireAlert alert;
     alert.episode(episode);
@@ -258,6 +277,7 @@ struct FireServer::Impl {
       const bool updated = world.Step(decisions);
       tau = world.tau();
       if (updated) {
+        SaveCheckpoint(world, seed);  // a completed model update survives a server crash
         forest_writer.Write(dds::ToForestFrame(episode, tau, world.forest()));
         if (options.progress && (world.t() % 10 == 0 || world.Done()) &&
             world.t() != last_progress_t) {
@@ -318,11 +338,23 @@ FireServer::~FireServer() = default;
 
 std::vector<ServerEpisode> FireServer::Run(const std::atomic<bool>& stop) {
   std::vector<ServerEpisode> done;
-  for (int i = 0; i < impl_->options.episodes && !stop.load(); ++i) {
+  const FireServerOptions& o = impl_->options;
+  std::optional<core::WorldCheckpoint> resume;
+  if (!o.checkpoint.empty() && std::filesystem::exists(o.checkpoint)) {
+    resume = core::LoadCheckpointFile(o.checkpoint);
+    FIREFLEET_THROW_UNLESS(resume->episode < static_cast<std::uint32_t>(o.episodes) &&
+                               resume->seed == o.seed + resume->episode,
+                           "checkpoint ", o.checkpoint, " is for episode ", resume->episode,
+                           " with seed ", resume->seed, ", not part of this run (seed ", o.seed,
+                           ", ", o.episodes, " episodes)");
+  }
+  const int first = resume ? static_cast<int>(resume->episode) : 0;
+  for (int i = first; i < o.episodes && !stop.load(); ++i) {
     bool finished = false;
-    ServerEpisode e = impl_->RunEpisode(i, stop, &finished);
+    ServerEpisode e = impl_->RunEpisode(i, stop, &finished, i == first ? resume : std::nullopt);
     if (!finished) break;
     done.push_back(e);
+    if (i + 1 == o.episodes && !o.checkpoint.empty()) std::filesystem::remove(o.checkpoint);
   }
   // Let every reader receive the results before the participant goes away.
   impl_->result_writer.WaitForAcks(2000);

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "runtime/core/simulator.h"
@@ -25,6 +26,11 @@ struct FireServerOptions {
   int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for
   int join_timeout_ms = 60000;  // longest wait for every agent to announce itself ready
   bool progress = false;        // progress lines on stderr
+  // World checkpoint file (runtime/core/checkpoint.h): written atomically at the start of every
+  // episode and at every model update; when it exists at start, the server resumes that episode
+  // from it, so a killed and restarted server loses no completed model update. Removed after
+  // the last episode. "" = no checkpoints.
+  std::string checkpoint;
 };
 
 // What one episode gave, as fire_server saw it.
@@ -35,6 +41,7 @@ struct ServerEpisode {
   int joined = 0;                      // agents ready when the episode started
   double discovery_s = 0.0;            // time from server start (or episode end) to all ready
   double wall_s = 0.0;                 // stepping time
+  std::int64_t resumed_tau = -1;       // the step the episode resumed at from a checkpoint
 };
 
 class FireServer {

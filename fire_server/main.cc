@@ -31,6 +31,8 @@ int Main(int argc, char** argv) {
        "an agent silent this long (ms) is no longer waited for")
       ("join-timeout", po::value(&o.join_timeout_ms)->default_value(60000),
        "longest wait (ms) for all agents to be ready before an episode")
+      ("checkpoint", po::value(&o.checkpoint),
+       "world checkpoint FILE: written at every model update, resumed from when it exists")
       ("progress", po::bool_switch(&o.progress), "progress lines on stderr");
   // clang-format on
   po::variables_map vm;
@@ -58,6 +60,7 @@ int Main(int argc, char** argv) {
     j["joined"] = e.joined;
     j["discovery_s"] = e.discovery_s;
     j["wall_s"] = e.wall_s;
+    j["resumed_tau"] = e.resumed_tau;
     j["tau_per_s"] = e.wall_s > 0 ? e.result.tau_final / e.wall_s : 0.0;
     list.push_back(j);
     std::printf("episode %u: f %.4f  t_final %d  tau_final %lld  digest %s  rejected %u  missed %u\n",
