@@ -1,6 +1,7 @@
 #include "uav_agent/uav_agent.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,10 @@ namespace {
 using dds::Clock;
 using std::chrono::milliseconds;
 
+// Steps an agent can go back when fire_server restarts from a checkpoint (at most one model
+// update, u_limit steps, plus the step in flight; kept generous).
+constexpr std::int64_t kMaxRewind = 64;
+
 // What this agent has heard from one other agent.
 struct Peer {
   bool heard = false;  // a beacon of the current episode arrived
@@ -28,6 +33,28 @@ struct Peer {
   core::Vec2i p;
   Clock::time_point last_heard{};
   bool used = false;  // used in the nearest-agent choice at the previous step
+  // Beacons of the current episode by step (slot tau % kMaxRewind): after a server restart
+  // the world replays steps, and a peer's beacon of step tau is the one to use again.
+  std::array<std::pair<std::int64_t, core::Vec2i>, kMaxRewind> history;
+  Peer() { history.fill({-1, core::Vec2i{}}); }
+  // The beacon of step `tau`, else the newest older one (stale), else null.
+  const std::pair<std::int64_t, core::Vec2i>* At(std::int64_t tau) const {
+    const auto& exact = history[static_cast<std::size_t>(tau % kMaxRewind)];
+    if (exact.first == tau) return &exact;
+    const std::pair<std::int64_t, core::Vec2i>* best = nullptr;
+    for (const auto& h : history) {
+      if (h.first >= 0 && h.first < tau && (best == nullptr || h.first > best->first)) best = &h;
+    }
+    return best;
+  }
+};
+
+// The agent's state at the start of one step, to go back to when the world replays that step.
+struct StepSnapshot {
+  std::int64_t tau = -1;
+  core::AgentBrain brain{0, 0, core::RefillMode::kStation};
+  std::uint32_t request_seq = 0;
+  bool request_open = false;
 };
 
 enum class GrantAnswer { kNone, kGranted, kRefused };
@@ -58,6 +85,10 @@ struct UavAgent::Impl {
   Clock::time_point episode_start{};
   std::vector<std::pair<std::uint32_t, core::Vec2d>> alerts;  // (episode, q_fire)
   std::optional<msg::CameraImage> pending;                     // newest unprocessed image
+  std::array<std::uint8_t, 16> camera_writer{};                // who sent the last image
+  std::array<std::uint8_t, 16> pending_writer{};
+  std::array<StepSnapshot, kMaxRewind> snapshots;              // slot tau % kMaxRewind
+  std::int64_t rewinds = 0;
   Clock::time_point last_camera{};
   std::vector<Peer> peers;
   msg::Beacon beacon;
@@ -103,7 +134,8 @@ struct UavAgent::Impl {
 
   void Drain() {
     msg::CameraImage cam;
-    while (camera_reader.Take(cam)) {
+    dds::SampleMeta cam_meta;
+    while (camera_reader.Take(cam, &cam_meta)) {
       if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // not filtered
       core::Image image;
       core::Vec2i p;
@@ -111,7 +143,9 @@ struct UavAgent::Impl {
           dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
       if (r == dds::Reject::kNone && in_episode) {
         if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
-        else if (cam.episode() == episode && cam.tau() <= last_tau) r = dds::Reject::kStaleTau;
+        else if (cam.episode() == episode && cam.tau() <= last_tau && !IsReplay(cam, cam_meta)) {
+          r = dds::Reject::kStaleTau;
+        }
       }
       if (r == dds::Reject::kNone && cam.tau() < 0) r = dds::Reject::kBadValue;
       if (r != dds::Reject::kNone) {
@@ -120,7 +154,10 @@ struct UavAgent::Impl {
                           std::to_string(cam.tau()));
         continue;
       }
-      if (!pending || Newer(cam, *pending)) pending = cam;
+      if (!pending || Newer(cam, *pending) || cam_meta.writer_guid != pending_writer) {
+        pending = cam;
+        pending_writer = cam_meta.writer_guid;
+      }
       last_camera = Clock::now();
     }
     msg::FireAlert alert;
@@ -147,6 +184,10 @@ struct UavAgent::Impl {
         continue;
       }
       Peer& peer = peers[b.agent_id()];
+      if (peer.heard && peer.episode != b.episode()) {
+        peer.history.fill({-1, core::Vec2i{}});
+      }
+      if (b.tau() >= 0) peer.history[static_cast<std::size_t>(b.tau() % kMaxRewind)] = {b.tau(), {b.x(), b.y()}};
       if (peer.heard && peer.episode == b.episode() && b.tau() < peer.tau) continue;  // old
       peer.heard = true;
       peer.episode = b.episode();
@@ -170,6 +211,15 @@ struct UavAgent::Impl {
     while (result_reader.Take(res)) {
       if (res.last() && (!in_episode || res.episode() >= episode)) last_result = true;
     }
+  }
+
+  // A restarted fire_server (a new camera writer) resuming from its checkpoint sends a step this
+  // agent already took: replay it from the snapshot of that step.
+  bool IsReplay(const msg::CameraImage& cam, const dds::SampleMeta& meta) const {
+    if (meta.writer_guid == camera_writer || cam.tau() < 0 || last_tau - cam.tau() >= kMaxRewind) {
+      return false;
+    }
+    return snapshots[static_cast<std::size_t>(cam.tau() % kMaxRewind)].tau == cam.tau();
   }
 
   void SendBeaconIfDue(bool force) {
@@ -227,8 +277,20 @@ struct UavAgent::Impl {
     request_writer.Write(req);
   }
 
-  void Step(const msg::CameraImage& cam, const std::atomic<bool>& stop) {
+  void Step(const msg::CameraImage& cam, const std::array<std::uint8_t, 16>& writer,
+            const std::atomic<bool>& stop) {
     const Clock::time_point now = Clock::now();
+    if (in_episode && cam.episode() == episode && cam.tau() <= last_tau) {
+      // The world went back to its checkpoint: so does this agent (IsReplay checked the slot).
+      const StepSnapshot& snap = snapshots[static_cast<std::size_t>(cam.tau() % kMaxRewind)];
+      brain = snap.brain;
+      request_seq = snap.request_seq;
+      request_open = snap.request_open;
+      ++rewinds;
+      std::fprintf(stderr, "uav_agent %d: world restarted; replaying from tau %lld (was %lld)\n",
+                   options.id, static_cast<long long>(cam.tau()), static_cast<long long>(last_tau));
+    }
+    camera_writer = writer;
     if (!in_episode || cam.episode() != episode) {
       in_episode = true;
       episode = cam.episode();
@@ -237,13 +299,18 @@ struct UavAgent::Impl {
       request_open = false;
       episode_start = now;
       for (Peer& p : peers) {
-        if (p.heard && p.episode != episode) p.heard = false;
+        if (p.heard && p.episode != episode) {
+          p.heard = false;
+          p.history.fill({-1, core::Vec2i{}});
+        }
         p.used = false;
       }
+      for (StepSnapshot& snap : snapshots) snap.tau = -1;
       if (options.verbose) std::fprintf(stderr, "uav_agent %d: episode %u\n", options.id, episode);
     }
     const std::int64_t tau = cam.tau();
     last_tau = tau;
+    snapshots[static_cast<std::size_t>(tau % kMaxRewind)] = {tau, *brain, request_seq, request_open};
     core::Observation obs;
     obs.id = options.id;
     dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &obs.image, &obs.p);
@@ -288,7 +355,9 @@ struct UavAgent::Impl {
             if (j == options.id) continue;
             const Peer& peer = peers[j];
             if (!PeerAlive(peer, t)) continue;
-            if (!peer.heard || peer.episode != episode || peer.tau < tau) return false;
+            if (!peer.heard || peer.episode != episode) return false;
+            const auto* b = peer.At(tau);
+            if (b == nullptr || b->first != tau) return false;
           }
           return true;
         },
@@ -299,10 +368,11 @@ struct UavAgent::Impl {
     for (int j = 0; j < options.agents; ++j) {
       if (j == options.id) continue;
       Peer& peer = peers[j];
-      const bool usable = peer.heard && peer.episode == episode && PeerAlive(peer, t);
+      const auto* b = peer.heard && peer.episode == episode ? peer.At(tau) : nullptr;
+      const bool usable = b != nullptr && PeerAlive(peer, t);
       if (usable) {
-        if (peer.tau < tau) ++stats.stale_beacons;
-        heard.push_back({j, peer.p});
+        if (b->first < tau) ++stats.stale_beacons;
+        heard.push_back({j, b->second});
       } else if (peer.used) {
         std::fprintf(stderr, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
                      options.id, j, options.peer_timeout_ms, static_cast<long long>(tau));
@@ -394,7 +464,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
       if (have_alert) {
         const msg::CameraImage cam = *m.pending;
         m.pending.reset();
-        m.Step(cam, stop);
+        m.Step(cam, m.pending_writer, stop);
         continue;
       }
     }
