@@ -23,3 +23,16 @@ foreach(name ${fault_transport_tests})
     FIREFLEET_DDS_PROFILE=${PROJECT_SOURCE_DIR}/deploy/faultlab/firefleet_faults.xml)
   set_tests_properties(${name} PROPERTIES TIMEOUT 60 LABELS faults)
 endforeach()
+
+add_executable(server_restart_test
+  restart_test.cc
+)
+target_link_libraries(server_restart_test
+  PRIVATE firefleet_core nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(server_restart_test PRIVATE
+  FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
+add_dependencies(server_restart_test fire_server uav_agent base_station)
+add_test(NAME ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>)
+set_tests_properties(ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
+  PROPERTIES TIMEOUT 120 LABELS faults)

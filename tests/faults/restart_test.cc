@@ -1,0 +1,109 @@
+// fire_server killed with SIGKILL mid-episode and restarted from its world checkpoint: the
+// agents hover while the world is gone, replay the steps after the last model update from
+// their own step snapshots, and the episode ends with the digest of the uninterrupted run.
+// Real binaries, private network namespace (tests/dds/in_netns.sh), domain 221.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/core/checkpoint.h"
+#include "runtime/core/policy.h"
+#include "runtime/core/simulator.h"
+#include "tests/dds/process_test_util.h"
+
+namespace firefleet {
+namespace {
+
+using testing::BinDir;
+using testing::Process;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kAgents = 4;
+constexpr int kSeed = 1;
+constexpr int kDomain = 221;
+
+core::EpisodeResult Uninterrupted() {
+  core::WorldConfig c;
+  c.forest.height = c.forest.width = 20;
+  c.fires = 2;
+  c.agents = kAgents;
+  core::HeuristicPolicy policy;
+  return core::RunEpisode(c, kSeed, &policy);
+}
+
+std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::string& json) {
+  return {BinDir() + "/fire_server", "--forest", "20", "--fires", "2", "--agents",
+          std::to_string(kAgents), "--seed", std::to_string(kSeed), "--domain",
+          std::to_string(kDomain), "--command-timeout", "4000", "--agent-timeout", "8000",
+          "--join-timeout", "30000", "--checkpoint", checkpoint, "--json", json};
+}
+
+// The checkpoint's model-update count, or -1 while there is none.
+int CheckpointT(const std::string& path) {
+  if (!std::filesystem::exists(path)) return -1;
+  return core::LoadCheckpointFile(path).t;
+}
+
+TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
+  const core::EpisodeResult ref = Uninterrupted();
+  ASSERT_GE(ref.t_final, 20) << "the episode is too short to kill the server in the middle";
+  const std::string dir = testing::TestDir("server-restart");
+  const std::string checkpoint = dir + "/world.ffwc";
+  Process station({BinDir() + "/base_station", "--domain", std::to_string(kDomain)},
+                  dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < kAgents; ++k) {
+    agents.push_back(std::make_unique<Process>(
+        std::vector<std::string>{BinDir() + "/uav_agent", "--id", std::to_string(k), "--agents",
+                                 std::to_string(kAgents), "--domain", std::to_string(kDomain),
+                                 "--beacon-wait", "1000", "--peer-timeout", "10000"},
+        dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  auto server = std::make_unique<Process>(ServerArgs(checkpoint, dir + "/first.json"),
+                                          dir + "/first.log");
+  // Kill between two model updates, a third of the way in.
+  const int kill_t = ref.t_final / 3;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (CheckpointT(checkpoint) < kill_t && Clock::now() < deadline && server->running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_GE(CheckpointT(checkpoint), kill_t) << server->log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(15));  // a few steps past the update
+  server->Kill();
+  const core::WorldCheckpoint at_kill = core::LoadCheckpointFile(checkpoint);
+  ASSERT_LT(at_kill.t, ref.t_final) << "the episode ended before the kill";
+
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the world is gone
+  for (auto& a : agents) EXPECT_TRUE(a->running()) << a->log();
+  Process second(ServerArgs(checkpoint, dir + "/second.json"), dir + "/second.log");
+  ASSERT_TRUE(second.Wait(90000)) << "restarted fire_server did not finish\n" << second.log();
+  ASSERT_TRUE(second.exited_ok()) << second.log();
+
+  const nlohmann::json e =
+      nlohmann::json::parse(testing::ReadFile(dir + "/second.json")).at("episodes").at(0);
+  // Resumed exactly at the last completed model update: none lost.
+  EXPECT_EQ(e.at("resumed_tau").get<long long>(), at_kill.tau);
+  EXPECT_EQ(e.at("forest_digest").get<std::string>(), ref.forest_digest);
+  EXPECT_EQ(e.at("t_final").get<int>(), ref.t_final);
+  EXPECT_EQ(e.at("tau_final").get<long long>(), ref.tau_final);
+  EXPECT_DOUBLE_EQ(e.at("f").get<double>(), ref.f);
+  EXPECT_EQ(e.at("missed_commands").get<int>(), 0) << second.log();
+  EXPECT_FALSE(std::filesystem::exists(checkpoint)) << "checkpoint left after the last episode";
+  for (int k = 0; k < kAgents; ++k) {
+    ASSERT_TRUE(agents[k]->Wait(15000)) << "agent " << k << " did not finish";
+    EXPECT_TRUE(agents[k]->exited_ok()) << agents[k]->log();
+  }
+  station.Signal(SIGTERM);
+  station.Wait(5000);
+  testing::CleanSharedMemory();
+}
+
+}  // namespace
+}  // namespace firefleet
