@@ -187,7 +187,9 @@ struct UavAgent::Impl {
       if (peer.heard && peer.episode != b.episode()) {
         peer.history.fill({-1, core::Vec2i{}});
       }
-      if (b.tau() >= 0) peer.history[static_cast<std::size_t>(b.tau() % kMaxRewind)] = {b.tau(), {b.x(), b.y()}};
+      if (b.tau() >= 0) {
+        peer.history[static_cast<std::size_t>(b.tau() % kMaxRewind)] = {b.tau(), {b.x(), b.y()}};
+      }
       if (peer.heard && peer.episode == b.episode() && b.tau() < peer.tau) continue;  // old
       peer.heard = true;
       peer.episode = b.episode();
@@ -310,7 +312,8 @@ struct UavAgent::Impl {
     }
     const std::int64_t tau = cam.tau();
     last_tau = tau;
-    snapshots[static_cast<std::size_t>(tau % kMaxRewind)] = {tau, *brain, request_seq, request_open};
+    snapshots[static_cast<std::size_t>(tau % kMaxRewind)] = {tau, *brain, request_seq,
+                                                             request_open};
     core::Observation obs;
     obs.id = options.id;
     dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &obs.image, &obs.p);
