@@ -29,7 +29,8 @@ int RunRecord(int argc, char** argv) {
       ("out,o", po::value(&out), "recording file to create (SQLite)")
       ("duration", po::value(&duration_s)->default_value(0), "stop after S seconds (0 = at SIGINT/SIGTERM)")
       ("until-result", po::bool_switch(&until_result),
-       "stop after the result of the last episode (EpisodeResult.last) and 1 s without samples")
+       "stop after the result of the last episode (EpisodeResult.last), its final tick and 1 s "
+       "without samples (at most 10 s after the result)")
       ("commit-ms", po::value(&commit_ms)->default_value(200),
        "commit interval: a killed recorder loses at most this much")
       ("overwrite", po::bool_switch(&overwrite), "replace an existing file");
@@ -59,12 +60,16 @@ int RunRecord(int argc, char** argv) {
   dds::Participant participant(dds_options);
   viz::TopicTap tap(participant, 1000);
   const int result_topic = viz::TopicIndex(dds::kResultTopic);
+  const int tick_topic = viz::TopicIndex(dds::kTickTopic);
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   Clock::time_point last_commit = start, last_report = start;
   std::optional<Clock::time_point> last_result_at;
   Clock::time_point last_sample_at = start;
+  // The last episode and its final step, from its result; the highest tick seen of it.
+  std::int64_t last_episode = -1, tau_final = -1;
+  std::map<std::uint32_t, std::int64_t> tick_tau;  // highest tick per episode
   std::vector<std::int64_t> per_topic(topics.size(), 0);
   auto sink = [&](int topic, const std::array<std::uint8_t, 16>& guid,
                   const std::vector<std::uint8_t>& cdr) {
@@ -75,7 +80,18 @@ int RunRecord(int argc, char** argv) {
     ++per_topic[topic];
     if (until_result && topic == result_topic) {
       msg::EpisodeResult r;
-      if (viz::DecodeSample(cdr, &r) && r.last()) last_result_at = now;
+      if (viz::DecodeSample(cdr, &r) && r.last()) {
+        last_result_at = now;
+        last_episode = r.episode();
+        tau_final = r.tau_final();
+      }
+    }
+    if (until_result && topic == tick_topic) {
+      msg::WorldTick t;
+      if (viz::DecodeSample(cdr, &t)) {
+        auto [it, added] = tick_tau.emplace(t.episode(), t.tau());
+        if (!added) it->second = std::max<std::int64_t>(it->second, t.tau());
+      }
     }
   };
   std::fprintf(stderr, "record: domain %d -> %s (%zu topics)\n", dds_options.domain_id,
@@ -94,9 +110,15 @@ int RunRecord(int argc, char** argv) {
       last_report = now;
     }
     if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
-    // After the last result, stop once every topic has been quiet for a second (reliable
-    // samples repaired late still arrive).
-    if (last_result_at && now - std::max(*last_result_at, last_sample_at) >= std::chrono::seconds(1)) break;
+    // After the last result: stop once the final tick of that episode is in (results and ticks
+    // come from different writers, so either may arrive first) and every topic has been quiet
+    // for a second (late repairs of reliable samples still arrive); at most 10 s after it.
+    if (last_result_at) {
+      const auto it = tick_tau.find(static_cast<std::uint32_t>(last_episode));
+      const bool complete = it != tick_tau.end() && it->second >= tau_final;
+      const bool quiet = now - std::max(*last_result_at, last_sample_at) >= std::chrono::seconds(1);
+      if ((complete && quiet) || now - *last_result_at >= std::chrono::seconds(10)) break;
+    }
     participant.waker().WaitUntil(seen, std::min(now + std::chrono::milliseconds(50),
                                                  last_commit + std::chrono::milliseconds(commit_ms)));
   }

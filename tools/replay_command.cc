@@ -27,7 +27,8 @@ int RunReplay(int argc, char** argv) {
   desc.add_options()
       ("in,i", po::value(&in), "recording file (from firefleet record)")
       ("speed", po::value(&speed)->default_value(1.0),
-       "time scale: 1 = as recorded, 4 = four times faster, 0 = as fast as possible")
+       "time scale: 1 = as recorded, 4 = four times faster, 0 = as fast as possible (a flood: "
+       "readers lose samples)")
       ("wait", po::value(&wait_s)->default_value(5.0),
        "wait up to S seconds for a reader on every recorded topic before starting")
       ("linger", po::value(&linger_s)->default_value(1.0),
