@@ -235,7 +235,7 @@ int RunLaunch(int argc, char** argv) {
       ("tau-period", po::value(&l.tau_period_ms)->default_value(0),
        "paced mode: one agent step every MS milliseconds (0 = lock-step)")
       ("beacon-wait", po::value(&l.beacon_wait_ms)->default_value(0),
-       "agents' longest wait (ms) for beacons per step (0 = 500 + 10 per agent)")
+       "agents' longest wait (ms) for beacons per step (0 = 650 + 12 per agent)")
       ("command-timeout", po::value(&l.command_timeout_ms)->default_value(0),
        "server's longest wait (ms) for a step's commands (0 = derived from --beacon-wait)")
       ("join-timeout", po::value(&l.join_timeout_ms)->default_value(120000),
@@ -268,7 +268,10 @@ int RunLaunch(int argc, char** argv) {
     l.dds.profile_name = "firefleet_ds_client";
   }
   const int agents = o.world.agents;
-  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms : 500 + 10 * agents;
+  // Beacon re-broadcasts recover lost beacons; with C agents every re-broadcast costs C
+  // deliveries, so they get rarer as the fleet grows (C = 10: 90 ms, 50: 250 ms, 100: 450 ms).
+  const int resend = 50 + 4 * agents;
+  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms : 500 + 3 * resend;
   const int refill_wait = 500;
   const int command_timeout =
       l.command_timeout_ms > 0 ? l.command_timeout_ms : 2 * (beacon_wait + refill_wait) + 1000;
@@ -333,6 +336,7 @@ int RunLaunch(int argc, char** argv) {
                                     "--capacity", std::to_string(o.world.capacity),
                                     "--refill", o.refill,
                                     "--beacon-wait", std::to_string(beacon_wait),
+                                    "--resend", std::to_string(resend),
                                     "--peer-timeout", std::to_string(peer_timeout),
                                     "--refill-wait", std::to_string(refill_wait),
                                     "--join-timeout", std::to_string(l.join_timeout_ms)};

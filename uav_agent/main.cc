@@ -29,6 +29,8 @@ int Main(int argc, char** argv) {
        "drop a peer from the nearest-agent choice after this long (ms) without its beacon")
       ("refill-wait", po::value(&o.refill_wait_ms)->default_value(500),
        "longest wait (ms) for a refill grant before hovering for the step")
+      ("resend", po::value(&o.resend_ms)->default_value(50),
+       "re-broadcast the current beacon this often (ms) while waiting (recovers lost beacons)")
       ("join-timeout", po::value(&o.join_timeout_ms)->default_value(60000),
        "longest wait (ms) for discovery before announcing ready")
       ("idle-timeout", po::value(&o.idle_timeout_ms)->default_value(0),

@@ -477,7 +477,12 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
                    o.idle_timeout_ms);
       break;
     }
-    m.SendBeaconIfDue(false);
+    // Idle (waiting for the next image): re-broadcast rarely, just often enough that a peer
+    // that lost our beacon hears it again before its --beacon-wait runs out.
+    if (m.have_beacon &&
+        now - m.last_beacon_send >= milliseconds(std::max(o.resend_ms, o.beacon_wait_ms / 2))) {
+      m.SendBeaconIfDue(true);
+    }
     waker.WaitUntil(seen, now + milliseconds(std::min(o.resend_ms, 100)));
   }
   m.command_writer.WaitForAcks(500);

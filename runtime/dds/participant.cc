@@ -102,14 +102,23 @@ Participant::~Participant() {
 
 namespace {
 
+// Instances (keys) a writer or reader may hold: one per agent id, and then some.
+constexpr int kMaxInstances = 10001;
+
 void ApplyQos(const TopicQos& q, fdds::ReliabilityQosPolicy& reliability,
-              fdds::DurabilityQosPolicy& durability, fdds::HistoryQosPolicy& history) {
+              fdds::DurabilityQosPolicy& durability, fdds::HistoryQosPolicy& history,
+              fdds::ResourceLimitsQosPolicy& limits) {
   reliability.kind =
       q.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   durability.kind =
       q.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   history.kind = fdds::KEEP_LAST_HISTORY_QOS;
   history.depth = q.depth;
+  // Fast DDS defaults to 10 instances per writer/reader: a keyed topic with more agents would
+  // silently drop the 11th agent's samples.
+  limits.max_instances = kMaxInstances;
+  limits.max_samples_per_instance = q.depth;
+  limits.max_samples = kMaxInstances * q.depth;
 }
 
 }  // namespace
@@ -134,7 +143,7 @@ WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
   impl_->waker = &participant.waker();
   fdds::Topic* t = impl_->owner->GetTopic(topic, type);
   fdds::DataWriterQos wq = impl_->owner->publisher->get_default_datawriter_qos();
-  ApplyQos(qos, wq.reliability(), wq.durability(), wq.history());
+  ApplyQos(qos, wq.reliability(), wq.durability(), wq.history(), wq.resource_limits());
   // Data-sharing off: a flooded best-effort data-sharing reader crashes Fast DDS 2.9
   // (DataSharingListener::process_new_data); shared memory transport is still used.
   wq.data_sharing().off();
@@ -200,7 +209,7 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
     description = impl_->filtered;
   }
   fdds::DataReaderQos rq = impl_->owner->subscriber->get_default_datareader_qos();
-  ApplyQos(qos, rq.reliability(), rq.durability(), rq.history());
+  ApplyQos(qos, rq.reliability(), rq.durability(), rq.history(), rq.resource_limits());
   rq.data_sharing().off();
   impl_->reader = impl_->owner->subscriber->create_datareader(
       description, rq, impl_.get(),
