@@ -7,6 +7,7 @@ target_link_libraries(firefleet_tools_common
   PUBLIC firefleet_core Boost::program_options nlohmann_json::nlohmann_json)
 
 add_executable(firefleet
+  campaign_command.cc
   eval_command.cc
   dds_bench_command.cc
   launch_command.cc

@@ -9,6 +9,7 @@ int RunSim(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunTable2(int argc, char** argv);
 int RunLaunch(int argc, char** argv);
+int RunCampaign(int argc, char** argv);
 int RunDdsBench(int argc, char** argv);
 int RunRender(int argc, char** argv);
 int RunPlot(int argc, char** argv);

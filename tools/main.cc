@@ -23,6 +23,7 @@ constexpr Command kCommands[] = {
     {"eval", "Monte Carlo evaluation over N in-process episodes", firefleet::tools::RunEval},
     {"table2", "the paper's Table II beside our numbers", firefleet::tools::RunTable2},
     {"launch", "the sim episode as separate processes over DDS", firefleet::tools::RunLaunch},
+    {"campaign", "the fault matrix over several seeds (needs root)", firefleet::tools::RunCampaign},
     {"bench-dds", "lock-step steps/s over DDS beside a raw round trip", firefleet::tools::RunDdsBench},
     {"render", "draw an episode as PNG and animated GIF", firefleet::tools::RunRender},
     {"plot", "PNG charts of eval / table2 JSON (f distribution, Table II)", firefleet::tools::RunPlot},

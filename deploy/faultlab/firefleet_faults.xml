@@ -9,6 +9,8 @@
   loopback). Run it inside a private network namespace (`unshare -n`, `ip link set lo up`).
   The participant profile has the default name so that every process picks it up from
   FIREFLEET_DDS_PROFILE alone.
+  Reliable writers and readers repair losses fast (default profiles below): a 50 ms heartbeat
+  instead of Fast DDS's 3 s, so that a lost command costs a fraction of a step, not seconds.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -63,5 +65,31 @@
         </builtin>
       </rtps>
     </participant>
+
+    <data_writer profile_name="firefleet_faults_writer" is_default_profile="true">
+      <times>
+        <initialHeartbeatDelay>
+          <nanosec>5000000</nanosec>
+        </initialHeartbeatDelay>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+        <nackResponseDelay>
+          <nanosec>2000000</nanosec>
+        </nackResponseDelay>
+      </times>
+    </data_writer>
+
+    <data_reader profile_name="firefleet_faults_reader" is_default_profile="true">
+      <times>
+        <initialAcknackDelay>
+          <nanosec>2000000</nanosec>
+        </initialAcknackDelay>
+        <heartbeatResponseDelay>
+          <nanosec>2000000</nanosec>
+        </heartbeatResponseDelay>
+      </times>
+    </data_reader>
   </profiles>
 </dds>
