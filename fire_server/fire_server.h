@@ -1,6 +1,8 @@
 // fire_server: the world process. Owns the forest, the world generator, the clock and the true
 // agent poses (a core::World); publishes ticks, per-agent camera images, forest frames, the fire
 // alert and episode results; applies the agents' commands, lock-step (default) or paced.
+// Debugging aid: with FIREFLEET_TRACE set in the environment it prints every agent's pose and
+// applied move per step on stderr ("trace tau k x y dx dy drop").
 #pragma once
 
 #include <array>
