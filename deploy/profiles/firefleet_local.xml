@@ -8,6 +8,7 @@
     (interfaceWhiteList). No multicast locator (the host's loopback has no multicast flag):
     participants announce themselves to the initial peer 127.0.0.1 on the well-known ports of
     participant ids 0 .. maxInitialPeersRange-1 (160: 100 agents plus server, station, tools).
+  - firefleet_udp_only: UDPv4 on 127.0.0.1 only, no shared memory (large fleets, starved CPU).
   - firefleet_ds_client: a client of a Discovery Server on 127.0.0.1:11811 (100+ processes).
   - mutation_tries raised so that 100+ participants on one host find free ports.
   - Short leases so that a killed process is noticed within seconds.
@@ -69,6 +70,52 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>firefleet_shm</transport_id>
+          <transport_id>firefleet_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SIMPLE</discoveryProtocol>
+            <leaseDuration>
+              <sec>6</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <nanosec>200000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+          <mutation_tries>1000</mutation_tries>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      UDPv4 on 127.0.0.1 only, no shared memory: for large fleets on a starved CPU, where Fast
+      DDS 2.9's shared-memory transport aborted a process with boost::interprocess "mutex
+      timeout when locking" (a lock holder descheduled for longer than the lock timeout).
+    -->
+    <participant profile_name="firefleet_udp_only">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
           <transport_id>firefleet_udp_loopback</transport_id>
         </userTransports>
         <builtin>
