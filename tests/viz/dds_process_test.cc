@@ -1,6 +1,7 @@
 // The viz commands as real processes over DDS, each test inside a private network namespace
 // (unshare -n) on a domain of its own: record -> replay -> record keeps every sample, a recorder
-// killed with SIGKILL leaves a readable recording, and the monitor's screen shows the agents.
+// killed with SIGKILL leaves a readable recording, the monitor's screen shows the agents, and a
+// recorded launch run draws the same picture as the in-process run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -134,9 +135,9 @@ TEST(Monitor, ScreenUnderTmuxShowsTheAgents) {
   const std::string sock = "firefleet_viz_test_" + std::to_string(getpid());
   const int rc = RunIsolated(
       "tmux -L " + sock + " -f /dev/null new-session -d -x 150 -y 90 \"$F monitor --domain " +
-      std::to_string(d) + " --duration 20 --until-result; sleep 30\"\n"
+      std::to_string(d) + " --duration 20; sleep 30\"\n"
       "$F replay --domain " + std::to_string(d) + " --in " + a + " --wait 10 > /dev/null 2>&1\n"
-      "sleep 1.6\ntmux -L " + sock + " capture-pane -p > " + screen + "\n"
+      "sleep 0.8\ntmux -L " + sock + " capture-pane -p > " + screen + "\n"
       "tmux -L " + sock + " kill-server\nexit 0");
   if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
   ASSERT_EQ(rc, 0);
@@ -148,6 +149,37 @@ TEST(Monitor, ScreenUnderTmuxShowsTheAgents) {
   }
   EXPECT_NE(text.find("result: episode 0  seed 4"), std::string::npos) << text;
   EXPECT_NE(text.find("forest t "), std::string::npos) << text;
+}
+
+// The acceptance check of issue 5: a recording of a `launch` run (separate fire_server,
+// uav_agent and base_station processes) draws byte-identical pictures to rendering the same
+// episode in-process.
+TEST(RecordLaunch, RecordingOfALaunchRunDrawsTheSamePictureAsTheRun) {
+  const std::filesystem::path bin = std::filesystem::path(kFirefleet).parent_path();
+  for (const char* node : {"fire_server", "uav_agent", "base_station"}) {
+    if (!std::filesystem::exists(bin / node)) GTEST_SKIP() << node << " not built next to firefleet";
+  }
+  const std::string rec = TempPath("launch.db");
+  // A short episode (168 steps) in which the agents still change the outcome.
+  const std::string world = " --forest 20 --fires 2 --agents 3 --beta 0.8 --seed 3";
+  const std::string d = std::to_string(Domain(3));
+  const int rc = RunIsolated(
+      "$F record --domain " + d + " --out " + rec + " --overwrite --until-result --duration 50 > " +
+      rec + ".log 2>&1 &\nR=$!\n"
+      "$F launch --domain " + d + world + " --quiet --json " + TempPath("launch.json") + " > " +
+      rec + ".launch 2>&1\nL=$?\nwait $R\nexit $((L + $?))");
+  if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
+  ASSERT_EQ(rc, 0) << Slurp(rec + ".launch") << Slurp(rec + ".log");
+  const std::string out = TempPath("");
+  ASSERT_EQ(std::system(("'" + kFirefleet + "' render --recording " + rec + " --png " + out +
+                         "rec.png --gif " + out + "rec.gif > /dev/null && '" + kFirefleet +
+                         "' render" + world + " --png " + out + "sim.png --gif " + out +
+                         "sim.gif > /dev/null")
+                            .c_str()),
+            0);
+  EXPECT_EQ(Slurp(out + "rec.png"), Slurp(out + "sim.png"));
+  EXPECT_EQ(Slurp(out + "rec.gif"), Slurp(out + "sim.gif"));
+  EXPECT_GT(Slurp(out + "sim.gif").size(), 1000u);
 }
 
 }  // namespace
