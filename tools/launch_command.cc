@@ -437,7 +437,7 @@ int RunLaunch(int argc, char** argv) {
   const double f = j.at("f").get<double>();
   const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
   j["outcome"] = outcome;
-  j["processes"] = agents + 2;
+  j["processes"] = agents + 2 + (l.discovery_server ? 1 : 0);
   j["wall_s"] = wall;
   j["tau_per_s"] = stepping_s > 0 ? steps / stepping_s : 0.0;
   j["agent_steps_per_s"] = stepping_s > 0 ? steps * agents / stepping_s : 0.0;
