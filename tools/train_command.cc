@@ -193,7 +193,7 @@ int RunTrain(int argc, char** argv) {
                       {"out", out},
                       {"algo", c.algo},
                       {"selected", r.selected},
-                      {"best_run", r.best_run},
+                      {"best_run", r.best_run + 1},  // 1-based, as printed
                       {"best_episode", r.best_episode},
                       {"best_score", r.best_score},
                       {"updates_per_s", r.wall_s > 0 ? r.updates / r.wall_s : 0.0},

@@ -31,13 +31,13 @@ TrainConfig TrainConfig::Plus() {
   c.team_sizes = {10, 10, 50};
   c.fire_sizes = {4, 4, 10};
   c.episodes = 300;
-  c.runs = 3;
+  c.runs = 5;
   c.huber = true;
   c.double_dqn = true;
   c.n_step = 3;
   c.learning_rate = 2.5e-4f;
   c.target_sync = 2000;
-  c.validate_every = 10;
+  c.validate_every = 20;
   c.validate_after = 60;
   c.validation_episodes = 100;
   c.final_candidates = 4;
