@@ -454,6 +454,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   m.last_camera = Clock::now();
 
   dds::Waker& waker = m.participant.waker();
+  Clock::time_point last_announce = Clock::now();
   while (!stop.load()) {
     const std::uint64_t seen = waker.generation();
     m.Drain();
@@ -482,6 +483,12 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
     if (m.have_beacon &&
         now - m.last_beacon_send >= milliseconds(std::max(o.resend_ms, o.beacon_wait_ms / 2))) {
       m.SendBeaconIfDue(true);
+    }
+    // The world is gone (fire_server restarting): hover, and say "ready" again every second, so
+    // that a new server binds this agent even if the transient-local status did not reach it.
+    if (now - m.last_camera > milliseconds(1000) && now - last_announce > milliseconds(1000)) {
+      last_announce = now;
+      m.PublishStatus(true, m.last_tau);
     }
     waker.WaitUntil(seen, now + milliseconds(std::min(o.resend_ms, 100)));
   }
