@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -52,6 +53,10 @@ int CheckpointT(const std::string& path) {
 }
 
 TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
+  // UDP on loopback, no shared memory: with the SHM transport a restarted fire_server was, in
+  // about one run in three, not heard by the agents for 30 s (stale SHM ports of the killed one).
+  setenv("FIREFLEET_DDS_PROFILE",
+         (std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/firefleet_faults.xml").c_str(), 1);
   const core::EpisodeResult ref = Uninterrupted();
   ASSERT_GE(ref.t_final, 20) << "the episode is too short to kill the server in the middle";
   const std::string dir = testing::TestDir("server-restart");
@@ -77,6 +82,9 @@ TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
   ASSERT_GE(CheckpointT(checkpoint), kill_t) << server->log();
   std::this_thread::sleep_for(std::chrono::milliseconds(15));  // a few steps past the update
   server->Kill();
+  // The killed server's shared-memory ports stay behind; a new participant reusing them is not
+  // heard (seen as "0/4 agents ready"), so clean them as an operator would.
+  testing::CleanSharedMemory();
   const core::WorldCheckpoint at_kill = core::LoadCheckpointFile(checkpoint);
   ASSERT_LT(at_kill.t, ref.t_final) << "the episode ended before the kill";
 
