@@ -4,6 +4,7 @@
 #include "base_station/base_station.h"
 #include "runtime/dds/dds_options.h"
 #include "runtime/dds/stop_signal.h"
+#include "tools/world_options.h"
 
 namespace {
 
@@ -25,7 +26,7 @@ int Main(int argc, char** argv) {
   // clang-format on
   firefleet::dds::AddDdsOptions(desc, o.dds);
   po::variables_map vm;
-  if (!firefleet::dds::ParseNodeCommandLine(
+  if (!firefleet::tools::ParseCommandLine(
           argc, argv, desc,
           "usage: base_station [options]\n"
           "Grants refills to uav_agent processes that reach the station with an empty tank.",

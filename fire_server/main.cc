@@ -36,7 +36,7 @@ int Main(int argc, char** argv) {
       ("progress", po::bool_switch(&o.progress), "progress lines on stderr");
   // clang-format on
   po::variables_map vm;
-  if (!firefleet::dds::ParseNodeCommandLine(
+  if (!firefleet::tools::ParseCommandLine(
           argc, argv, desc,
           "usage: fire_server [options]\n"
           "The world: forest, clock and true poses; steps the episode with the uav_agent\n"

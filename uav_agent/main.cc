@@ -3,6 +3,7 @@
 
 #include "runtime/dds/dds_options.h"
 #include "runtime/dds/stop_signal.h"
+#include "tools/world_options.h"
 #include "uav_agent/uav_agent.h"
 
 namespace {
@@ -39,7 +40,7 @@ int Main(int argc, char** argv) {
   // clang-format on
   firefleet::dds::AddDdsOptions(desc, o.dds);
   po::variables_map vm;
-  if (!firefleet::dds::ParseNodeCommandLine(
+  if (!firefleet::tools::ParseCommandLine(
           argc, argv, desc,
           "usage: uav_agent --id K [options]\n"
           "One UAV: reads its camera image, the fire alert and the beacons, sends its commands\n"

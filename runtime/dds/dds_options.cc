@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <exception>
-#include <iostream>
 
 #include "runtime/core/check.h"
 
@@ -23,19 +22,6 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
        "inject faults on every RTPS message sent: delay=MS,jitter=MS,loss=PCT,dup=PCT,seed=N "
        "(default: $FIREFLEET_FAULTS)");
   // clang-format on
-}
-
-bool ParseNodeCommandLine(int argc, char** argv, const po::options_description& desc,
-                          const char* usage, po::variables_map& vm) {
-  po::options_description all(desc);
-  all.add_options()("help,h", "show this help");
-  po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
-  if (vm.count("help")) {
-    std::cout << usage << "\n\n" << all << "\n";
-    return false;
-  }
-  po::notify(vm);
-  return true;
 }
 
 int RunMain(const char* program, int (*body)(int, char**), int argc, char** argv) {

@@ -11,12 +11,6 @@ namespace firefleet::dds {
 // Adds --domain, --profile, --profile-name and --faults, bound to `out`.
 void AddDdsOptions(boost::program_options::options_description& desc, ParticipantOptions& out);
 
-// Parses argv into `vm` (unknown options are errors). Returns false when --help was given, after
-// printing `usage` and the options to stdout.
-bool ParseNodeCommandLine(int argc, char** argv,
-                          const boost::program_options::options_description& desc,
-                          const char* usage, boost::program_options::variables_map& vm);
-
 // Runs `body` and turns exceptions into one clear stderr line and exit status 1 (2 for bad
 // options), as every firefleet executable does.
 int RunMain(const char* program, int (*body)(int, char**), int argc, char** argv);
