@@ -32,11 +32,7 @@ struct BaseStation::Impl {
 
   explicit Impl(const BaseStationOptions& o)
       : options(o),
-        participant([&] {
-          dds::ParticipantOptions p = o.dds;
-          p.name = "base_station";
-          return p;
-        }()),
+        participant(dds::Named(o.dds, "base_station")),
         request_reader(participant, dds::kRefillRequestTopic, dds::kRefillQos),
         result_reader(participant, dds::kResultTopic, dds::kResultQos),
         grant_writer(participant, dds::kRefillGrantTopic, dds::kRefillQos),

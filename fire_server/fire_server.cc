@@ -56,11 +56,7 @@ struct FireServer::Impl {
 
   explicit Impl(const FireServerOptions& o)
       : options(o),
-        participant([&] {
-          dds::ParticipantOptions p = o.dds;
-          p.name = "fire_server";
-          return p;
-        }()),
+        participant(dds::Named(o.dds, "fire_server")),
         tick_writer(participant, dds::kTickTopic, dds::kTickQos),
         camera_writer(participant, dds::kCameraTopic, dds::kCameraQos),
         forest_writer(participant, dds::kForestTopic, dds::kForestQos),

@@ -108,11 +108,7 @@ struct UavAgent::Impl {
 
   explicit Impl(const UavAgentOptions& o)
       : options(o),
-        participant([&] {
-          dds::ParticipantOptions p = o.dds;
-          p.name = "uav_agent_" + std::to_string(o.id);
-          return p;
-        }()),
+        participant(dds::Named(o.dds, "uav_agent_" + std::to_string(o.id))),
         camera_reader(participant, dds::kCameraTopic, dds::kCameraQos,
                       "agent_id = %0",
                       {std::to_string(o.id)}),

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/dds/waker.h"
@@ -33,6 +34,12 @@ struct ParticipantOptions {
   std::string name = "firefleet";                   // participant name seen by monitors
   std::string faults;  // fault-injection spec (runtime/dds/fault_transport.h); "" = $FIREFLEET_FAULTS
 };
+
+// `options` with the participant name set to `name` (what monitors see).
+inline ParticipantOptions Named(ParticipantOptions options, std::string name) {
+  options.name = std::move(name);
+  return options;
+}
 
 // QoS of one topic, applied identically to its writers and readers.
 struct TopicQos {
