@@ -118,9 +118,10 @@ void Forest::Update(Rng& rng) {
   // Keep the burning list in index order, so the draw order of the next update depends only on
   // the lattice (a restored checkpoint then continues exactly).
   std::sort(next_burning_.begin() + still_burning, next_burning_.end());
-  std::inplace_merge(next_burning_.begin(), next_burning_.begin() + still_burning,
-                     next_burning_.end());
-  burning_.swap(next_burning_);
+  merged_.resize(next_burning_.size());
+  std::merge(next_burning_.begin(), next_burning_.begin() + still_burning,
+             next_burning_.begin() + still_burning, next_burning_.end(), merged_.begin());
+  burning_.swap(merged_);
   ++t_;
 }
 

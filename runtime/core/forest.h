@@ -100,7 +100,7 @@ class Forest {
   int t_ = 0;
   std::array<double, 5> ignite_{};  // P(ignite | n burning neighbours), n = 0..4
   // Scratch buffers reused by Update() so a model update does not allocate.
-  std::vector<int> next_burning_, newly_burnt_, candidates_;
+  std::vector<int> next_burning_, newly_burnt_, candidates_, merged_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t stamp_value_ = 0;
 };
