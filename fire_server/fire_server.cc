@@ -33,6 +33,8 @@ struct Slot {
   Clock::time_point last_seen{};
   bool have_command = false;  // a valid command for the current step arrived
   msg::AgentCommand command;
+  bool have_beacon = false;   // relay: this agent's beacon of the current step arrived
+  msg::BeaconPosition beacon;
 };
 
 }  // namespace
@@ -41,12 +43,18 @@ struct FireServer::Impl {
   FireServerOptions options;
   dds::Participant participant;
   dds::Writer<msg::WorldTick> tick_writer;
-  dds::Writer<msg::CameraImage> camera_writer;
+  std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;  // per agent
   dds::Writer<msg::ForestFrame> forest_writer;
   dds::Writer<msg::FireAlert> alert_writer;
   dds::Writer<msg::EpisodeResult> result_writer;
   dds::Reader<msg::AgentCommand> command_reader;
   dds::Reader<msg::AgentStatus> status_reader;
+  std::unique_ptr<dds::Reader<msg::Beacon>> beacon_reader;      // relay only
+  std::unique_ptr<dds::Writer<msg::RadioFrame>> frame_writer;   // relay only
+  // Relay state of the current step.
+  bool frame_sent = false;
+  bool frame_stale = false;  // a beacon arrived after the frame went out, or one was re-sent
+  Clock::time_point frame_time{};
   dds::RejectLog rejects{"fire_server"};
   std::vector<Slot> slots;
   std::uint32_t episode = 0;
@@ -58,14 +66,88 @@ struct FireServer::Impl {
       : options(o),
         participant(dds::Named(o.dds, "fire_server")),
         tick_writer(participant, dds::kTickTopic, dds::kTickQos),
-        camera_writer(participant, dds::kCameraTopic, dds::kCameraQos),
         forest_writer(participant, dds::kForestTopic, dds::kForestQos),
         alert_writer(participant, dds::kFireAlertTopic, dds::kFireAlertQos),
         result_writer(participant, dds::kResultTopic, dds::kResultQos),
         command_reader(participant, dds::kCommandTopic, dds::kCommandReaderQos),
         status_reader(participant, dds::kStatusTopic, dds::kStatusQos),
         slots(o.world.agents),
-        limited(o.world.capacity > 0) {}
+        limited(o.world.capacity > 0) {
+    for (int k = 0; k < o.world.agents; ++k) {
+      camera_writers.push_back(std::make_unique<dds::Writer<msg::CameraImage>>(
+          participant, dds::kCameraTopic, dds::kCameraQos, dds::CameraPartition(k)));
+    }
+    if (o.radio == dds::Radio::kRelay) {
+      beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(participant, dds::kBeaconTopic,
+                                                                 dds::kBeaconQos);
+      frame_writer = std::make_unique<dds::Writer<msg::RadioFrame>>(
+          participant, dds::kRadioFrameTopic, dds::kRadioFrameQos);
+    }
+  }
+
+  // Relay: reads the beacons; keeps each owner's beacon of the current step.
+  void DrainBeacons() {
+    if (!beacon_reader) return;
+    msg::Beacon b;
+    dds::SampleMeta meta;
+    while (beacon_reader->Take(b, &meta)) {
+      dds::Reject r = dds::CheckBeacon(b, episode, static_cast<int>(slots.size()), -1);
+      if (r == dds::Reject::kNone && b.tau() > tau) r = dds::Reject::kFutureTau;
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kBeaconTopic,
+                      "agent " + std::to_string(b.agent_id()) + " episode " +
+                          std::to_string(b.episode()) + " tau " + std::to_string(b.tau()));
+        continue;
+      }
+      if (b.tau() < tau) continue;  // an idle agent re-broadcasting its last beacon: harmless
+      Slot& s = slots[b.agent_id()];
+      if (!IsOwner(s, meta)) {
+        rejects.Count(dds::Reject::kNotOwner, dds::kBeaconTopic,
+                      "agent_id " + std::to_string(b.agent_id()) + " from a non-owner");
+        continue;
+      }
+      if (s.have_beacon) {
+        // The agent re-sends while it waits: it has not heard the frame. Say it again.
+        if (frame_sent) frame_stale = true;
+        continue;
+      }
+      s.have_beacon = true;
+      s.beacon.agent_id(b.agent_id());
+      s.beacon.x(b.x());
+      s.beacon.y(b.y());
+      if (frame_sent) frame_stale = true;  // a late beacon: re-broadcast with it
+    }
+  }
+
+  // Live agents whose beacon of the current step has not arrived.
+  int MissingBeacons() const {
+    return static_cast<int>(std::count_if(slots.begin(), slots.end(), [](const Slot& s) {
+      return s.alive && !s.have_beacon;
+    }));
+  }
+
+  // Relay: broadcasts the step's frame once every live agent's beacon is in or `radio_wait_ms`
+  // after the step started, and again (at most every 10 ms) when a late or repeated beacon says
+  // some agent has not heard it.
+  void MaybeBroadcast(Clock::time_point step_start) {
+    if (!frame_writer) return;
+    const Clock::time_point now = Clock::now();
+    const bool due = !frame_sent
+                         ? MissingBeacons() == 0 ||
+                               now >= step_start + std::chrono::milliseconds(options.radio_wait_ms)
+                         : frame_stale && now - frame_time >= std::chrono::milliseconds(10);
+    if (!due) return;
+    msg::RadioFrame f;
+    f.episode(episode);
+    f.tau(tau);
+    for (const Slot& s : slots) {
+      if (s.have_beacon) f.beacons().push_back(s.beacon);
+    }
+    frame_writer->Write(f);
+    frame_sent = true;
+    frame_stale = false;
+    frame_time = now;
+  }
 
   bool IsOwner(const Slot& s, const dds::SampleMeta& meta) const {
     return s.bound && s.owner == meta.participant();
@@ -140,11 +222,11 @@ struct FireServer::Impl {
     }
   }
 
-  bool AllAliveCommanded() const {
-    for (const Slot& s : slots) {
-      if (s.alive && !s.have_command) return false;
-    }
-    return true;
+  // Live agents whose command for the current step has not arrived.
+  int MissingCommands() const {
+    return static_cast<int>(std::count_if(slots.begin(), slots.end(), [](const Slot& s) {
+      return s.alive && !s.have_command;
+    }));
   }
 
   // Waits for the agents to announce themselves ready (or the join timeout). Returns the number
@@ -164,23 +246,43 @@ struct FireServer::Impl {
     return 0;
   }
 
-  // Collects this step's commands until every live agent answered or `deadline`.
-  void CollectCommands(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop) {
+  // Collects this step's commands until every live agent answered or `deadline`; relays the
+  // step's beacons meanwhile (--radio relay).
+  void CollectCommands(Clock::time_point step_start, Clock::time_point deadline, bool wait_full,
+                       const std::atomic<bool>& stop) {
     dds::Waker& waker = participant.waker();
     while (!stop.load()) {
       const std::uint64_t seen = waker.generation();
+      command_reader.ResetArrivals();
+      if (beacon_reader) beacon_reader->ResetArrivals();
       DrainStatus();
+      DrainBeacons();
+      MaybeBroadcast(step_start);
       DrainCommands();
       const Clock::time_point now = Clock::now();
       if (now >= deadline) return;
-      if (!wait_full && AllAliveCommanded()) return;
-      waker.WaitUntil(seen, std::min(deadline, now + std::chrono::milliseconds(100)));
+      const int missing = MissingCommands();
+      if (!wait_full && missing == 0) return;
+      // Wake once when the missing beacons (then commands) could all be here, not once per
+      // sample.
+      command_reader.NotifyAfter(missing);
+      Clock::time_point wake = std::min(deadline, now + std::chrono::milliseconds(100));
+      if (beacon_reader) {
+        beacon_reader->NotifyAfter(frame_sent ? 1 : MissingBeacons());
+        if (!frame_sent) {
+          wake = std::min(wake, step_start + std::chrono::milliseconds(options.radio_wait_ms));
+        } else if (frame_stale) {
+          wake = std::min(wake, frame_time + std::chrono::milliseconds(10));
+        }
+      }
+      waker.WaitUntil(seen, wake);
     }
   }
 
   void PublishStep(const core::World& world) {
     for (int k = 0; k < world.num_agents(); ++k) {
-      camera_writer.Write(dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
+      camera_writers[k]->Write(
+          dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
     }
     msg::WorldTick tick;
     tick.episode(episode);
@@ -239,13 +341,14 @@ struct FireServer::Impl {
     const bool paced = options.tau_period_ms > 0;
     int last_progress_t = -1;
     while (!world.Done() && !stop.load()) {
-      for (Slot& s : slots) s.have_command = false;
+      for (Slot& s : slots) s.have_command = s.have_beacon = false;
+      frame_sent = frame_stale = false;
       const Clock::time_point step_start = Clock::now();
       PublishStep(world);
       const Clock::time_point deadline =
           paced ? start + std::chrono::milliseconds(options.tau_period_ms) * (tau + 1)
                 : step_start + std::chrono::milliseconds(options.command_timeout_ms);
-      CollectCommands(deadline, paced, stop);
+      CollectCommands(step_start, deadline, paced, stop);
       if (stop.load()) break;
       const Clock::time_point now = Clock::now();
       for (int k = 0; k < world.num_agents(); ++k) {
@@ -321,6 +424,12 @@ FireServer::FireServer(const FireServerOptions& options) {
                          options.command_timeout_ms);
   FIREFLEET_THROW_UNLESS(options.agent_timeout_ms >= 1, "--agent-timeout must be >= 1 ms, got ",
                          options.agent_timeout_ms);
+  FIREFLEET_THROW_UNLESS(options.radio_wait_ms >= 0, "--radio-wait must be >= 0 ms, got ",
+                         options.radio_wait_ms);
+  FIREFLEET_THROW_UNLESS(options.radio != dds::Radio::kRelay ||
+                             options.world.agents <= dds::kMaxRadioBeacons,
+                         "--radio relay carries at most ", dds::kMaxRadioBeacons, " agents, got ",
+                         options.world.agents);
   FIREFLEET_THROW_UNLESS(options.join_timeout_ms >= 0, "--join-timeout must be >= 0 ms, got ",
                          options.join_timeout_ms);
   FIREFLEET_THROW_UNLESS(options.world.forest.height <= dds::kMaxForestSide &&

@@ -14,6 +14,7 @@
 
 #include "runtime/core/simulator.h"
 #include "runtime/core/world.h"
+#include "runtime/dds/convert.h"
 #include "runtime/dds/participant.h"
 
 namespace firefleet::fire_server {
@@ -23,6 +24,10 @@ struct FireServerOptions {
   std::uint64_t seed = 0;       // episode i uses seed + i
   int episodes = 1;
   dds::ParticipantOptions dds;
+  // kRelay: the server also simulates the radio channel: it takes every agent's beacon of the
+  // step and broadcasts one RadioFrame with all of them (the agents must run --radio relay).
+  dds::Radio radio = dds::Radio::kRelay;
+  int radio_wait_ms = 300;      // relay: longest wait for a step's beacons before broadcasting
   int tau_period_ms = 0;        // 0 = lock-step; > 0 = paced: one step every tau_period_ms
   int command_timeout_ms = 2000;  // lock-step: longest wait for the commands of one step
   int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for

@@ -17,12 +17,18 @@ using firefleet::fire_server::FireServerOptions;
 int Main(int argc, char** argv) {
   firefleet::tools::CommonOptions world;
   FireServerOptions o;
+  std::string radio = "relay";
   po::options_description desc("fire_server options");
   firefleet::tools::AddWorldOptions(desc, world);
   firefleet::dds::AddDdsOptions(desc, o.dds);
   // clang-format off
   desc.add_options()
       ("episodes", po::value(&o.episodes)->default_value(1), "episodes; episode i uses seed + i")
+      ("radio", po::value(&radio)->default_value("relay"),
+       "relay: simulate the radio channel (take every beacon of a step, broadcast one frame); "
+       "direct: agents hear each other (the agents' --radio must match)")
+      ("radio-wait", po::value(&o.radio_wait_ms)->default_value(300),
+       "relay: longest wait (ms) for a step's beacons before broadcasting the frame")
       ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
        "paced mode: one agent step every MS milliseconds (0 = lock-step)")
       ("command-timeout", po::value(&o.command_timeout_ms)->default_value(2000),
@@ -47,6 +53,7 @@ int Main(int argc, char** argv) {
   firefleet::tools::FinishWorldOptions(world);
   o.world = world.world;
   o.seed = static_cast<std::uint64_t>(world.seed);
+  o.radio = firefleet::dds::ParseRadio(radio);
 
   firefleet::dds::StopSignal stop;  // before any DDS thread exists
   FireServer server(o);

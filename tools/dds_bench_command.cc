@@ -147,6 +147,7 @@ int RunDdsBench(int argc, char** argv) {
   long long seed = 0;
   bool echo = false;
   bool discovery_server = false;
+  std::string radio = "relay";
   std::string json;
   po::options_description desc("bench-dds options");
   dds::AddDdsOptions(desc, dds_options);
@@ -157,6 +158,7 @@ int RunDdsBench(int argc, char** argv) {
        "model updates per measured episode (u_limit 6 steps each)")
       ("round-trips", po::value(&round_trips)->default_value(2000), "raw round trips to time")
       ("seed", po::value(&seed)->default_value(0), "world seed")
+      ("radio", po::value(&radio)->default_value("relay"), "relay | direct (see launch --help)")
       ("discovery-server", po::bool_switch(&discovery_server),
        "run the fleets through a Discovery Server on 127.0.0.1")
       ("json", po::value(&json), "write the figures as JSON to FILE ('-' = stdout)")
@@ -183,6 +185,7 @@ int RunDdsBench(int argc, char** argv) {
               dds_options.profile_name.c_str(), rt.median_us, rt.mean_us, rt.p99_us);
   std::printf("floor of one lock-step step (1.5 round trips): %.2f ms = %.0f steps/s\n\n",
               floor_ms, 1000.0 / floor_ms);
+  std::printf("radio: %s\n", radio.c_str());
   std::printf("%7s %9s %9s %9s %14s %12s %14s %14s\n", "agents", "steps/s", "ms/step",
               "x floor", "agent-steps/s", "discovery_s", "agent RSS MB", "server RSS MB");
   nlohmann::json rows = nlohmann::json::array();
@@ -197,6 +200,7 @@ int RunDdsBench(int argc, char** argv) {
                                   "--t-limit", std::to_string(t_limit),
                                   "--domain", std::to_string(dds_options.domain_id + 1 + i),
                                   "--profile-name", dds_options.profile_name,
+                                  "--radio", radio,
                                   "--quiet", "--logs", dir + "/logs_" + std::to_string(c),
                                   "--json", out};
     if (!dds_options.profile_file.empty()) {
@@ -241,6 +245,7 @@ int RunDdsBench(int argc, char** argv) {
                                 {"p99", rt.p99_us}}},
              {"floor_ms_per_step", floor_ms},
              {"profile", dds_options.profile_name},
+             {"radio", radio},
              {"fleets", rows}},
             json);
   return 0;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "runtime/core/check.h"
+#include "runtime/dds/convert.h"
 #include "runtime/dds/dds_options.h"
 #include "tools/commands.h"
 #include "tools/world_options.h"
@@ -62,6 +63,7 @@ struct LaunchOptions {
   bool discovery_server = false;
   int discovery_port = 11811;
   bool quiet = false;
+  std::string radio = "relay";
 };
 
 std::string SelfDir() {
@@ -234,8 +236,12 @@ int RunLaunch(int argc, char** argv) {
       ("episodes", po::value(&l.episodes)->default_value(1), "episodes; episode i uses seed + i")
       ("tau-period", po::value(&l.tau_period_ms)->default_value(0),
        "paced mode: one agent step every MS milliseconds (0 = lock-step)")
+      ("radio", po::value(&l.radio)->default_value("relay"),
+       "relay: fire_server simulates the radio channel and broadcasts one frame of beacons per "
+       "step (C deliveries); direct: every agent hears every other (C x C deliveries)")
       ("beacon-wait", po::value(&l.beacon_wait_ms)->default_value(0),
-       "agents' longest wait (ms) for beacons per step (0 = 650 + 12 per agent)")
+       "agents' longest wait (ms) for beacons per step (0 = 650 relayed; 650 + 12 per agent "
+       "direct)")
       ("command-timeout", po::value(&l.command_timeout_ms)->default_value(0),
        "server's longest wait (ms) for a step's commands (0 = derived from --beacon-wait)")
       ("join-timeout", po::value(&l.join_timeout_ms)->default_value(120000),
@@ -268,9 +274,11 @@ int RunLaunch(int argc, char** argv) {
     l.dds.profile_name = "firefleet_ds_client";
   }
   const int agents = o.world.agents;
-  // Beacon re-broadcasts recover lost beacons; with C agents every re-broadcast costs C
-  // deliveries, so they get rarer as the fleet grows (C = 10: 90 ms, 50: 250 ms, 100: 450 ms).
-  const int resend = 50 + 4 * agents;
+  const bool relay = dds::ParseRadio(l.radio) == dds::Radio::kRelay;
+  // Beacon re-broadcasts recover lost beacons (and, relayed, lost frames). Direct, with C agents
+  // every re-broadcast costs C deliveries, so they get rarer as the fleet grows (C = 10: 90 ms,
+  // 50: 250 ms, 100: 450 ms); relayed, one costs one delivery.
+  const int resend = relay ? 50 : 50 + 4 * agents;
   const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms : 500 + 3 * resend;
   const int refill_wait = 500;
   const int command_timeout =
@@ -335,6 +343,7 @@ int RunLaunch(int argc, char** argv) {
                                     "--policy", o.policy,
                                     "--capacity", std::to_string(o.world.capacity),
                                     "--refill", o.refill,
+                                    "--radio", l.radio,
                                     "--beacon-wait", std::to_string(beacon_wait),
                                     "--resend", std::to_string(resend),
                                     "--peer-timeout", std::to_string(peer_timeout),
@@ -364,6 +373,8 @@ int RunLaunch(int argc, char** argv) {
                                   "--seed", std::to_string(o.seed),
                                   "--episodes", std::to_string(l.episodes),
                                   "--tau-period", std::to_string(l.tau_period_ms),
+                                  "--radio", l.radio,
+                                  "--radio-wait", std::to_string(beacon_wait / 2),
                                   "--command-timeout", std::to_string(command_timeout),
                                   "--agent-timeout", std::to_string(agent_timeout),
                                   "--join-timeout", std::to_string(l.join_timeout_ms),

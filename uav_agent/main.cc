@@ -15,6 +15,7 @@ using firefleet::uav_agent::UavAgentOptions;
 int Main(int argc, char** argv) {
   UavAgentOptions o;
   std::string refill = "station";
+  std::string radio = "relay";
   po::options_description desc("uav_agent options");
   // clang-format off
   desc.add_options()
@@ -24,6 +25,9 @@ int Main(int argc, char** argv) {
       ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
       ("capacity", po::value(&o.capacity)->default_value(0), "retardant capacity d (0 = unlimited)")
       ("refill", po::value(&refill)->default_value("station"), "station | never | legacy")
+      ("radio", po::value(&radio)->default_value("relay"),
+       "relay: peers' beacons arrive in fire_server's radio frame (fire_server --radio relay); "
+       "direct: from every peer")
       ("beacon-wait", po::value(&o.beacon_wait_ms)->default_value(500),
        "longest wait (ms) for the other agents' beacons of a step")
       ("peer-timeout", po::value(&o.peer_timeout_ms)->default_value(2000),
@@ -49,6 +53,7 @@ int Main(int argc, char** argv) {
     return 0;
   }
   o.refill = firefleet::core::ParseRefillMode(refill);
+  o.radio = firefleet::dds::ParseRadio(radio);
 
   firefleet::dds::StopSignal stop;  // before any DDS thread exists
   UavAgent agent(o);

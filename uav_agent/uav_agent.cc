@@ -66,7 +66,14 @@ struct UavAgent::Impl {
   dds::Participant participant;
   dds::Reader<msg::CameraImage> camera_reader;
   dds::Reader<msg::FireAlert> alert_reader;
-  dds::Reader<msg::Beacon> beacon_reader;
+  std::unique_ptr<dds::Reader<msg::Beacon>> beacon_reader;     // --radio direct
+  std::unique_ptr<dds::Reader<msg::RadioFrame>> frame_reader;  // --radio relay
+  dds::ReaderBase* radio_in = nullptr;                         // whichever of the two exists
+  // Relay: the newest frame heard. A frame is final for its step (the server already waited
+  // for the step's beacons), so the agent stops waiting once it has the frame of its step.
+  bool frame_heard = false;
+  std::uint32_t frame_episode = 0;
+  std::int64_t frame_tau = -1;
   dds::Reader<msg::RefillGrant> grant_reader;
   dds::Reader<msg::EpisodeResult> result_reader;
   dds::Writer<msg::Beacon> beacon_writer;
@@ -109,11 +116,9 @@ struct UavAgent::Impl {
   explicit Impl(const UavAgentOptions& o)
       : options(o),
         participant(dds::Named(o.dds, "uav_agent_" + std::to_string(o.id))),
-        camera_reader(participant, dds::kCameraTopic, dds::kCameraQos,
-                      "agent_id = %0",
-                      {std::to_string(o.id)}),
+        camera_reader(participant, dds::kCameraTopic, dds::kCameraQos, "", {},
+                      dds::CameraPartition(o.id)),
         alert_reader(participant, dds::kFireAlertTopic, dds::kFireAlertQos),
-        beacon_reader(participant, dds::kBeaconTopic, dds::kBeaconQos),
         grant_reader(participant, dds::kRefillGrantTopic, dds::kRefillQos),
         result_reader(participant, dds::kResultTopic, dds::kResultQos),
         beacon_writer(participant, dds::kBeaconTopic, dds::kBeaconQos),
@@ -122,7 +127,45 @@ struct UavAgent::Impl {
         request_writer(participant, dds::kRefillRequestTopic, dds::kRefillQos),
         rejects("uav_agent " + std::to_string(o.id)),
         policy(core::MakePolicy(o.policy, o.model)),
-        peers(o.agents) {}
+        peers(o.agents) {
+    if (o.radio == dds::Radio::kDirect) {
+      beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(participant, dds::kBeaconTopic,
+                                                                 dds::kBeaconQos);
+      radio_in = beacon_reader.get();
+    } else {
+      frame_reader = std::make_unique<dds::Reader<msg::RadioFrame>>(
+          participant, dds::kRadioFrameTopic, dds::kRadioFrameQos);
+      radio_in = frame_reader.get();
+    }
+  }
+
+  // One peer beacon heard, directly or in a relayed frame.
+  void Hear(const msg::Beacon& b) {
+    dds::Reject r = dds::CheckBeacon(b, b.episode(), options.agents, options.id);
+    if (r == dds::Reject::kNone && in_episode && b.episode() < episode) {
+      r = dds::Reject::kWrongEpisode;
+    }
+    if (r != dds::Reject::kNone) {
+      // Our own beacons come back on the same topic: not a rejection worth counting.
+      if (b.agent_id() != static_cast<std::uint32_t>(options.id)) {
+        rejects.Count(r, dds::kBeaconTopic, "agent_id " + std::to_string(b.agent_id()));
+      }
+      return;
+    }
+    Peer& peer = peers[b.agent_id()];
+    if (peer.heard && peer.episode != b.episode()) {
+      peer.history.fill({-1, core::Vec2i{}});
+    }
+    if (b.tau() >= 0) {
+      peer.history[static_cast<std::size_t>(b.tau() % kMaxRewind)] = {b.tau(), {b.x(), b.y()}};
+    }
+    if (peer.heard && peer.episode == b.episode() && b.tau() < peer.tau) return;  // old
+    peer.heard = true;
+    peer.episode = b.episode();
+    peer.tau = b.tau();
+    peer.p = {b.x(), b.y()};
+    peer.last_heard = Clock::now();
+  }
 
   bool Newer(const msg::CameraImage& a, const msg::CameraImage& b) const {
     return a.episode() != b.episode() ? a.episode() > b.episode() : a.tau() > b.tau();
@@ -132,7 +175,11 @@ struct UavAgent::Impl {
     msg::CameraImage cam;
     dds::SampleMeta cam_meta;
     while (camera_reader.Take(cam, &cam_meta)) {
-      if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // not filtered
+      if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) {  // not in our partition?
+        rejects.Count(dds::Reject::kUnknownAgent, dds::kCameraTopic,
+                      "image for agent " + std::to_string(cam.agent_id()));
+        continue;
+      }
       core::Image image;
       core::Vec2i p;
       dds::Reject r =
@@ -166,32 +213,29 @@ struct UavAgent::Impl {
       alerts.emplace_back(alert.episode(), core::Vec2d{alert.qx(), alert.qy()});
       if (alerts.size() > 8) alerts.erase(alerts.begin());
     }
-    msg::Beacon b;
-    while (beacon_reader.Take(b)) {
-      dds::Reject r = dds::CheckBeacon(b, b.episode(), options.agents, options.id);
-      if (r == dds::Reject::kNone && in_episode && b.episode() < episode) {
-        r = dds::Reject::kWrongEpisode;
-      }
-      if (r != dds::Reject::kNone) {
-        // Our own beacons come back on the same topic: not a rejection worth counting.
-        if (b.agent_id() != static_cast<std::uint32_t>(options.id)) {
-          rejects.Count(r, dds::kBeaconTopic, "agent_id " + std::to_string(b.agent_id()));
+    if (beacon_reader) {
+      msg::Beacon b;
+      while (beacon_reader->Take(b)) Hear(b);
+    }
+    if (frame_reader) {
+      msg::RadioFrame f;
+      while (frame_reader->Take(f)) {
+        const dds::Reject r = dds::CheckRadioFrame(f, options.agents);
+        if (r != dds::Reject::kNone) {
+          rejects.Count(r, dds::kRadioFrameTopic,
+                        "episode " + std::to_string(f.episode()) + " tau " +
+                            std::to_string(f.tau()) + " with " +
+                            std::to_string(f.beacons().size()) + " beacons");
+          continue;
         }
-        continue;
+        for (std::size_t i = 0; i < f.beacons().size(); ++i) Hear(dds::BeaconOf(f, i));
+        if (!frame_heard || f.episode() > frame_episode ||
+            (f.episode() == frame_episode && f.tau() > frame_tau)) {
+          frame_heard = true;
+          frame_episode = f.episode();
+          frame_tau = f.tau();
+        }
       }
-      Peer& peer = peers[b.agent_id()];
-      if (peer.heard && peer.episode != b.episode()) {
-        peer.history.fill({-1, core::Vec2i{}});
-      }
-      if (b.tau() >= 0) {
-        peer.history[static_cast<std::size_t>(b.tau() % kMaxRewind)] = {b.tau(), {b.x(), b.y()}};
-      }
-      if (peer.heard && peer.episode == b.episode() && b.tau() < peer.tau) continue;  // old
-      peer.heard = true;
-      peer.episode = b.episode();
-      peer.tau = b.tau();
-      peer.p = {b.x(), b.y()};
-      peer.last_heard = Clock::now();
     }
     msg::RefillGrant g;
     while (grant_reader.Take(g)) {
@@ -240,6 +284,46 @@ struct UavAgent::Impl {
       const Clock::time_point now = Clock::now();
       if (now >= deadline) return;
       SendBeaconIfDue(false);
+      waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
+                                      now + milliseconds(100)}));
+    }
+  }
+
+  // Live peers whose beacon of step `tau` has not arrived.
+  int MissingBeacons(std::int64_t tau) const {
+    const Clock::time_point t = Clock::now();
+    int missing = 0;
+    for (int j = 0; j < options.agents; ++j) {
+      if (j == options.id) continue;
+      const Peer& peer = peers[j];
+      if (!PeerAlive(peer, t)) continue;
+      if (!peer.heard || peer.episode != episode) {
+        ++missing;
+        continue;
+      }
+      const auto* b = peer.At(tau);
+      if (b == nullptr || b->first != tau) ++missing;
+    }
+    return missing;
+  }
+
+  // Waits (bounded) for the beacons of step `tau` from every peer believed alive. Direct radio:
+  // the beacon reader wakes this thread only when as many beacons as are missing have arrived,
+  // not once per beacon (with C agents that saves C - 2 wake-ups per agent and step). Relay: one
+  // frame carries them all.
+  void WaitForBeacons(std::int64_t tau, Clock::time_point deadline, const std::atomic<bool>& stop) {
+    dds::Waker& waker = participant.waker();
+    while (!stop.load()) {
+      const std::uint64_t seen = waker.generation();
+      radio_in->ResetArrivals();
+      Drain();
+      const int missing = MissingBeacons(tau);
+      if (missing == 0) return;
+      if (frame_heard && frame_episode == episode && frame_tau >= tau) return;
+      const Clock::time_point now = Clock::now();
+      if (now >= deadline) return;
+      SendBeaconIfDue(false);
+      radio_in->NotifyAfter(beacon_reader ? missing : 1);
       waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
                                       now + milliseconds(100)}));
     }
@@ -346,21 +430,7 @@ struct UavAgent::Impl {
       }
     }
 
-    // Beacons of this step from every peer believed alive (bounded wait).
-    WaitFor(
-        [&] {
-          const Clock::time_point t = Clock::now();
-          for (int j = 0; j < options.agents; ++j) {
-            if (j == options.id) continue;
-            const Peer& peer = peers[j];
-            if (!PeerAlive(peer, t)) continue;
-            if (!peer.heard || peer.episode != episode) return false;
-            const auto* b = peer.At(tau);
-            if (b == nullptr || b->first != tau) return false;
-          }
-          return true;
-        },
-        Clock::now() + milliseconds(options.beacon_wait_ms), stop);
+    WaitForBeacons(tau, Clock::now() + milliseconds(options.beacon_wait_ms), stop);
     std::vector<core::Beacon> heard;
     heard.reserve(options.agents);
     const Clock::time_point t = Clock::now();
@@ -436,15 +506,18 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   m.PublishStatus(false, -1);
   m.WaitFor(
       [&] {
+        if (m.camera_reader.matched() < 1 || m.command_writer.matched() < 1) return false;
+        if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
+          return m.beacon_writer.matched() >= 1 && m.frame_reader->matched() >= 1;
+        }
         const int peers = o.agents;  // a reader also matches its own participant's writer
-        return m.camera_reader.matched() >= 1 && m.command_writer.matched() >= 1 &&
-               m.beacon_reader.matched() >= peers && m.beacon_writer.matched() >= peers;
+        return m.beacon_reader->matched() >= peers && m.beacon_writer.matched() >= peers;
       },
       start + milliseconds(o.join_timeout_ms), stop);
   m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (o.verbose) {
     std::fprintf(stderr, "uav_agent %d: ready after %.2f s (beacon peers %d/%d)\n", o.id,
-                 m.stats.discovery_s, m.beacon_reader.matched(), o.agents - 1);
+                 m.stats.discovery_s, m.radio_in->matched(), o.agents - 1);
   }
   m.PublishStatus(true, -1);
   m.last_camera = Clock::now();
@@ -453,6 +526,9 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   Clock::time_point last_announce = Clock::now();
   while (!stop.load()) {
     const std::uint64_t seen = waker.generation();
+    // Waiting for the next image: the next step's beacons of faster peers need not wake us
+    // (they are taken by this Drain or by the step's beacon wait).
+    m.radio_in->ResetArrivals();
     m.Drain();
     if (m.last_result) {
       m.stats.finished = true;

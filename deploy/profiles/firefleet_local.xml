@@ -11,7 +11,13 @@
   - firefleet_udp_only: UDPv4 on 127.0.0.1 only, no shared memory (large fleets, starved CPU).
   - firefleet_ds_client: a client of a Discovery Server on 127.0.0.1:11811 (100+ processes).
   - mutation_tries raised so that 100+ participants on one host find free ports.
-  - Short leases so that a killed process is noticed within seconds.
+  - Participant leases of 30 s, announced every 3 s. firefleet does not rely on DDS liveliness to
+    notice a dead agent, station or server (its own command / beacon / grant timeouts do that
+    within seconds), and Fast DDS 2.9 aborts in PDP::check_remote_participant_liveliness
+    (assertion GUID_t::unknown() != remote_participant->m_guid) when a remote participant's
+    lease check races with its removal; with 50 agents and 6 s leases that happened in about
+    one run in three, at the end of the episode when every process leaves at once. Each lease
+    check is such a chance, so they are made rare.
   - Data-sharing is turned off per writer/reader in code (runtime/dds/participant.cc): Fast DDS
     2.9 crashes in DataSharingListener::process_new_data when a best-effort data-sharing reader
     is flooded.
@@ -43,10 +49,10 @@
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
             <leaseDuration>
-              <sec>6</sec>
+              <sec>30</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -76,10 +82,10 @@
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
             <leaseDuration>
-              <sec>6</sec>
+              <sec>30</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -122,10 +128,10 @@
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
             <leaseDuration>
-              <sec>6</sec>
+              <sec>30</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -181,10 +187,10 @@
               </RemoteServer>
             </discoveryServersList>
             <leaseDuration>
-              <sec>6</sec>
+              <sec>30</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseAnnouncement>
           </discovery_config>
           <metatrafficUnicastLocatorList>

@@ -1,8 +1,11 @@
 #include "runtime/dds/convert.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include "runtime/core/check.h"
 
 namespace firefleet::dds {
 
@@ -130,6 +133,34 @@ Reject CheckBeacon(const msg::Beacon& m, std::uint32_t episode, int agents, int 
   if (m.tau() < 0) return Reject::kBadValue;
   if (!PositionOk(m.x(), m.y())) return Reject::kBadValue;
   return Reject::kNone;
+}
+
+const char* RadioName(Radio r) { return r == Radio::kRelay ? "relay" : "direct"; }
+
+Radio ParseRadio(const std::string& name) {
+  if (name == "direct") return Radio::kDirect;
+  if (name == "relay") return Radio::kRelay;
+  FIREFLEET_THROW_UNLESS(false, "--radio must be direct or relay, got '", name, "'");
+  return Radio::kDirect;
+}
+
+Reject CheckRadioFrame(const msg::RadioFrame& m, int agents) {
+  if (m.tau() < 0) return Reject::kBadValue;
+  if (m.beacons().size() > static_cast<std::size_t>(std::min(agents, kMaxRadioBeacons))) {
+    return Reject::kBadSize;
+  }
+  return Reject::kNone;
+}
+
+msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i) {
+  const msg::BeaconPosition& e = m.beacons()[i];
+  msg::Beacon b;
+  b.agent_id(e.agent_id());
+  b.episode(m.episode());
+  b.tau(m.tau());
+  b.x(e.x());
+  b.y(e.y());
+  return b;
 }
 
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f) {

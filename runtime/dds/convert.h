@@ -75,6 +75,22 @@ msg::Beacon ToBeacon(int agent_id, std::uint32_t episode, std::int64_t tau, core
 // Checks a beacon heard by agent `self` (its own beacons are rejected as kUnknownAgent).
 Reject CheckBeacon(const msg::Beacon& m, std::uint32_t episode, int agents, int self);
 
+// How beacons travel. kDirect: every agent publishes its beacon to every other agent (C x C
+// deliveries per step, the paper's broadcast taken literally). kRelay: agents publish their beacon
+// to fire_server, which simulates the radio channel and broadcasts one RadioFrame per step.
+enum class Radio { kDirect, kRelay };
+const char* RadioName(Radio r);
+// "direct" | "relay"; throws firefleet::Error otherwise.
+Radio ParseRadio(const std::string& name);
+
+// Largest fleet the relay carries (IDL bound kMaxRadioBeacons).
+inline constexpr int kMaxRadioBeacons = 1024;
+// Checks a frame's envelope for a fleet of `agents`: tau >= 0, at most `agents` entries.
+// The entries are checked one by one with CheckBeacon() (see BeaconOf()).
+Reject CheckRadioFrame(const msg::RadioFrame& m, int agents);
+// Entry `i` of a frame as a Beacon of the frame's episode and step.
+msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i);
+
 // ---- forest ------------------------------------------------------------------------------------
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f);
 // Checks a frame: sizes bounded and consistent, codes 0..2.

@@ -1,6 +1,9 @@
 #include "runtime/dds/participant.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -11,11 +14,13 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -102,6 +107,9 @@ Participant::~Participant() {
 
 namespace {
 
+// Reliable writers' heartbeat period (Fast DDS's default is 3 s).
+const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100u * 1000u * 1000u);
+
 // Instances (keys) a writer or reader may hold: one per agent id, and then some.
 constexpr int kMaxInstances = 10001;
 
@@ -129,6 +137,8 @@ struct WriterBase::Impl : public fdds::DataWriterListener {
   Participant::Impl* owner = nullptr;
   Waker* waker = nullptr;
   fdds::DataWriter* writer = nullptr;
+  fdds::Publisher* publisher = nullptr;  // the participant's, or this writer's own (partition)
+  bool own_publisher = false;
 
   void on_publication_matched(fdds::DataWriter*,
                               const fdds::PublicationMatchedStatus&) override {
@@ -137,26 +147,43 @@ struct WriterBase::Impl : public fdds::DataWriterListener {
 };
 
 WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
-                       const std::string& topic, const TopicQos& qos)
+                       const std::string& topic, const TopicQos& qos, const std::string& partition)
     : impl_(std::make_unique<Impl>()) {
   impl_->owner = &participant.impl();
   impl_->waker = &participant.waker();
   fdds::Topic* t = impl_->owner->GetTopic(topic, type);
-  fdds::DataWriterQos wq = impl_->owner->publisher->get_default_datawriter_qos();
+  impl_->publisher = impl_->owner->publisher;
+  if (!partition.empty()) {
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    pq.partition().push_back(partition.c_str());
+    impl_->publisher = impl_->owner->participant->create_publisher(pq);
+    FIREFLEET_THROW_UNLESS(impl_->publisher != nullptr, "cannot create a DDS publisher in ",
+                           "partition ", partition);
+    impl_->own_publisher = true;
+  }
+  fdds::DataWriterQos wq = impl_->publisher->get_default_datawriter_qos();
   ApplyQos(qos, wq.reliability(), wq.durability(), wq.history(), wq.resource_limits());
   // Data-sharing off: a flooded best-effort data-sharing reader crashes Fast DDS 2.9
   // (DataSharingListener::process_new_data); shared memory transport is still used.
   wq.data_sharing().off();
-  impl_->writer = impl_->owner->publisher->create_datawriter(t, wq, impl_.get(),
-                                                             fdds::StatusMask::publication_matched());
+  if (qos.reliable) {
+    // No heartbeat piggy-backed on every sample (each one made every reader answer with an
+    // ACKNACK and woke two more threads per sample); a periodic heartbeat while samples are
+    // unacknowledged still repairs losses, within kHeartbeatPeriod.
+    wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    wq.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  }
+  impl_->writer = impl_->publisher->create_datawriter(t, wq, impl_.get(),
+                                                      fdds::StatusMask::publication_matched());
   FIREFLEET_THROW_UNLESS(impl_->writer != nullptr, "cannot create DDS writer on ", topic);
 }
 
 WriterBase::~WriterBase() {
   if (impl_->writer != nullptr) {
     impl_->writer->set_listener(nullptr);
-    impl_->owner->publisher->delete_datawriter(impl_->writer);
+    impl_->publisher->delete_datawriter(impl_->writer);
   }
+  if (impl_->own_publisher) impl_->owner->participant->delete_publisher(impl_->publisher);
 }
 
 int WriterBase::matched() const {
@@ -183,8 +210,15 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   Waker* waker = nullptr;
   fdds::DataReader* reader = nullptr;
   fdds::ContentFilteredTopic* filtered = nullptr;
+  fdds::Subscriber* subscriber = nullptr;  // the participant's, or this reader's own (partition)
+  bool own_subscriber = false;
+  std::atomic<int> arrived{0};    // samples since the last ResetArrivals()
+  std::atomic<int> threshold{1};  // notify when `arrived` reaches this
 
-  void on_data_available(fdds::DataReader*) override { waker->Notify(); }
+  void on_data_available(fdds::DataReader*) override {
+    const int n = arrived.fetch_add(1) + 1;
+    if (n >= threshold.load()) waker->Notify();
+  }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus&) override {
     waker->Notify();
@@ -193,11 +227,20 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
 
 ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
                        const std::string& topic, const TopicQos& qos, const std::string& filter,
-                       const std::vector<std::string>& filter_params)
+                       const std::vector<std::string>& filter_params, const std::string& partition)
     : impl_(std::make_unique<Impl>()) {
   impl_->owner = &participant.impl();
   impl_->waker = &participant.waker();
   fdds::Topic* t = impl_->owner->GetTopic(topic, type);
+  impl_->subscriber = impl_->owner->subscriber;
+  if (!partition.empty()) {
+    fdds::SubscriberQos sq = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sq.partition().push_back(partition.c_str());
+    impl_->subscriber = impl_->owner->participant->create_subscriber(sq);
+    FIREFLEET_THROW_UNLESS(impl_->subscriber != nullptr, "cannot create a DDS subscriber in ",
+                           "partition ", partition);
+    impl_->own_subscriber = true;
+  }
   fdds::TopicDescription* description = t;
   if (!filter.empty()) {
     std::lock_guard<std::mutex> lock(impl_->owner->mutex);
@@ -208,10 +251,10 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
                            "' on ", topic);
     description = impl_->filtered;
   }
-  fdds::DataReaderQos rq = impl_->owner->subscriber->get_default_datareader_qos();
+  fdds::DataReaderQos rq = impl_->subscriber->get_default_datareader_qos();
   ApplyQos(qos, rq.reliability(), rq.durability(), rq.history(), rq.resource_limits());
   rq.data_sharing().off();
-  impl_->reader = impl_->owner->subscriber->create_datareader(
+  impl_->reader = impl_->subscriber->create_datareader(
       description, rq, impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   FIREFLEET_THROW_UNLESS(impl_->reader != nullptr, "cannot create DDS reader on ", topic);
@@ -220,8 +263,9 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
 ReaderBase::~ReaderBase() {
   if (impl_->reader != nullptr) {
     impl_->reader->set_listener(nullptr);
-    impl_->owner->subscriber->delete_datareader(impl_->reader);
+    impl_->subscriber->delete_datareader(impl_->reader);
   }
+  if (impl_->own_subscriber) impl_->owner->participant->delete_subscriber(impl_->subscriber);
   if (impl_->filtered != nullptr) {
     impl_->owner->participant->delete_contentfilteredtopic(impl_->filtered);
   }
@@ -231,6 +275,18 @@ int ReaderBase::matched() const {
   fdds::SubscriptionMatchedStatus status;
   impl_->reader->get_subscription_matched_status(status);
   return status.current_count;
+}
+
+void ReaderBase::ResetArrivals() {
+  impl_->threshold.store(std::numeric_limits<int>::max());
+  impl_->arrived.store(0);
+}
+
+void ReaderBase::NotifyAfter(int n) {
+  const int t = std::max(1, n);
+  impl_->threshold.store(t);
+  // A sample that arrived before the threshold was lowered did not notify: do it now.
+  if (impl_->arrived.load() >= t) impl_->waker->Notify();
 }
 
 bool ReaderBase::TakeRaw(void* sample, SampleMeta* meta) {

@@ -93,8 +93,9 @@ eprosima::fastdds::dds::TopicDataType* NewTopicType();
 // Type-erased writer; use Writer<T>.
 class WriterBase {
  public:
+  // A non-empty `partition` puts the writer in that DDS partition (its own Publisher).
   WriterBase(Participant& participant, eprosima::fastdds::dds::TopicDataType* type,
-             const std::string& topic, const TopicQos& qos);
+             const std::string& topic, const TopicQos& qos, const std::string& partition = "");
   ~WriterBase();
   WriterBase(const WriterBase&) = delete;
   WriterBase& operator=(const WriterBase&) = delete;
@@ -117,15 +118,26 @@ class WriterBase {
 class ReaderBase {
  public:
   // A non-empty `filter` ("agent_id = %0") with `filter_params` makes a content-filtered reader.
+  // A non-empty `partition` (wildcards allowed, e.g. "camera_*") puts the reader in that DDS
+  // partition (its own Subscriber): it matches only writers of a matching partition.
   ReaderBase(Participant& participant, eprosima::fastdds::dds::TopicDataType* type,
              const std::string& topic, const TopicQos& qos, const std::string& filter,
-             const std::vector<std::string>& filter_params);
+             const std::vector<std::string>& filter_params, const std::string& partition = "");
   ~ReaderBase();
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
 
   // Number of writers currently matched.
   int matched() const;
+
+  // Wake-up batching. By default every arriving sample notifies the participant's waker. A node
+  // that waits for `n` more samples of this reader calls ResetArrivals() before draining it and
+  // NotifyAfter(n) after: the waker is then notified only when the n-th sample since the reset
+  // has arrived (or at once, if it already has), so the node's thread wakes once instead of n
+  // times. Samples that arrive between the reset and the drain are counted and taken, which can
+  // only wake the node early. NotifyAfter(1) restores one wake-up per sample.
+  void ResetArrivals();
+  void NotifyAfter(int n);
 
  protected:
   bool TakeRaw(void* sample, SampleMeta* meta);
@@ -139,8 +151,9 @@ class ReaderBase {
 template <typename T>
 class Writer : public WriterBase {
  public:
-  Writer(Participant& participant, const std::string& topic, const TopicQos& qos)
-      : WriterBase(participant, NewTopicType<T>(), topic, qos) {}
+  Writer(Participant& participant, const std::string& topic, const TopicQos& qos,
+         const std::string& partition = "")
+      : WriterBase(participant, NewTopicType<T>(), topic, qos, partition) {}
   // Returns false when Fast DDS refused the sample (e.g. history full).
   bool Write(const T& sample) { return WriteRaw(&sample); }
 };
@@ -150,8 +163,9 @@ template <typename T>
 class Reader : public ReaderBase {
  public:
   Reader(Participant& participant, const std::string& topic, const TopicQos& qos,
-         const std::string& filter = "", const std::vector<std::string>& filter_params = {})
-      : ReaderBase(participant, NewTopicType<T>(), topic, qos, filter, filter_params) {}
+         const std::string& filter = "", const std::vector<std::string>& filter_params = {},
+         const std::string& partition = "")
+      : ReaderBase(participant, NewTopicType<T>(), topic, qos, filter, filter_params, partition) {}
   // Takes the next valid sample, if any (non-blocking). `meta` may be null.
   bool Take(T& sample, SampleMeta* meta = nullptr) { return TakeRaw(&sample, meta); }
 };

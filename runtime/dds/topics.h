@@ -1,6 +1,8 @@
 // Every firefleet topic: its name, IDL type and QoS, in one place (docs/topics.md mirrors this).
 #pragma once
 
+#include <string>
+
 #include "firefleet/msg/agent.h"
 #include "firefleet/msg/sensor.h"
 #include "firefleet/msg/station.h"
@@ -16,11 +18,20 @@ inline constexpr const char* kResultTopic = "firefleet/world/result";
 inline constexpr const char* kCameraTopic = "firefleet/sensor/camera";
 inline constexpr const char* kFireAlertTopic = "firefleet/radio/fire_alert";
 inline constexpr const char* kBeaconTopic = "firefleet/radio/beacon";
+inline constexpr const char* kRadioFrameTopic = "firefleet/radio/frame";
 inline constexpr const char* kCommandTopic = "firefleet/agent/command";
 inline constexpr const char* kStatusTopic = "firefleet/agent/status";
 inline constexpr const char* kRefillRequestTopic = "firefleet/station/refill_request";
 inline constexpr const char* kRefillGrantTopic = "firefleet/station/refill_grant";
 inline constexpr const char* kStationInfoTopic = "firefleet/station/info";
+
+// Camera images travel in one DDS partition per agent ("camera_K"; the server has one writer per
+// agent), so each agent's reader matches only its own image writer: no other agent's image, and
+// no reliable-protocol GAP for it, ever reaches the agent (a content filter on one shared writer
+// sends each reader a GAP for every image filtered out, and filters on the reader side beyond
+// 32 readers). Monitors and the recorder read all of them with kAllCamerasPartition.
+inline std::string CameraPartition(int agent_id) { return "camera_" + std::to_string(agent_id); }
+inline constexpr const char* kAllCamerasPartition = "camera_*";
 
 // QoS per topic: {reliable, transient_local, depth per instance}.
 // The clock: late joiners see the current tick.
@@ -34,6 +45,10 @@ inline constexpr TopicQos kCameraQos{true, true, 1};
 inline constexpr TopicQos kFireAlertQos{true, true, 1};
 // A radio: best effort, only the latest beacon per agent matters; agents re-send while waiting.
 inline constexpr TopicQos kBeaconQos{false, false, 1};
+// The relayed radio (fire_server --radio relay): best effort like the beacons it carries; the
+// server re-broadcasts a frame when an agent re-sends a beacon it already relayed. Depth 4 so
+// that a re-broadcast does not evict the previous step's frame before a slow agent takes it.
+inline constexpr TopicQos kRadioFrameQos{false, false, 4};
 // Commands: reliable; transient-local so a command written just before the server's reader
 // matched still arrives. Readers keep a deeper history so a flood on one key cannot evict the
 // real agent's command before the server takes it.
@@ -56,6 +71,8 @@ template <>
 eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::CameraImage>();
 template <>
 eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::Beacon>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::RadioFrame>();
 template <>
 eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::AgentCommand>();
 template <>

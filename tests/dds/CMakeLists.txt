@@ -15,9 +15,26 @@ target_compile_definitions(dds_multiprocess_test PRIVATE
   FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
 add_dependencies(dds_multiprocess_test fire_server uav_agent base_station firefleet)
 
+# In-process tests of the participant wrapper: partitions and batched wake-ups.
+add_executable(dds_participant_test
+  participant_test.cc
+)
+target_link_libraries(dds_participant_test PRIVATE firefleet_dds GTest::gtest_main)
+foreach(name
+    Partitions.ACameraReaderHearsOnlyItsOwnPartition
+    Partitions.AWildcardReaderHearsEveryCamera
+    NotifyAfter.WakesOnceWhenTheNthSampleArrives
+    NotifyAfter.WakesAtOnceWhenTheSamplesAreAlreadyThere)
+  add_test(NAME DdsParticipant.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh $<TARGET_FILE:dds_participant_test>
+            --gtest_filter=${name})
+  set_tests_properties(DdsParticipant.${name} PROPERTIES TIMEOUT 60 LABELS dds)
+endforeach()
+
 # One ctest entry per test, each inside its own network namespace.
 set(dds_multiprocess_tests
   BaseStationKilledWhileAgentsWaitThenRestarted
+  DirectRadioEpisodeMatchesInProcessDigest
   KilledAgentIsDroppedAndTheEpisodeStillCompletes
   LateAgentIsWaitedForAndTheDigestMatches
   LaunchedEpisodeMatchesInProcessDigest

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "runtime/core/check.h"
+
 namespace firefleet::dds {
 namespace {
 
@@ -89,6 +91,34 @@ TEST(CheckBeacon, RejectsOwnUnknownAndFarAwayBeacons) {
   EXPECT_EQ(CheckBeacon(ToBeacon(4, 0, 3, {1, 1}), 0, 4, 1), Reject::kUnknownAgent);
   EXPECT_EQ(CheckBeacon(ToBeacon(2, 1, 3, {1, 1}), 0, 4, 1), Reject::kWrongEpisode);
   EXPECT_EQ(CheckBeacon(ToBeacon(2, 0, 3, {kMaxCoordinate + 1, 1}), 0, 4, 1), Reject::kBadValue);
+}
+
+TEST(RadioFrame, EntriesBecomeBeaconsAndOversizedFramesAreRejected) {
+  msg::RadioFrame f;
+  f.episode(3);
+  f.tau(17);
+  for (std::uint32_t k : {0u, 2u, 5u}) {
+    msg::BeaconPosition e;
+    e.agent_id(k);
+    e.x(static_cast<std::int32_t>(10 + k));
+    e.y(-static_cast<std::int32_t>(k));
+    f.beacons().push_back(e);
+  }
+  EXPECT_EQ(CheckRadioFrame(f, 6), Reject::kNone);
+  const msg::Beacon b = BeaconOf(f, 1);
+  EXPECT_EQ(b.agent_id(), 2u);
+  EXPECT_EQ(b.episode(), 3u);
+  EXPECT_EQ(b.tau(), 17);
+  EXPECT_EQ(b.x(), 12);
+  EXPECT_EQ(b.y(), -2);
+  // Each entry still goes through CheckBeacon: agent 5 is unknown in a fleet of 4.
+  EXPECT_EQ(CheckBeacon(BeaconOf(f, 2), 3, 4, 0), Reject::kUnknownAgent);
+  EXPECT_EQ(CheckRadioFrame(f, 2), Reject::kBadSize);  // more beacons than agents
+  f.tau(-1);
+  EXPECT_EQ(CheckRadioFrame(f, 6), Reject::kBadValue);
+  EXPECT_EQ(ParseRadio("relay"), Radio::kRelay);
+  EXPECT_EQ(ParseRadio("direct"), Radio::kDirect);
+  EXPECT_THROW(ParseRadio("mesh"), firefleet::Error);
 }
 
 TEST(CheckForestFrame, AcceptsARealFrameAndRejectsInconsistentOnes) {

@@ -16,6 +16,7 @@
 
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
+#include "runtime/dds/convert.h"
 #include "runtime/dds/topics.h"
 #include "tests/dds/process_test_util.h"
 
@@ -128,13 +129,14 @@ void ExpectSameEpisode(const nlohmann::json& e, const core::EpisodeResult& ref) 
   EXPECT_DOUBLE_EQ(e.at("f").get<double>(), ref.f);
 }
 
-void RunLaunchAndCompare(const World& w, int domain, const std::string& name) {
+void RunLaunchAndCompare(const World& w, int domain, const std::string& name,
+                         const std::string& radio = "relay") {
   const std::string dir = testing::TestDir(name);
   const std::string json = dir + "/launch.json";
   Process launch({BinDir() + "/firefleet", "launch", "--forest", "20", "--fires", "2", "--agents",
                   std::to_string(w.agents), "--capacity", std::to_string(w.capacity), "--seed",
-                  std::to_string(w.seed), "--domain", std::to_string(domain), "--quiet",
-                  "--logs", dir, "--json", json},
+                  std::to_string(w.seed), "--domain", std::to_string(domain), "--radio", radio,
+                  "--quiet", "--logs", dir, "--json", json},
                  dir + "/launch.log");
   ASSERT_TRUE(launch.Wait(120000)) << "launch did not finish";
   ASSERT_TRUE(launch.exited_ok()) << launch.log();
@@ -146,6 +148,12 @@ void RunLaunchAndCompare(const World& w, int domain, const std::string& name) {
 
 TEST(DdsRuntime, LaunchedEpisodeMatchesInProcessDigest) {
   RunLaunchAndCompare({4, 0, 1}, 201, "launch-unlimited");
+}
+
+// Beacons straight from agent to agent (C x C deliveries) instead of fire_server's radio frame:
+// the same episode.
+TEST(DdsRuntime, DirectRadioEpisodeMatchesInProcessDigest) {
+  RunLaunchAndCompare({4, 0, 2}, 207, "launch-direct", "direct");
 }
 
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
@@ -284,6 +292,10 @@ TEST(DdsRuntime, RogueCommandsChangeNothing) {
   Observer observer(domain);
   dds::Writer<msg::AgentCommand> rogue(observer.participant(), dds::kCommandTopic,
                                        dds::kCommandWriterQos);
+  // Beacons claiming to be the real agents, far away: relayed, they would change every agent's
+  // nearest-agent choice.
+  dds::Writer<msg::Beacon> rogue_beacons(observer.participant(), dds::kBeaconTopic,
+                                         dds::kBeaconQos);
   Process station(StationArgs(w, domain), dir + "/station.log");
   std::vector<std::unique_ptr<Process>> agents;
   for (int k = 0; k < w.agents; ++k) {
@@ -311,6 +323,8 @@ TEST(DdsRuntime, RogueCommandsChangeNothing) {
     send(k, 0, tau, 40, -3000);          // huge move
     send(k, 9, tau, 0, 1);               // another episode
     send(k, 0, tau, 0, 1);               // a plausible command from a non-owner
+    rogue_beacons.Write(dds::ToBeacon(static_cast<int>(k), 0, tau, {k == 0 ? -40 : 60, 60}));
+    rogue_beacons.Write(dds::ToBeacon(static_cast<int>(k), 0, tau + 5, {1, 1}));  // future step
     sent += 5;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -321,7 +335,8 @@ TEST(DdsRuntime, RogueCommandsChangeNothing) {
   ExpectSameEpisode(e, InProcess(w));
   EXPECT_GT(e.at("rejected").get<int>(), 0);
   const std::string rejects = j.at("rejects").get<std::string>();
-  for (const char* reason : {"unknown_agent", "stale_tau", "bad_move", "wrong_episode", "not_owner"}) {
+  for (const char* reason :
+       {"unknown_agent", "stale_tau", "bad_move", "wrong_episode", "not_owner", "future_tau"}) {
     EXPECT_NE(rejects.find(reason), std::string::npos) << reason << " not in " << rejects;
   }
 }

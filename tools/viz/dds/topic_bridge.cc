@@ -58,8 +58,9 @@ namespace {
 template <typename T>
 class ReaderChannel final : public Channel {
  public:
-  ReaderChannel(dds::Participant& p, const char* topic, dds::TopicQos qos)
-      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos) {}
+  ReaderChannel(dds::Participant& p, const char* topic, dds::TopicQos qos,
+                const std::string& partition)
+      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos, "", {}, partition) {}
   int Drain(int topic, const TopicTap::Sink& sink) override {
     int n = 0;
     dds::SampleMeta meta;
@@ -81,8 +82,9 @@ class ReaderChannel final : public Channel {
 template <typename T>
 class WriterChannel final : public Channel {
  public:
-  WriterChannel(dds::Participant& p, const char* topic, dds::TopicQos qos)
-      : type_(dds::NewTopicType<T>()), writer_(p, topic, qos) {}
+  WriterChannel(dds::Participant& p, const char* topic, dds::TopicQos qos,
+                const std::string& partition)
+      : type_(dds::NewTopicType<T>()), writer_(p, topic, qos, partition) {}
   int Drain(int, const TopicTap::Sink&) override { return 0; }
   bool Publish(const std::vector<std::uint8_t>& cdr) override {
     FIREFLEET_THROW_UNLESS(Decode(*type_, cdr, &sample_), "corrupt ", type_->getName(),
@@ -98,7 +100,14 @@ class WriterChannel final : public Channel {
   T sample_;
 };
 
-// Calls make.template operator()<T>(name, qos) for every topic, in AllTopics() order.
+// The DDS partition the recorder and player use for a topic: every agent's camera partition for
+// camera images, the default partition for the rest.
+std::string PartitionOf(const char* topic) {
+  return std::strcmp(topic, dds::kCameraTopic) == 0 ? dds::kAllCamerasPartition : "";
+}
+
+// Calls make.template operator()<T>(name, qos) for every topic, in AllTopics() order (new topics
+// go at the end: recordings name their topics, but keep the order stable anyway).
 template <typename Make>
 void ForEachTopic(Make&& make) {
   make.template operator()<msg::WorldTick>(dds::kTickTopic, dds::kTickQos);
@@ -113,6 +122,7 @@ void ForEachTopic(Make&& make) {
   make.template operator()<msg::RefillRequest>(dds::kRefillRequestTopic, dds::kRefillQos);
   make.template operator()<msg::RefillGrant>(dds::kRefillGrantTopic, dds::kRefillQos);
   make.template operator()<msg::StationInfo>(dds::kStationInfoTopic, dds::kStationInfoQos);
+  make.template operator()<msg::RadioFrame>(dds::kRadioFrameTopic, dds::kRadioFrameQos);
 }
 
 }  // namespace
@@ -139,7 +149,8 @@ int TopicIndex(const std::string& name) {
 
 TopicTap::TopicTap(dds::Participant& participant, int depth) {
   ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
-    channels_.push_back(std::make_unique<ReaderChannel<T>>(participant, name, Deeper(qos, depth)));
+    channels_.push_back(
+        std::make_unique<ReaderChannel<T>>(participant, name, Deeper(qos, depth), PartitionOf(name)));
   });
 }
 
@@ -155,7 +166,8 @@ int TopicTap::matched(int topic) const { return channels_.at(topic)->matched(); 
 
 TopicPlayer::TopicPlayer(dds::Participant& participant, int depth) {
   ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
-    channels_.push_back(std::make_unique<WriterChannel<T>>(participant, name, Deeper(qos, depth)));
+    channels_.push_back(
+        std::make_unique<WriterChannel<T>>(participant, name, Deeper(qos, depth), PartitionOf(name)));
   });
 }
 
@@ -196,6 +208,7 @@ FIREFLEET_VIZ_CODEC(AgentStatus)
 FIREFLEET_VIZ_CODEC(RefillRequest)
 FIREFLEET_VIZ_CODEC(RefillGrant)
 FIREFLEET_VIZ_CODEC(StationInfo)
+FIREFLEET_VIZ_CODEC(RadioFrame)
 
 #undef FIREFLEET_VIZ_CODEC
 
