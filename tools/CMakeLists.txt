@@ -7,10 +7,7 @@ target_link_libraries(firefleet_tools_common
   PUBLIC firefleet_core Boost::program_options nlohmann_json::nlohmann_json)
 
 add_executable(firefleet
-  campaign_command.cc
   eval_command.cc
-  dds_bench_command.cc
-  launch_command.cc
   main.cc
   plot_command.cc
   render_command.cc
@@ -19,5 +16,9 @@ add_executable(firefleet
   train_command.cc
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning)
-target_link_libraries(firefleet PRIVATE firefleet_dds_options)  # launch
+if(FIREFLEET_WITH_DDS)
+  # launch, campaign, bench-dds (without DDS: stand-ins in viz/without_dds.cc).
+  target_sources(firefleet PRIVATE campaign_command.cc dds_bench_command.cc launch_command.cc)
+  target_link_libraries(firefleet PRIVATE firefleet_dds_options)
+endif()
 target_link_libraries(firefleet PRIVATE firefleet_viz firefleet_viz_commands)

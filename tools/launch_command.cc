@@ -423,7 +423,9 @@ int RunLaunch(int argc, char** argv) {
       fleet.WaitAll(5000);
       fleet.StopAll(2000);
     }
-    if (fleet.abnormal()) CleanSharedMemory();
+    // Agents that finished leave their shared-memory segments behind on purpose (see
+    // uav_agent/main.cc); so do processes that died.
+    CleanSharedMemory();
     memory = fleet.MemoryJson();
   }
   sigprocmask(SIG_SETMASK, &old_mask, nullptr);

@@ -1,5 +1,6 @@
 // uav_agent: the onboard process of one UAV (see uav_agent.h).
 #include <cstdio>
+#include <cstdlib>
 
 #include "runtime/dds/dds_options.h"
 #include "runtime/dds/stop_signal.h"
@@ -66,6 +67,18 @@ int Main(int argc, char** argv) {
                  static_cast<long long>(stats.stale_beacons),
                  static_cast<long long>(stats.refills), static_cast<long long>(stats.hover_steps),
                  agent.RejectSummary().c_str());
+  }
+  if (stats.finished) {
+    // The run is over (the last result arrived and our last command was acknowledged). Leave
+    // without tearing the participant down: when a whole fleet deletes its participants at the
+    // same moment, Fast DDS 2.9 in the processes still running can abort in
+    // PDP::check_remote_participant_liveliness (assertion GUID_t::unknown() != m_guid: a
+    // remote participant's lease check racing with its removal). Seen with 50 and 100 agents.
+    // The others forget this participant when its lease ends; `firefleet launch` cleans the
+    // shared-memory segments it leaves (`fastdds shm clean`).
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(0);
   }
   return 0;
 }

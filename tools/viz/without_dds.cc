@@ -1,4 +1,5 @@
-// Stand-ins for the viz commands that need DDS, in a build configured with
+// Stand-ins for the commands that need DDS (record, replay, monitor, launch, campaign,
+// bench-dds), in a build configured with
 // FIREFLEET_WITH_DDS=OFF: each fails with one clear line.
 #include "runtime/core/check.h"
 #include "tools/commands.h"
@@ -13,6 +14,9 @@ int RunRecord(int, char**) {
 }
 int RunReplay(int argc, char** argv) { return RunRecord(argc, argv); }
 int RunMonitor(int argc, char** argv) { return RunRecord(argc, argv); }
+int RunLaunch(int argc, char** argv) { return RunRecord(argc, argv); }
+int RunCampaign(int argc, char** argv) { return RunRecord(argc, argv); }
+int RunDdsBench(int argc, char** argv) { return RunRecord(argc, argv); }
 
 }  // namespace tools
 
