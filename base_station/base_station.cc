@@ -108,8 +108,12 @@ BaseStationStats BaseStation::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     const std::uint64_t seen = waker.generation();
     msg::RefillRequest req;
-    while (m.request_reader.Take(req)) {
-      const dds::Reject r = dds::CheckRefillRequest(req);
+    dds::SampleMeta meta;
+    while (m.request_reader.Take(req, &meta)) {
+      dds::Reject r = dds::CheckRefillRequest(req);
+      if (r == dds::Reject::kNone && !dds::MaySpeakFor(meta, req.agent_id())) {
+        r = dds::Reject::kNotAuthorized;
+      }
       if (r != dds::Reject::kNone) {
         m.rejects.Count(r, dds::kRefillRequestTopic, "agent " + std::to_string(req.agent_id()));
         continue;

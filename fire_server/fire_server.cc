@@ -81,6 +81,12 @@ struct FireServer::Impl {
                       "agent_id " + std::to_string(st.agent_id()));
         continue;
       }
+      if (!dds::MaySpeakFor(meta, st.agent_id())) {
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kStatusTopic,
+                      "agent_id " + std::to_string(st.agent_id()) +
+                          " from a writer outside its partition");
+        continue;
+      }
       Slot& s = slots[st.agent_id()];
       if (s.bound && !IsOwner(s, meta)) {
         if (s.alive) {
@@ -116,6 +122,12 @@ struct FireServer::Impl {
                           " move (" + std::to_string(c.dx()) + "," + std::to_string(c.dy()) +
                           ") at episode " + std::to_string(episode) + " tau " +
                           std::to_string(tau));
+        continue;
+      }
+      if (!dds::MaySpeakFor(meta, c.agent_id())) {
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kCommandTopic,
+                      "agent_id " + std::to_string(c.agent_id()) +
+                          " from a writer outside its partition");
         continue;
       }
       Slot& s = slots[c.agent_id()];

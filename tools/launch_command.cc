@@ -21,6 +21,7 @@
 
 #include "runtime/core/check.h"
 #include "runtime/dds/dds_options.h"
+#include "runtime/dds/security.h"
 #include "tools/commands.h"
 #include "tools/world_options.h"
 
@@ -305,6 +306,30 @@ int RunLaunch(int argc, char** argv) {
     dds_args.push_back("--profile");
     dds_args.push_back(l.dds.profile_file);
   }
+  // DDS Security: every child gets --security-dir (its identity follows from its role).
+  std::string security_dir = dds::SecurityDirFromFlagOrEnv(l.dds.security_dir);
+  if (l.dds.secure || !security_dir.empty()) {
+    if (security_dir.empty()) security_dir = work + "/security";
+    security_dir = fs::absolute(security_dir).string();
+    std::vector<std::string> identities = {"fire_server", "base_station", "observer"};
+    for (int k = 0; k < agents; ++k) identities.push_back("agent_" + std::to_string(k));
+    bool complete = true;
+    for (const std::string& id : identities) {
+      complete = complete && dds::MissingSecurityFiles(security_dir, id).empty();
+    }
+    if (!complete) {
+      const std::string log = work + "/make-security.log";
+      const pid_t pid =
+          Spawn({"/bin/bash", dds::MakeSecurityScript(), security_dir, std::to_string(agents)}, log);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      FIREFLEET_THROW_UNLESS(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+                             "cannot make the DDS security identities in ", security_dir, " (see ",
+                             log, ")");
+    }
+    dds_args.push_back("--security-dir");
+    dds_args.push_back(security_dir);
+  }
   auto with_dds = [&](std::vector<std::string> a) {
     a.insert(a.end(), dds_args.begin(), dds_args.end());
     return a;
@@ -444,6 +469,7 @@ int RunLaunch(int argc, char** argv) {
   j["rejects"] = server.at("rejects");
   j["discovery_s"] = list.at(0).at("discovery_s");
   j["rss_kb"] = memory;
+  j["secure"] = !security_dir.empty();
   j["config"] = WorldToJson(o);
   if (l.episodes > 1) {
     j["episodes"] = list;

@@ -167,10 +167,14 @@ struct UavAgent::Impl {
       if (alerts.size() > 8) alerts.erase(alerts.begin());
     }
     msg::Beacon b;
-    while (beacon_reader.Take(b)) {
+    dds::SampleMeta beacon_meta;
+    while (beacon_reader.Take(b, &beacon_meta)) {
       dds::Reject r = dds::CheckBeacon(b, b.episode(), options.agents, options.id);
       if (r == dds::Reject::kNone && in_episode && b.episode() < episode) {
         r = dds::Reject::kWrongEpisode;
+      }
+      if (r == dds::Reject::kNone && !dds::MaySpeakFor(beacon_meta, b.agent_id())) {
+        r = dds::Reject::kNotAuthorized;
       }
       if (r != dds::Reject::kNone) {
         // Our own beacons come back on the same topic: not a rejection worth counting.

@@ -14,6 +14,7 @@
 #
 # Usage: deploy/security/make-security.sh OUT_DIR [AGENTS=10] [DOMAIN=any]
 set -euo pipefail
+umask 077  # private keys readable by this user only
 
 out=${1:?usage: make-security.sh OUT_DIR [AGENTS] [DOMAIN]}
 agents=${2:-10}
@@ -24,7 +25,7 @@ command -v openssl >/dev/null || { echo "make-security.sh: error: openssl not fo
 mkdir -p "$out"
 cd "$out"
 days=3650
-not_before=$(date -u +%Y-%m-%dT%H:%M:%S)
+not_before=$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
 if [ -n "$domain" ]; then domains="<id>$domain</id>"; else domains="<id_range><min>0</min><max>232</max></id_range>"; fi
 
@@ -102,7 +103,7 @@ permissions() {  # permissions NAME RULES...
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
     <grant name="${name}_grant">
-      <subject_name>C=US, O=firefleet, CN=${name}</subject_name>
+      <subject_name>CN=${name},O=firefleet,C=US</subject_name>
       <validity>
         <not_before>${not_before}</not_before>
         <not_after>${not_after}</not_after>
@@ -123,15 +124,20 @@ agent_topics=(firefleet/radio/beacon firefleet/agent/command firefleet/agent/sta
 world_topics=(firefleet/world/tick firefleet/world/forest firefleet/world/result firefleet/sensor/camera firefleet/radio/fire_alert)
 station_topics=(firefleet/station/refill_grant firefleet/station/info)
 
+# Fast DDS 2.9 checks an endpoint against the first allow_rule naming its topic, and every one
+# of the endpoint's partitions against the partitions of ALL that rule's publish (or subscribe)
+# elements; a publish/subscribe without <partitions> allows only the default partition. So
+# each identity publishes in exactly one partition (its own name), and reads with "*", which
+# covers the readers' partitions "" and "*" (runtime/dds/participant.cc).
 identity fire_server
-permissions fire_server "$(rule publish '' "${world_topics[@]}"; rule subscribe '' "${agent_topics[@]}" "${station_topics[@]}"; rule subscribe 'agent_*' "${agent_topics[@]}")"
+permissions fire_server "$(rule publish fire_server "${world_topics[@]}"; rule subscribe '*' "${agent_topics[@]}" "${station_topics[@]}")"
 identity base_station
-permissions base_station "$(rule publish '' "${station_topics[@]}"; rule subscribe '' firefleet/world/tick firefleet/world/result firefleet/station/refill_request; rule subscribe 'agent_*' firefleet/station/refill_request)"
+permissions base_station "$(rule publish base_station "${station_topics[@]}"; rule subscribe '*' firefleet/world/tick firefleet/world/result firefleet/station/refill_request)"
 identity observer
-permissions observer "$(rule subscribe '' 'firefleet/*'; rule subscribe 'agent_*' 'firefleet/*')"
+permissions observer "$(rule subscribe '*' 'firefleet/*')"
 for ((k = 0; k < agents; ++k)); do
   identity "agent_$k"
-  permissions "agent_$k" "$(rule publish "agent_$k" "${agent_topics[@]}"; rule subscribe '' "${world_topics[@]}" "${station_topics[@]}"; rule subscribe 'agent_*' firefleet/radio/beacon)"
+  permissions "agent_$k" "$(rule publish "agent_$k" "${agent_topics[@]}"; rule subscribe '*' "${world_topics[@]}" "${station_topics[@]}" firefleet/radio/beacon)"
 done
 rm -f ca.srl
 echo "make-security.sh: wrote CA, governance and $((agents + 3)) identities to $out" >&2

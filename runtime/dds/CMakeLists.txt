@@ -4,6 +4,7 @@ add_library(firefleet_dds
   convert.cc
   fault_transport.cc
   participant.cc
+  security.cc
   stop_signal.cc
   topics.cc
 )

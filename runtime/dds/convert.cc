@@ -18,6 +18,7 @@ const char* RejectName(Reject r) {
     case Reject::kBadValue: return "bad_value";
     case Reject::kNotOwner: return "not_owner";
     case Reject::kDuplicate: return "duplicate";
+    case Reject::kNotAuthorized: return "not_authorized";
     case Reject::kCount: break;
   }
   return "?";

@@ -31,6 +31,7 @@ enum class Reject {
   kBadValue,       // a field out of range (cell code, coordinate, flag not allowed)
   kNotOwner,       // sent by a participant other than the one that owns this agent id
   kDuplicate,      // a second command for the same step
+  kNotAuthorized,  // DDS Security on: the writer's partition is not agent_<id> (MaySpeakFor)
   kCount,
 };
 const char* RejectName(Reject r);

@@ -8,7 +8,8 @@
 
 namespace firefleet::dds {
 
-// Adds --domain, --profile, --profile-name and --faults, bound to `out`.
+// Adds --domain, --profile, --profile-name, --faults, --secure and --security-dir, bound to
+// `out`.
 void AddDdsOptions(boost::program_options::options_description& desc, ParticipantOptions& out);
 
 // Runs `body` and turns exceptions into one clear stderr line and exit status 1 (2 for bad

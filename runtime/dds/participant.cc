@@ -1,5 +1,7 @@
 #include "runtime/dds/participant.h"
 
+#include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -8,6 +10,7 @@
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -23,6 +26,7 @@
 
 #include "runtime/core/check.h"
 #include "runtime/dds/fault_transport.h"
+#include "runtime/dds/security.h"
 
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -36,7 +40,64 @@ std::string DefaultProfileFile() {
   return std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/profiles/firefleet_local.xml";
 }
 
+using Guid16 = std::array<std::uint8_t, 16>;
+
+// Discovery of remote writers: which partition each one publishes in (for MaySpeakFor), and
+// participants that failed DDS Security authentication (logged).
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(std::string who) : who_(std::move(who)) {}
+
+  // Fast DDS announces a remote writer (PDP::addWriterProxyData) before it pairs it with any
+  // local reader, so every sample a reader takes comes from a writer already recorded here.
+  // With access control on, a writer is paired only when its signed permissions allow its
+  // partitions; a later QoS change is not re-checked by Fast DDS 2.9, so a writer whose
+  // partitions change is distrusted from then on (-2).
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+    if (info.status != Info::DISCOVERED_WRITER && info.status != Info::CHANGED_QOS_WRITER) return;
+    const auto& names = info.info.m_qos.m_partition.getNames();
+    const int agent = names.size() == 1 ? AgentOfPartition(names[0]) : -1;
+    Guid16 guid{};
+    const auto& g = info.info.guid();
+    for (int i = 0; i < 12; ++i) guid[i] = g.guidPrefix.value[i];
+    for (int i = 0; i < 4; ++i) guid[12 + i] = g.entityId.value[i];
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto [it, inserted] = writer_agent_.emplace(guid, agent);
+    if (!inserted && it->second != agent) it->second = -2;
+  }
+
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    if (info.status != Info::UNAUTHORIZED_PARTICIPANT) return;
+    const int n = ++unauthorized_;
+    if (n <= 5) {
+      std::fprintf(stderr, "%s: DDS security: rejected a participant that failed authentication%s\n",
+                   who_.c_str(), n == 5 ? " (no more such lines)" : "");
+    }
+  }
+
+  // The agent id of the writer's partition (-1: none or unknown writer).
+  int SenderAgent(const Guid16& writer) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = writer_agent_.find(writer);
+    return it == writer_agent_.end() ? -1 : it->second;
+  }
+
+ private:
+  std::string who_;
+  std::mutex mutex_;
+  std::map<Guid16, int> writer_agent_;
+  std::atomic<int> unauthorized_{0};
+};
+
 struct Participant::Impl {
+  explicit Impl(const std::string& who) : discovery(who) {}
+  DiscoveryListener discovery;
+  bool secure = false;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
   fdds::Subscriber* subscriber = nullptr;
@@ -69,7 +130,9 @@ struct Participant::Impl {
 };
 
 Participant::Participant(const ParticipantOptions& options)
-    : domain_id_(options.domain_id), impl_(std::make_unique<Impl>()) {
+    : domain_id_(options.domain_id),
+      identity_(options.identity.empty() ? IdentityForName(options.name) : options.identity),
+      impl_(std::make_unique<Impl>(options.name)) {
   FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
                          "DDS domain id must be in [0, 232], got ", options.domain_id);
   const std::string file =
@@ -77,24 +140,55 @@ Participant::Participant(const ParticipantOptions& options)
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   FIREFLEET_THROW_UNLESS(factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK,
                          "cannot load Fast DDS profile file '", file, "'");
+  const std::string security_dir = SecurityDirFromFlagOrEnv(options.security_dir);
+  FIREFLEET_THROW_UNLESS(!options.secure || !security_dir.empty(),
+                         "--secure needs --security-dir DIR (or $FIREFLEET_SECURITY_DIR); make "
+                         "DIR with deploy/security/make-security.sh DIR AGENTS");
+  // Secure participants avoid the shared-memory transport (security.h).
+  const std::string profile_name =
+      !security_dir.empty() && options.profile_name == kDefaultProfileName
+          ? kSecureDefaultProfileName
+          : options.profile_name;
   fdds::DomainParticipantQos qos;
   FIREFLEET_THROW_UNLESS(
-      factory->get_participant_qos_from_profile(options.profile_name, qos) ==
-          ReturnCode_t::RETCODE_OK,
-      "no participant profile '", options.profile_name, "' in '", file, "'");
+      factory->get_participant_qos_from_profile(profile_name, qos) == ReturnCode_t::RETCODE_OK,
+      "no participant profile '", profile_name, "' in '", file, "'");
   qos.name(options.name);
+  if (!security_dir.empty()) {
+    for (const auto& [key, value] : SecurityProperties(security_dir, identity_)) {
+      qos.properties().properties().emplace_back(key, value);
+    }
+    secure_ = impl_->secure = true;
+  }
   faults_ = ChainFaultTransports(FaultSpecFromFlagOrEnv(options.faults), qos);
-  impl_->participant = factory->create_participant(options.domain_id, qos);
+  impl_->participant = factory->create_participant(options.domain_id, qos, &impl_->discovery,
+                                                   fdds::StatusMask::none());
+  FIREFLEET_THROW_UNLESS(impl_->participant != nullptr || !secure_,
+                         "cannot create a secure DDS participant as identity '", identity_,
+                         "' from '", security_dir,
+                         "': Fast DDS rejected its certificate, key, governance or permissions "
+                         "(its log above says which)");
   FIREFLEET_THROW_UNLESS(impl_->participant != nullptr, "cannot create DDS participant on domain ",
-                         options.domain_id, " with profile '", options.profile_name, "'");
-  impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+                         options.domain_id, " with profile '", profile_name, "'");
+  // Partitions: every writer of this participant publishes in its identity's partition (the
+  // permissions bind partition agent_K to agent K); readers subscribe to the default partition
+  // and "*", which Fast DDS 2.9 matches (fnmatch) against any named partition.
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  const std::string partition =
+      options.writer_partition ? *options.writer_partition : WriterPartitionFor(identity_);
+  if (!partition.empty()) pub_qos.partition().push_back(partition.c_str());
+  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  sub_qos.partition().push_back("");
+  sub_qos.partition().push_back("*");
+  impl_->publisher = impl_->participant->create_publisher(pub_qos);
+  impl_->subscriber = impl_->participant->create_subscriber(sub_qos);
   FIREFLEET_THROW_UNLESS(impl_->publisher != nullptr && impl_->subscriber != nullptr,
                          "cannot create DDS publisher/subscriber");
 }
 
 Participant::~Participant() {
   if (impl_->participant == nullptr) return;
+  impl_->participant->set_listener(nullptr);
   impl_->participant->delete_contained_entities();
   if (faults_) faults_->Stop();  // before Fast DDS destroys the sender resources it holds
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
@@ -149,6 +243,9 @@ WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
   wq.data_sharing().off();
   impl_->writer = impl_->owner->publisher->create_datawriter(t, wq, impl_.get(),
                                                              fdds::StatusMask::publication_matched());
+  FIREFLEET_THROW_UNLESS(impl_->writer != nullptr || !participant.secure(),
+                         "cannot create DDS writer on ", topic, ": DDS security: identity '",
+                         participant.identity(), "' may not publish it in its partition");
   FIREFLEET_THROW_UNLESS(impl_->writer != nullptr, "cannot create DDS writer on ", topic);
 }
 
@@ -180,6 +277,7 @@ bool WriterBase::WriteRaw(const void* sample) {
 
 struct ReaderBase::Impl : public fdds::DataReaderListener {
   Participant::Impl* owner = nullptr;
+  bool secure = false;
   Waker* waker = nullptr;
   fdds::DataReader* reader = nullptr;
   fdds::ContentFilteredTopic* filtered = nullptr;
@@ -197,6 +295,7 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
     : impl_(std::make_unique<Impl>()) {
   impl_->owner = &participant.impl();
   impl_->waker = &participant.waker();
+  impl_->secure = participant.secure();
   fdds::Topic* t = impl_->owner->GetTopic(topic, type);
   fdds::TopicDescription* description = t;
   if (!filter.empty()) {
@@ -214,6 +313,9 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
   impl_->reader = impl_->owner->subscriber->create_datareader(
       description, rq, impl_.get(),
       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+  FIREFLEET_THROW_UNLESS(impl_->reader != nullptr || !participant.secure(),
+                         "cannot create DDS reader on ", topic, ": DDS security: identity '",
+                         participant.identity(), "' may not subscribe to it");
   FIREFLEET_THROW_UNLESS(impl_->reader != nullptr, "cannot create DDS reader on ", topic);
 }
 
@@ -239,6 +341,8 @@ bool ReaderBase::TakeRaw(void* sample, SampleMeta* meta) {
     if (!info.valid_data) continue;  // disposal / unregistration notices
     if (meta != nullptr) {
       for (int i = 0; i < 16; ++i) meta->writer_guid[i] = info.publication_handle.value[i];
+      meta->secure = impl_->secure;
+      meta->sender_agent = impl_->secure ? impl_->owner->discovery.SenderAgent(meta->writer_guid) : -1;
     }
     return true;
   }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,17 @@ struct ParticipantOptions {
   std::string profile_name = kDefaultProfileName;   // <participant profile_name=...>
   std::string name = "firefleet";                   // participant name seen by monitors
   std::string faults;  // fault-injection spec (runtime/dds/fault_transport.h); "" = $FIREFLEET_FAULTS
+  // DDS Security (runtime/dds/security.h) is on when `secure` is set, `security_dir` is given
+  // or $FIREFLEET_SECURITY_DIR is set; the identities come from `security_dir` (the directory
+  // make-security.sh wrote), else from $FIREFLEET_SECURITY_DIR.
+  bool secure = false;
+  std::string security_dir;
+  // The identity this participant authenticates as, and whose writer partition it uses; "" =
+  // IdentityForName(name) (fire_server, base_station, agent_K for uav_agent_K, observer).
+  std::string identity;
+  // The DDS partition of this participant's writers; unset = WriterPartitionFor(identity).
+  // Tests only: an honest node never overrides it.
+  std::optional<std::string> writer_partition;
 };
 
 // `options` with the participant name set to `name` (what monitors see).
@@ -51,6 +63,11 @@ struct TopicQos {
 // Who sent a sample: the writer's GUID, whose first 12 bytes name its participant.
 struct SampleMeta {
   std::array<std::uint8_t, 16> writer_guid{};
+  // True when the receiving participant runs DDS Security: the writer was authenticated and
+  // its partition checked against its signed permissions.
+  bool secure = false;
+  // K when the writer publishes in partition "agent_K" only, else -1 (see security.h).
+  int sender_agent = -1;
   // The 12-byte GUID prefix of the writing participant.
   std::array<std::uint8_t, 12> participant() const {
     std::array<std::uint8_t, 12> p{};
@@ -58,6 +75,14 @@ struct SampleMeta {
     return p;
   }
 };
+
+// Whether a sample may speak for agent `agent_id`. Without security always true (the nodes'
+// own owner binding is all there is); with security only when the writer's access-controlled
+// partition is "agent_<agent_id>", i.e. it was written by the holder of agent_<agent_id>'s
+// identity.
+inline bool MaySpeakFor(const SampleMeta& meta, std::int64_t agent_id) {
+  return !meta.secure || meta.sender_agent == agent_id;
+}
 
 class Participant {
  public:
@@ -72,6 +97,9 @@ class Participant {
   // Readers of this participant notify this waker when data or a match arrives.
   Waker& waker() { return waker_; }
   int domain_id() const { return domain_id_; }
+  // Whether DDS Security is on, and the identity used (also without security).
+  bool secure() const { return secure_; }
+  const std::string& identity() const { return identity_; }
   // The fault transports of this participant (null when no faults are injected).
   const std::shared_ptr<FaultControl>& faults() const { return faults_; }
 
@@ -80,6 +108,8 @@ class Participant {
 
  private:
   int domain_id_;
+  bool secure_ = false;
+  std::string identity_;
   Waker waker_;
   std::shared_ptr<FaultControl> faults_;
   std::unique_ptr<Impl> impl_;

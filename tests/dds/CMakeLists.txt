@@ -30,3 +30,28 @@ foreach(name ${dds_multiprocess_tests})
             --gtest_filter=DdsRuntime.${name})
   set_tests_properties(DdsRuntime.${name} PROPERTIES TIMEOUT 240 LABELS dds)
 endforeach()
+
+# DDS Security: secure launch, intruders, an agent identity speaking for another, wire capture.
+add_executable(dds_security_test
+  security_test.cc
+)
+target_link_libraries(dds_security_test
+  PRIVATE firefleet_dds firefleet_core nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(dds_security_test PRIVATE
+  FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
+add_dependencies(dds_security_test fire_server uav_agent base_station firefleet)
+
+set(dds_security_tests
+  AgentIdentityCannotSpeakForAnotherAgent
+  InsecureRunLetsTheSameIntruderIn
+  IntruderWithForeignCaIsIgnored
+  NoPlaintextOnTheWireWhenSecure
+  SecureLaunchMatchesInProcessDigest
+  UnauthenticatedIntruderIsIgnored
+)
+foreach(name ${dds_security_tests})
+  add_test(NAME DdsSecurity.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh $<TARGET_FILE:dds_security_test>
+            --gtest_filter=DdsSecurity.${name})
+  set_tests_properties(DdsSecurity.${name} PROPERTIES TIMEOUT 300 LABELS dds)
+endforeach()
