@@ -100,6 +100,11 @@ struct FireServer::Impl {
         continue;
       }
       if (b.tau() < tau) continue;  // an idle agent re-broadcasting its last beacon: harmless
+      if (!dds::MaySpeakFor(meta, b.agent_id())) {  // secure runs: not agent K's partition
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kBeaconTopic,
+                      "agent_id " + std::to_string(b.agent_id()) + " outside its partition");
+        continue;
+      }
       Slot& s = slots[b.agent_id()];
       if (!IsOwner(s, meta)) {
         rejects.Count(dds::Reject::kNotOwner, dds::kBeaconTopic,
@@ -163,6 +168,12 @@ struct FireServer::Impl {
                       "agent_id " + std::to_string(st.agent_id()));
         continue;
       }
+      if (!dds::MaySpeakFor(meta, st.agent_id())) {
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kStatusTopic,
+                      "agent_id " + std::to_string(st.agent_id()) +
+                          " from a writer outside its partition");
+        continue;
+      }
       Slot& s = slots[st.agent_id()];
       if (s.bound && !IsOwner(s, meta)) {
         if (s.alive) {
@@ -198,6 +209,12 @@ struct FireServer::Impl {
                           " move (" + std::to_string(c.dx()) + "," + std::to_string(c.dy()) +
                           ") at episode " + std::to_string(episode) + " tau " +
                           std::to_string(tau));
+        continue;
+      }
+      if (!dds::MaySpeakFor(meta, c.agent_id())) {
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kCommandTopic,
+                      "agent_id " + std::to_string(c.agent_id()) +
+                          " from a writer outside its partition");
         continue;
       }
       Slot& s = slots[c.agent_id()];

@@ -215,7 +215,17 @@ struct UavAgent::Impl {
     }
     if (beacon_reader) {
       msg::Beacon b;
-      while (beacon_reader->Take(b)) Hear(b);
+      dds::SampleMeta beacon_meta;
+      while (beacon_reader->Take(b, &beacon_meta)) {
+        // Secure runs: only agent K's partition may speak for agent K. (Relayed beacons were
+        // checked by fire_server; only fire_server may publish radio frames.)
+        if (!dds::MaySpeakFor(beacon_meta, b.agent_id())) {
+          rejects.Count(dds::Reject::kNotAuthorized, dds::kBeaconTopic,
+                        "agent_id " + std::to_string(b.agent_id()));
+          continue;
+        }
+        Hear(b);
+      }
     }
     if (frame_reader) {
       msg::RadioFrame f;
