@@ -281,7 +281,7 @@ IntruderRun RunWithIntruder(long long seed, int domain, const std::string& dir,
   run.intruder_cameras = intruder.cameras_seen();
   run.intruder_matched = intruder.max_matched();
   run.sent = intruder.sent();
-  run.logs = ChildLogs(dir);
+  run.logs = ChildLogs(dir) + launch->log();  // the agents' logs, and fire_server's stderr
   EXPECT_GT(observer.ticks_seen(), 0);
   return run;
 }
@@ -353,8 +353,10 @@ TEST(DdsSecurity, AgentIdentityCannotSpeakForAnotherAgent) {
   EXPECT_GT(run.intruder_ticks, 0) << "an authenticated agent identity may read the clock";
   const std::string rejects = run.launch.value("rejects", std::string());
   EXPECT_NE(rejects.find("not_authorized"), std::string::npos) << rejects;
-  // The agents refused the forged beacons too.
-  EXPECT_NE(run.logs.find("(not_authorized)"), std::string::npos);
+  // The forged beacons were refused too (by fire_server, which relays the radio by default;
+  // with --radio direct each agent refuses them).
+  EXPECT_NE(run.logs.find("firefleet/radio/beacon sample (not_authorized)"), std::string::npos)
+      << run.logs;
 }
 
 // Counts, on every frame of `lo`, the frames holding RTPS messages and those holding `needle`.
