@@ -167,7 +167,7 @@ Participant::Participant(const ParticipantOptions& options)
                          "cannot create a secure DDS participant as identity '", identity_,
                          "' from '", security_dir,
                          "': Fast DDS rejected its certificate, key, governance or permissions "
-                         "(its log above says which)");
+                         "(Fast DDS's log on stdout says which)");
   FIREFLEET_THROW_UNLESS(impl_->participant != nullptr, "cannot create DDS participant on domain ",
                          options.domain_id, " with profile '", profile_name, "'");
   // Partitions: every writer of this participant publishes in its identity's partition (the

@@ -67,7 +67,8 @@ std::string FileUri(const fs::path& dir, const std::string& name, const std::str
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
   FIREFLEET_THROW_UNLESS(head.find(expect) != std::string::npos, "DDS security: ", what, " '",
-                         path.string(), "' is not a ", expect, " file");
+                         path.string(), "' is not ",
+                         expect == "MIME-Version" ? "an S/MIME signed document" : "a PEM file");
   return "file://" + path.string();
 }
 

@@ -43,6 +43,7 @@ add_dependencies(dds_security_test fire_server uav_agent base_station firefleet)
 
 set(dds_security_tests
   AgentIdentityCannotSpeakForAnotherAgent
+  IdentitiesPartitionsAndBadDirectories
   InsecureRunLetsTheSameIntruderIn
   IntruderWithForeignCaIsIgnored
   NoPlaintextOnTheWireWhenSecure

@@ -3,6 +3,8 @@
 // network namespace (in_netns.sh). The test process itself is the observer and the intruder.
 // Domains 225..230 (tests/dds/multiprocess_test.cc uses 201..206, tests/faults 180..221).
 //
+//   IdentitiesPartitionsAndBadDirectories   identity/partition names; bad directories and a
+//                                            certificate of another CA are errors
 //   SecureLaunchMatchesInProcessDigest      secure run == core::RunEpisode (== `firefleet sim`)
 //   UnauthenticatedIntruderIsIgnored         no identity: not matched, sees nothing, changes
 //   nothing IntruderWithForeignCaIsIgnored           a valid-looking identity of another CA: the
@@ -235,6 +237,36 @@ dds::ParticipantOptions Options(int domain, const std::string& name,
   o.security_dir = security_dir;
   o.identity = identity;
   return o;
+}
+
+TEST(DdsSecurity, IdentitiesPartitionsAndBadDirectories) {
+  EXPECT_EQ(dds::IdentityForName("uav_agent_12"), "agent_12");
+  EXPECT_EQ(dds::IdentityForName("fire_server"), "fire_server");
+  EXPECT_EQ(dds::IdentityForName("base_station"), "base_station");
+  EXPECT_EQ(dds::IdentityForName("uav_agent_x"), "observer");
+  EXPECT_EQ(dds::IdentityForName("firefleet_record"), "observer");
+  EXPECT_EQ(dds::WriterPartitionFor("agent_3"), "agent_3");
+  EXPECT_EQ(dds::WriterPartitionFor("observer"), "");
+  EXPECT_EQ(dds::AgentOfPartition("agent_0"), 0);
+  EXPECT_EQ(dds::AgentOfPartition("agent_42"), 42);
+  for (const char* bad : {"agent_", "agent_01", "agent_*", "agent_1x", "xagent_1", "", "*"}) {
+    EXPECT_EQ(dds::AgentOfPartition(bad), -1) << bad;
+  }
+  const std::string dir = testing::TestDir("identities");
+  EXPECT_THROW(dds::SecurityProperties(dir + "/missing", "agent_0"), firefleet::Error);
+  MakeIdentities(dir + "/ids");
+  EXPECT_EQ(dds::SecurityProperties(dir + "/ids", "agent_3").size(), 9u);
+  EXPECT_FALSE(dds::MissingSecurityFiles(dir + "/ids", "agent_4").empty());  // 4 agents made
+  EXPECT_THROW(dds::SecurityProperties(dir + "/ids", "agent_4"), firefleet::Error);
+  // A participant refuses --secure without a directory, and a certificate of another CA.
+  dds::ParticipantOptions o = Options(225, "fire_server", "", "");
+  o.secure = true;
+  EXPECT_THROW(dds::Participant p(o), firefleet::Error);
+  MakeIdentities(dir + "/other");
+  std::filesystem::copy_file(dir + "/other/fire_server_cert.pem", dir + "/ids/fire_server_cert.pem",
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_THROW(dds::Participant p(Options(225, "fire_server", dir + "/ids", "")),
+               firefleet::Error);
 }
 
 TEST(DdsSecurity, SecureLaunchMatchesInProcessDigest) {
