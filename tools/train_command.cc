@@ -54,9 +54,14 @@ int RunTrain(int argc, char** argv) {
       ("runs", po::value<int>(), "independent runs with seeds seed, seed+1, ...; best kept")
       ("seed", po::value<long long>(), "training seed")
       ("hidden", po::value<std::string>(), "hidden layer widths, e.g. 256,256")
-      ("features", po::value<std::string>(), "feature layout: paper | extended")
+      ("features", po::value<std::string>(), "feature layout: paper | extended | extended-tank")
+      ("action-rule", po::value<std::string>(), "greedy move choice: argmax | tank-economy")
       ("team-sizes", po::value<std::string>(), "team sizes drawn per episode, e.g. 10,10,50")
       ("fire-sizes", po::value<std::string>(), "initial F x F fires drawn per episode, e.g. 4,10")
+      ("capacities", po::value<std::string>(),
+       "tank capacities drawn per episode, 0 = unlimited, e.g. 0,0,10")
+      ("limited-refill", po::value<std::string>(),
+       "refill of limited-capacity training episodes: station | never | legacy")
       ("t-limit", po::value<int>(), "model updates per training episode")
       ("lr", po::value<float>(), "Adam learning rate")
       ("gamma", po::value<float>(), "discount")
@@ -72,6 +77,10 @@ int RunTrain(int argc, char** argv) {
       ("updates-per-step", po::value<int>(), "gradient updates per agent step")
       ("wasted-drop-penalty", po::value<double>(),
        "training reward for a drop on an already treated tree (0 = SPEC reward)")
+      ("limited-wasted-drop-penalty", po::value<double>(),
+       "the same, only for agents whose tank is finite")
+      ("terminal-on-empty", po::value<bool>(),
+       "an agent whose tank ran empty ends its transitions with discount 0 (true | false)")
       ("validate-every", po::value<int>(), "episodes between validations (0 = keep the final net)")
       ("validate-after", po::value<int>(), "first episode that may be validated")
       ("validation-episodes", po::value<int>(), "episodes per validation cell")
@@ -111,11 +120,18 @@ int RunTrain(int argc, char** argv) {
   }
   if (vm.count("hidden")) c.hidden = ParseIntList(vm["hidden"].as<std::string>(), "hidden");
   if (vm.count("features")) c.layout = learning::ParseFeatureLayout(vm["features"].as<std::string>());
+  if (vm.count("action-rule")) c.action_rule = learning::ParseActionRule(vm["action-rule"].as<std::string>());
   if (vm.count("team-sizes")) {
     c.team_sizes = ParseIntList(vm["team-sizes"].as<std::string>(), "team-sizes");
   }
   if (vm.count("fire-sizes")) {
     c.fire_sizes = ParseIntList(vm["fire-sizes"].as<std::string>(), "fire-sizes");
+  }
+  if (vm.count("capacities")) {
+    c.capacities = ParseIntList(vm["capacities"].as<std::string>(), "capacities");
+  }
+  if (vm.count("limited-refill")) {
+    c.limited_refill = core::ParseRefillMode(vm["limited-refill"].as<std::string>());
   }
   if (vm.count("t-limit")) c.t_limit = vm["t-limit"].as<int>();
   if (vm.count("lr")) c.learning_rate = vm["lr"].as<float>();
@@ -136,6 +152,10 @@ int RunTrain(int argc, char** argv) {
   if (vm.count("n-step")) c.n_step = vm["n-step"].as<int>();
   if (vm.count("updates-per-step")) c.updates_per_step = vm["updates-per-step"].as<int>();
   if (vm.count("wasted-drop-penalty")) c.wasted_drop_penalty = vm["wasted-drop-penalty"].as<double>();
+  if (vm.count("limited-wasted-drop-penalty")) {
+    c.limited_wasted_drop_penalty = vm["limited-wasted-drop-penalty"].as<double>();
+  }
+  if (vm.count("terminal-on-empty")) c.terminal_on_empty = vm["terminal-on-empty"].as<bool>();
   if (vm.count("validate-every")) c.validate_every = vm["validate-every"].as<int>();
   if (vm.count("validate-after")) c.validate_after = vm["validate-after"].as<int>();
   if (vm.count("validation-episodes")) c.validation_episodes = vm["validation-episodes"].as<int>();

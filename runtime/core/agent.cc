@@ -257,6 +257,8 @@ AgentBrain::AgentBrain(int id, int capacity, RefillMode mode)
 Observation AgentBrain::Sense(Observation obs) {
   if (!parked_ && !needs_refill_ && obs.image.Centre() != Tree::kHealthy) memory_ = true;
   obs.memory = memory_;
+  obs.tank = unlimited() ? -1 : tank_;
+  obs.capacity = capacity_;
   return obs;
 }
 

@@ -51,6 +51,10 @@ struct Observation {
   Vec2d q_fire;                   // fire alert: mean initial fire position
   std::optional<Beacon> nearest;  // nearest other agent, if any is heard
   bool memory = false;            // c, already updated from this image
+  // Own tank (onboard state, filled by AgentBrain::Sense): units left, -1 = unlimited; capacity
+  // d, 0 = unlimited. Read by the MADQN tank-economy action rule and the extended-tank layout.
+  int tank = -1;
+  int capacity = 0;
 };
 
 // The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.

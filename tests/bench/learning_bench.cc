@@ -73,18 +73,34 @@ void BM_DqnUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_DqnUpdate)->Arg(64)->Arg(256)->Arg(2048);
 
-// MadqnPolicy::Act on the observations of a real step (features + forward + argmax).
+// MadqnPolicy::Act on the observations of a real step (features + forward + move choice).
+// Args: agents, action rule (0 = argmax, 1 = tank-economy with capacity-10 tanks, the shipped
+// model's rule in the limited cells).
 void BM_MadqnPolicyAct(benchmark::State& state) {
   const int agents = static_cast<int>(state.range(0));
+  const bool economy = state.range(1) != 0;
   auto model = std::make_shared<QModel>();
   model->layout = FeatureLayout::kExtended;
+  model->action_rule = economy ? ActionRule::kTankEconomy : ActionRule::kArgmax;
   model->net = Mlp(Sizes(35, 64, 2));
   core::Rng rng(3);
   model->net.Initialize(rng);
   MadqnPolicy policy(model);
   core::WorldConfig wc;
   wc.agents = agents;
+  wc.fires = 10;
+  if (economy) {
+    wc.capacity = 10;
+    wc.refill = core::RefillMode::kLegacy;
+  }
   core::Simulation sim(wc, 1);
+  core::HeuristicPolicy heuristic;
+  core::MoveChooser chooser;
+  std::vector<core::Move> moves;
+  for (int step = 0; step < 40; ++step) {  // a mid-episode step: agents at the fire
+    chooser.Choose(sim.Sense(), heuristic, moves);
+    sim.Act(moves);
+  }
   const std::vector<core::Observation> obs = sim.Sense();
   std::vector<core::Move> out(obs.size());
   for (auto _ : state) {
@@ -94,7 +110,8 @@ void BM_MadqnPolicyAct(benchmark::State& state) {
   state.counters["queries/s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * agents, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MadqnPolicyAct)->Arg(10)->Arg(50)->Arg(100);
+BENCHMARK(BM_MadqnPolicyAct)
+    ->Args({10, 0})->Args({50, 0})->Args({100, 0})->Args({10, 1})->Args({50, 1})->Args({100, 1});
 
 }  // namespace
 }  // namespace firefleet::learning

@@ -27,11 +27,12 @@ TrainConfig TrainConfig::Plus() {
   TrainConfig c;
   c.algo = "madqn-plus";
   c.layout = FeatureLayout::kExtended;
+  c.action_rule = ActionRule::kTankEconomy;
   c.hidden = {64, 64};
   c.team_sizes = {10, 10, 50};
   c.fire_sizes = {4, 4, 10};
   c.episodes = 300;
-  c.runs = 5;
+  c.runs = 6;
   c.huber = true;
   c.double_dqn = true;
   c.n_step = 3;
@@ -51,6 +52,8 @@ TrainConfig TrainConfig::Plus() {
       {10, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.045},
       {50, 10, 0, RefillMode::kStation, 0.2763, 0.9048, 0.672},
       {10, 4, 10, RefillMode::kLegacy, 0.2763, 0.9048, 0.212},
+      {50, 4, 10, RefillMode::kLegacy, 0.2763, 0.9048, 0.827},
+      {50, 4, 10, RefillMode::kLegacy, 0.3, 0.92, 0.589},
   };
   return c;
 }
@@ -92,6 +95,11 @@ void TrainConfig::Validate() const {
                          "final validation episodes must be >= 0, got ", final_validation_episodes);
   FIREFLEET_THROW_UNLESS(wasted_drop_penalty >= 0.0, "wasted-drop penalty must be >= 0, got ",
                          wasted_drop_penalty);
+  FIREFLEET_THROW_UNLESS(limited_wasted_drop_penalty >= 0.0,
+                         "limited wasted-drop penalty must be >= 0, got ",
+                         limited_wasted_drop_penalty);
+  FIREFLEET_THROW_UNLESS(!capacities.empty(), "training needs at least one capacity (0 = unlimited)");
+  for (const int d : capacities) FIREFLEET_THROW_UNLESS(d >= 0, "capacity must be >= 0, got ", d);
   FIREFLEET_THROW_UNLESS(validation_episodes >= 1, "validation episodes must be >= 1, got ",
                          validation_episodes);
 }
@@ -114,8 +122,11 @@ std::string Describe(const TrainConfig& c) {
     << "t_limit = " << c.t_limit << "\n"
     << "team_sizes = " << Join(c.team_sizes) << "\n"
     << "fire_sizes = " << Join(c.fire_sizes) << "\n"
+    << "capacities = " << Join(c.capacities) << "\n"
+    << "limited_refill = " << core::RefillModeName(c.limited_refill) << "\n"
     << "features = " << FeatureLayoutName(c.layout) << "\n"
     << "hidden = " << Join(c.hidden) << "\n"
+    << "action_rule = " << ActionRuleName(c.action_rule) << "\n"
     << "episodes = " << c.episodes << "\n"
     << "runs = " << c.runs << "\n"
     << "seed = " << c.seed << "\n"
@@ -133,6 +144,8 @@ std::string Describe(const TrainConfig& c) {
     << "n_step = " << c.n_step << "\n"
     << "updates_per_step = " << c.updates_per_step << "\n"
     << "wasted_drop_penalty = " << c.wasted_drop_penalty << "\n"
+    << "limited_wasted_drop_penalty = " << c.limited_wasted_drop_penalty << "\n"
+    << "terminal_on_empty = " << (c.terminal_on_empty ? "true" : "false") << "\n"
     << "validate_every = " << c.validate_every << "\n"
     << "validate_after = " << c.validate_after << "\n"
     << "validation_episodes = " << c.validation_episodes << "\n"
@@ -274,7 +287,9 @@ class Run {
   // SPEC §3's reward, with the optional wasted-drop term (TrainConfig::wasted_drop_penalty).
   double TrainingReward(const core::Observation& obs, core::Move move, const core::Forest& forest) const {
     double r = core::Reward(obs, move, forest);
-    if (config_.wasted_drop_penalty > 0.0) {
+    const double penalty = config_.wasted_drop_penalty +
+                           (obs.capacity > 0 && obs.tank >= 0 ? config_.limited_wasted_drop_penalty : 0.0);
+    if (penalty > 0.0) {
       const core::Vec2i d = core::Delta(move);
       if (obs.image.AtOffset(d.x, d.y) == core::Tree::kOnFire) {
         const core::Cell cell = core::AgentFrameToCell(forest.height(), obs.p + d);
@@ -285,7 +300,7 @@ class Run {
                                 forest.At(cell.row, cell.col - 1) == core::Tree::kHealthy ||
                                 forest.At(cell.row, cell.col + 1) == core::Tree::kHealthy;
           r -= boundary ? 1.0 : -2.0;
-          r -= config_.wasted_drop_penalty;
+          r -= penalty;
         }
       }
     }
@@ -313,6 +328,12 @@ class Run {
     wc.forest.height = wc.forest.width = config_.forest;
     wc.agents = config_.team_sizes[rng_.UniformInt(config_.team_sizes.size())];
     wc.fires = config_.fire_sizes[rng_.UniformInt(config_.fire_sizes.size())];
+    if (config_.capacities.size() > 1 || config_.capacities[0] != 0) {
+      // Drawn only when the list is not the default {0}, so older configurations replay their
+      // random streams unchanged.
+      wc.capacity = config_.capacities[rng_.UniformInt(config_.capacities.size())];
+      wc.refill = config_.limited_refill;
+    }
     wc.t_limit = config_.t_limit;
     core::Simulation sim(wc, rng_());
     const int agents = wc.agents;
@@ -337,7 +358,8 @@ class Run {
       for (int k = 0; k < agents; ++k) {
         if (chains[k].full()) chains[k].EmitOldest(learner_.replay(), feature_span(k), true, config_.gamma);
         if (!obs[k].memory) {
-          while (chains[k].size() > 0) chains[k].EmitOldest(learner_.replay(), feature_span(k), true, config_.gamma);
+          const bool bootstrap = !config_.terminal_on_empty;
+          while (chains[k].size() > 0) chains[k].EmitOldest(learner_.replay(), feature_span(k), bootstrap, config_.gamma);
         }
       }
       if (prefill && learner_.replay().size() >= config_.prefill) return {};
@@ -365,7 +387,7 @@ class Run {
           if (rng_.UniformDouble() < eps) {
             moves[k] = core::HeuristicMove(obs[k]);
           } else {
-            moves[k] = static_cast<core::Move>(ArgMax(q.col(i).data(), core::kNumMoves));
+            moves[k] = static_cast<core::Move>(ChooseMove(config_.action_rule, obs[k], q.col(i).data()));
           }
           const double r = TrainingReward(obs[k], moves[k], sim.world().forest());
           reward_sum += r;
@@ -477,6 +499,7 @@ core::WorldConfig ValidationWorld(const TrainConfig& c, const ValidationCell& v)
 QModel MakeModel(const TrainConfig& c, const Mlp& net, const std::string& extra) {
   QModel m;
   m.layout = c.layout;
+  m.action_rule = c.action_rule;
   m.camera_h = 3;
   m.camera_w = 3;
   m.net = net;

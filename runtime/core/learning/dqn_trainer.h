@@ -38,10 +38,14 @@ struct TrainConfig {
   int t_limit = 100;                     // model updates per training episode
   std::vector<int> team_sizes = {10};    // each episode draws its team size uniformly from these
   std::vector<int> fire_sizes = {4};     // ... and its F x F initial fire from these
+  std::vector<int> capacities = {0};     // ... and its tank capacity d (0 = unlimited)
+  core::RefillMode limited_refill = core::RefillMode::kLegacy;  // refill of limited episodes
 
   // ---- network ----
   FeatureLayout layout = FeatureLayout::kPaper;
   std::vector<int> hidden = {2048, 2048};  // hidden widths (the reference code: 2 x 2048)
+  // How greedy moves are chosen from the Q-values, in training and in the model written.
+  ActionRule action_rule = ActionRule::kArgmax;
 
   // ---- DQN ----
   int episodes = 110;                  // training episodes per run
@@ -65,6 +69,13 @@ struct TrainConfig {
   // a burning tree that already received retardant in this model-update interval (so the drop is
   // wasted) earns -wasted_drop_penalty instead of SPEC §3's burning-tree term. 0 = SPEC reward.
   double wasted_drop_penalty = 0.0;
+  // The same term only for agents whose tank is finite (limited-capacity episodes), so a policy
+  // that sees its tank (layout extended-tank) can learn economy there and keep unlimited play.
+  double limited_wasted_drop_penalty = 0.0;
+  // When an agent leaves the fire because its tank ran empty (memory c reset), its pending
+  // transitions end with discount 0 (no more reward: the return of an empty legacy tank is 0)
+  // instead of bootstrapping from the station state the network never trains on.
+  bool terminal_on_empty = false;
 
   // ---- checkpoint selection on held-out validation seeds ----
   int validate_every = 0;              // episodes between validations; 0 = keep the final network

@@ -11,6 +11,7 @@ const char* FeatureLayoutName(FeatureLayout layout) {
   switch (layout) {
     case FeatureLayout::kPaper: return "paper";
     case FeatureLayout::kExtended: return "extended";
+    case FeatureLayout::kExtendedTank: return "extended-tank";
   }
   return "?";
 }
@@ -18,20 +19,23 @@ const char* FeatureLayoutName(FeatureLayout layout) {
 FeatureLayout ParseFeatureLayout(const std::string& name) {
   if (name == "paper") return FeatureLayout::kPaper;
   if (name == "extended") return FeatureLayout::kExtended;
+  if (name == "extended-tank") return FeatureLayout::kExtendedTank;
   FIREFLEET_THROW_UNLESS(false, "unknown feature layout '", name,
-                         "' (expected paper or extended)");
+                         "' (expected paper, extended or extended-tank)");
   return FeatureLayout::kPaper;
 }
 
 bool IsKnownFeatureLayout(std::uint32_t id) {
   return id == static_cast<std::uint32_t>(FeatureLayout::kPaper) ||
-         id == static_cast<std::uint32_t>(FeatureLayout::kExtended);
+         id == static_cast<std::uint32_t>(FeatureLayout::kExtended) ||
+         id == static_cast<std::uint32_t>(FeatureLayout::kExtendedTank);
 }
 
 int FeatureSize(FeatureLayout layout, int camera_h, int camera_w) {
   switch (layout) {
     case FeatureLayout::kPaper: return core::FeatureSize(camera_h, camera_w);
     case FeatureLayout::kExtended: return 2 * camera_h * camera_w + 17;
+    case FeatureLayout::kExtendedTank: return 2 * camera_h * camera_w + 19;
   }
   return 0;
 }
@@ -71,6 +75,11 @@ void WriteFeatures(FeatureLayout layout, const core::Observation& obs, std::span
   out[k++] = static_cast<float>(std::hypot(obs.p.x - obs.q_fire.x, obs.p.y - obs.q_fire.y) / 25.0);
   const int heuristic = core::Index(core::HeuristicMove(obs));
   for (int m = 0; m < core::kNumMoves; ++m) out[k++] = m == heuristic ? 1.0f : 0.0f;
+  if (layout == FeatureLayout::kExtendedTank) {
+    const bool limited = obs.capacity > 0 && obs.tank >= 0;
+    out[k++] = limited ? 1.0f : 0.0f;
+    out[k++] = limited ? static_cast<float>(obs.tank) / static_cast<float>(obs.capacity) : 1.0f;
+  }
 }
 
 }  // namespace firefleet::learning

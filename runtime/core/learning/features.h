@@ -23,11 +23,16 @@ enum class FeatureLayout : std::uint32_t {
   //   r (1)                            |p - q_fire| / 25
   //   heuristic (9)                    one-hot of HeuristicMove(obs), the paper's rule
   kExtended = 2,
+  // kExtended plus the agent's own tank (onboard state), h*w*2 + 19 floats (37 for 3 x 3):
+  //   [kExtended (h*w*2 + 17)]
+  //   limited (1)                      1 while the tank is finite, 0 when unlimited
+  //   level (1)                        tank / capacity while finite, else 1
+  kExtendedTank = 3,
 };
 
-// "paper" or "extended".
+// "paper", "extended" or "extended-tank".
 const char* FeatureLayoutName(FeatureLayout layout);
-// Parses "paper" or "extended"; throws firefleet::Error otherwise.
+// Parses "paper", "extended" or "extended-tank"; throws firefleet::Error otherwise.
 FeatureLayout ParseFeatureLayout(const std::string& name);
 // True for the ids above (for model files).
 bool IsKnownFeatureLayout(std::uint32_t id);

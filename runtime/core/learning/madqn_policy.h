@@ -20,7 +20,7 @@ class MadqnPolicy final : public core::Policy {
 
   // All observations of a step are packed into one feature matrix (features x n) and answered
   // by one batched forward pass; each agent then takes its argmax move (ties to the lower
-  // index). Throws firefleet::Error when an image is not the model's camera size. Allocates only
+  // index; the model's ActionRule may exclude moves first). Throws firefleet::Error when an image is not the model's camera size. Allocates only
   // when n exceeds every earlier batch.
   void Act(std::span<const core::Observation> obs, std::span<core::Move> out) override;
 
@@ -37,5 +37,17 @@ class MadqnPolicy final : public core::Policy {
 
 // The index of the largest of `q` (9 values), ties to the lower index.
 int ArgMax(const float* q, int n);
+
+// ActionRule::kTankEconomy: bit m set when move m is allowed. While the agent's own tank is
+// finite (obs.capacity > 0, obs.tank >= 0) a move whose target is burning (per the image) is
+// not allowed if it is the stay move (the agent treated its own tree when it arrived), if its
+// target is the nearest agent's position (that agent treated it), or if this agent must yield
+// (e = 1) and the target is within one cell (Chebyshev) of the nearest agent (the two would
+// likely dump on the same tree). With an unlimited tank every move is allowed. Uses the
+// agent's own camera, tank and nearest beacon only; a dump on a tree already treated in the
+// same model-update interval is wasted (SPEC §2), which is what the rule avoids.
+std::uint32_t TankEconomyAllows(const core::Observation& obs);
+// The argmax of `q` over the moves `rule` allows for `obs` (ties to the lower index).
+int ChooseMove(ActionRule rule, const core::Observation& obs, const float* q);
 
 }  // namespace firefleet::learning

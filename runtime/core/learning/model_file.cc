@@ -69,6 +69,22 @@ std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes) {
   return h;
 }
 
+const char* ActionRuleName(ActionRule rule) {
+  switch (rule) {
+    case ActionRule::kArgmax: return "argmax";
+    case ActionRule::kTankEconomy: return "tank-economy";
+  }
+  return "?";
+}
+
+ActionRule ParseActionRule(const std::string& name) {
+  if (name == "argmax") return ActionRule::kArgmax;
+  if (name == "tank-economy") return ActionRule::kTankEconomy;
+  FIREFLEET_THROW_UNLESS(false, "unknown action rule '", name,
+                         "' (expected argmax or tank-economy)");
+  return ActionRule::kArgmax;
+}
+
 std::string DefaultModelPath() { return std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_default.ffm"; }
 
 std::vector<std::uint8_t> SerializeModel(const QModel& model) {
@@ -79,15 +95,17 @@ std::vector<std::uint8_t> SerializeModel(const QModel& model) {
   FIREFLEET_THROW_UNLESS(sizes.back() == core::kNumMoves, "model: network output ", sizes.back(),
                          " != ", core::kNumMoves, " moves");
   FIREFLEET_THROW_UNLESS(model.notes.size() <= kMaxNotes, "model: notes longer than ", kMaxNotes);
+  const bool v2 = model.action_rule != ActionRule::kArgmax;
   Writer w;
   w.Raw(kModelMagic, sizeof kModelMagic);
-  w.U32(kModelVersion);
+  w.U32(v2 ? 2 : 1);
   w.U32(static_cast<std::uint32_t>(model.layout));
   w.U32(static_cast<std::uint32_t>(features));
   w.U32(static_cast<std::uint32_t>(model.camera_h));
   w.U32(static_cast<std::uint32_t>(model.camera_w));
   w.U32(static_cast<std::uint32_t>(core::kNumMoves));
   w.U32(kActivationRelu);
+  if (v2) w.U32(static_cast<std::uint32_t>(model.action_rule));
   w.U32(static_cast<std::uint32_t>(sizes.size()));
   for (const int s : sizes) w.U32(static_cast<std::uint32_t>(s));
   w.U64(static_cast<std::uint64_t>(model.net.num_params()));
@@ -106,15 +124,15 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
   FIREFLEET_THROW_UNLESS(std::memcmp(magic, kModelMagic, sizeof magic) == 0, "model file ", name,
                          ": not a firefleet model (bad magic number)");
   const std::uint32_t version = r.U32("the version");
-  FIREFLEET_THROW_UNLESS(version == kModelVersion, "model file ", name, ": format version ",
-                         version, " is not supported (this build reads version ", kModelVersion,
-                         ")");
+  FIREFLEET_THROW_UNLESS(version == 1 || version == 2, "model file ", name, ": format version ",
+                         version, " is not supported (this build reads versions 1 and 2)");
   const std::uint32_t layout_id = r.U32("the feature layout");
   const std::uint32_t features = r.U32("the feature size");
   const std::uint32_t camera_h = r.U32("the camera height");
   const std::uint32_t camera_w = r.U32("the camera width");
   const std::uint32_t actions = r.U32("the action count");
   const std::uint32_t activation = r.U32("the activation");
+  const std::uint32_t rule = version >= 2 ? r.U32("the action rule") : 0;
   const std::uint32_t num_sizes = r.U32("the layer count");
   FIREFLEET_THROW_UNLESS(num_sizes >= 2 && num_sizes <= kMaxLayers + 1, "model file ", name,
                          ": bad layer count ", num_sizes);
@@ -161,7 +179,10 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
                          actions, " actions, expected ", core::kNumMoves);
   FIREFLEET_THROW_UNLESS(activation == kActivationRelu, "model file ", name,
                          ": unknown activation id ", activation);
+  FIREFLEET_THROW_UNLESS(rule <= static_cast<std::uint32_t>(ActionRule::kTankEconomy), "model file ",
+                         name, ": unknown action rule id ", rule);
   QModel model;
+  model.action_rule = static_cast<ActionRule>(rule);
   model.layout = layout;
   model.camera_h = static_cast<int>(camera_h);
   model.camera_w = static_cast<int>(camera_w);

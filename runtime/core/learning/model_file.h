@@ -14,8 +14,22 @@ namespace firefleet::learning {
 
 // The 8 bytes every model file starts with.
 inline constexpr char kModelMagic[8] = {'F', 'F', 'M', 'A', 'D', 'Q', 'N', '\x1a'};
-// The only format version this build reads and writes.
-inline constexpr std::uint32_t kModelVersion = 1;
+// The newest format version. Version 2 adds the action rule; a model with the plain argmax
+// rule is still written as version 1 (byte for byte the old format), and both versions load.
+inline constexpr std::uint32_t kModelVersion = 2;
+
+// How the policy turns the Q-values into a move (docs/model_format.md).
+enum class ActionRule : std::uint32_t {
+  kArgmax = 0,  // argmax over the 9 moves (ties to the lower index)
+  // argmax over the moves allowed by TankEconomyAllows (madqn_policy.h): while the agent's own
+  // tank is finite it never stays on, or steps onto its nearest neighbour on, a burning tree.
+  kTankEconomy = 1,
+};
+
+// "argmax" or "tank-economy".
+const char* ActionRuleName(ActionRule rule);
+// Parses "argmax" or "tank-economy"; throws firefleet::Error otherwise.
+ActionRule ParseActionRule(const std::string& name);
 
 // A trained Q-network and what it expects as input.
 struct QModel {
@@ -23,6 +37,7 @@ struct QModel {
   int camera_h = 3;
   int camera_w = 3;
   Mlp net{std::vector<int>{core::kFeatureSize3x3, core::kNumMoves}};
+  ActionRule action_rule = ActionRule::kArgmax;
   // Free text stored with the model (how it was trained); at most 64 KiB.
   std::string notes;
 };

@@ -10,6 +10,7 @@
 #include "runtime/core/check.h"
 #include "runtime/core/learning/float_env.h"
 #include "runtime/core/learning/policy_factory.h"
+#include "runtime/core/evaluator.h"
 #include "runtime/core/simulator.h"
 
 namespace firefleet::learning {
@@ -41,7 +42,8 @@ std::vector<core::Observation> SomeObservations() {
 }
 
 TEST(MadqnPolicy, BatchedActEqualsOneAtATime) {
-  for (const FeatureLayout layout : {FeatureLayout::kPaper, FeatureLayout::kExtended}) {
+  for (const FeatureLayout layout :
+       {FeatureLayout::kPaper, FeatureLayout::kExtended, FeatureLayout::kExtendedTank}) {
     MadqnPolicy policy(RandomModel(layout, 4));
     const std::vector<core::Observation> obs = SomeObservations();
     std::vector<core::Move> batched(obs.size());
@@ -108,6 +110,137 @@ TEST(ExtendedFeatures, EncodeImageNeighbourAndHeuristic) {
   EXPECT_EQ(paper, core_paper);
 }
 
+TEST(ExtendedTankFeatures, AreTheExtendedOnesPlusTheOwnTank) {
+  const std::vector<core::Observation> obs = SomeObservations();
+  EXPECT_EQ(FeatureSize(FeatureLayout::kExtendedTank, 3, 3), 37);
+  std::vector<float> ext(35);
+  std::vector<float> tank(37);
+  for (core::Observation o : obs) {
+    WriteFeatures(FeatureLayout::kExtended, o, ext);
+    // Unlimited tank (what the simulation reports without a capacity).
+    EXPECT_EQ(o.tank, -1);
+    EXPECT_EQ(o.capacity, 0);
+    WriteFeatures(FeatureLayout::kExtendedTank, o, tank);
+    EXPECT_TRUE(std::equal(ext.begin(), ext.end(), tank.begin()));
+    EXPECT_EQ(tank[35], 0.0f);
+    EXPECT_EQ(tank[36], 1.0f);
+    // A finite tank: limited flag and the fraction left.
+    o.capacity = 10;
+    o.tank = 3;
+    WriteFeatures(FeatureLayout::kExtendedTank, o, tank);
+    EXPECT_TRUE(std::equal(ext.begin(), ext.end(), tank.begin()));
+    EXPECT_EQ(tank[35], 1.0f);
+    EXPECT_FLOAT_EQ(tank[36], 0.3f);
+    // A legacy tank driven negative is unlimited for the rest of the episode.
+    o.tank = -1;
+    WriteFeatures(FeatureLayout::kExtendedTank, o, tank);
+    EXPECT_EQ(tank[35], 0.0f);
+    EXPECT_EQ(tank[36], 1.0f);
+  }
+  EXPECT_EQ(ParseFeatureLayout("extended-tank"), FeatureLayout::kExtendedTank);
+  EXPECT_STREQ(FeatureLayoutName(FeatureLayout::kExtendedTank), "extended-tank");
+  EXPECT_TRUE(IsKnownFeatureLayout(3));
+  EXPECT_FALSE(IsKnownFeatureLayout(4));
+}
+
+TEST(ExtendedTankFeatures, SimulationReportsTheOwnTank) {
+  core::WorldConfig wc;
+  wc.agents = 20;
+  wc.capacity = 10;
+  wc.refill = core::RefillMode::kLegacy;
+  core::Simulation sim(wc, 3);
+  core::HeuristicPolicy h;
+  core::MoveChooser chooser;
+  std::vector<core::Move> moves;
+  bool saw_partial = false;
+  for (int step = 0; step < 400 && !sim.Done(); ++step) {
+    const std::vector<core::Observation>& obs = sim.Sense();
+    for (size_t k = 0; k < obs.size(); ++k) {
+      const core::AgentBrain& b = sim.brains()[k];
+      EXPECT_EQ(obs[k].capacity, 10);
+      EXPECT_EQ(obs[k].tank, b.unlimited() ? -1 : b.tank());
+      EXPECT_LE(obs[k].tank, 10);
+      if (obs[k].tank > 0 && obs[k].tank < 10) saw_partial = true;
+    }
+    chooser.Choose(obs, h, moves);
+    sim.Act(moves);
+  }
+  EXPECT_TRUE(saw_partial);
+}
+
+// An observation at (10, 10) with the given image codes (row-major, top row first).
+core::Observation ObsWithImage(const char* codes) {
+  core::Observation o;
+  o.p = {10, 10};
+  o.q_fire = {25.5, 25.5};
+  o.memory = true;
+  for (int i = 0; i < 9; ++i) o.image.pixels[i] = static_cast<core::Tree>(codes[i] - '0');
+  return o;
+}
+
+TEST(TankEconomyRule, ExcludesKnownTreatedTreesOnlyWithAFiniteTank) {
+  constexpr std::uint32_t kAll = 0x1ff;
+  // Own cell and the cell above burn; the nearest agent stands on the cell above.
+  core::Observation o = ObsWithImage("010" "210" "000");
+  o.nearest = core::Beacon{3, {10, 11}};
+  EXPECT_EQ(TankEconomyAllows(o), kAll);  // unlimited: everything allowed
+  o.capacity = 10;
+  o.tank = 4;
+  const std::uint32_t allowed = TankEconomyAllows(o);
+  EXPECT_FALSE(allowed >> core::Index(core::Move::kStay) & 1u);
+  EXPECT_FALSE(allowed >> core::Index(core::Move::kUp) & 1u);
+  EXPECT_EQ(allowed | (1u << core::Index(core::Move::kStay)) | (1u << core::Index(core::Move::kUp)),
+            kAll);
+  // A burning tree with nobody on it stays allowed; a burnt or healthy one under the neighbour too.
+  o.nearest = core::Beacon{3, {9, 10}};  // on the burnt cell to the left
+  EXPECT_EQ(TankEconomyAllows(o), kAll & ~(1u << core::Index(core::Move::kStay)));
+  // A legacy tank driven negative is unlimited.
+  o.tank = -1;
+  EXPECT_EQ(TankEconomyAllows(o), kAll);
+  // The agent that must yield (higher id) also leaves burning trees next to its neighbour.
+  core::Observation y = ObsWithImage("011" "210" "001");
+  y.capacity = 10;
+  y.tank = 2;
+  y.nearest = core::Beacon{3, {10, 11}};  // above
+  y.id = 1;                                // does not yield: up-right stays allowed
+  const std::uint32_t up = 1u << core::Index(core::Move::kUp);
+  const std::uint32_t stay = 1u << core::Index(core::Move::kStay);
+  const std::uint32_t up_right = 1u << core::Index(core::Move::kUpRight);
+  EXPECT_EQ(TankEconomyAllows(y), kAll & ~up & ~stay);
+  y.id = 7;                                // yields: up-right (next to the neighbour) excluded,
+  EXPECT_EQ(TankEconomyAllows(y), kAll & ~up & ~stay & ~up_right);  // down-right (2 away) not
+
+  // ChooseMove takes the best allowed Q-value; argmax ignores the rule.
+  o.tank = 4;
+  o.nearest = core::Beacon{3, {10, 11}};
+  float q[9] = {0, 5, 0, 0, 4, 0, 0, 0, 3};  // up 5, stay 4, down-right 3
+  EXPECT_EQ(ChooseMove(ActionRule::kArgmax, o, q), core::Index(core::Move::kUp));
+  EXPECT_EQ(ChooseMove(ActionRule::kTankEconomy, o, q), core::Index(core::Move::kDownRight));
+  o.tank = -1;
+  EXPECT_EQ(ChooseMove(ActionRule::kTankEconomy, o, q), core::Index(core::Move::kUp));
+}
+
+TEST(TankEconomyRule, PolicyAppliesTheModelsRule) {
+  // A network that always prefers "stay" (index 4): with the rule, a limited agent on a burning
+  // tree moves instead; with argmax it stays.
+  auto m = std::make_shared<QModel>();
+  m->layout = FeatureLayout::kExtendedTank;
+  m->net = Mlp({37, 4, 9});
+  m->net.bias(1)(4) = 2.0f;
+  m->net.bias(1)(1) = 1.0f;
+  core::Observation o = ObsWithImage("000" "010" "000");
+  o.capacity = 10;
+  o.tank = 5;
+  core::Move out;
+  MadqnPolicy plain(m);
+  plain.Act(std::span(&o, 1), std::span(&out, 1));
+  EXPECT_EQ(out, core::Move::kStay);
+  m->action_rule = ActionRule::kTankEconomy;
+  MadqnPolicy economy(m);
+  economy.Act(std::span(&o, 1), std::span(&out, 1));
+  EXPECT_EQ(out, core::Move::kUp);
+}
+
 TEST(MadqnPolicy, FactoryLoadsTheFileOnceAndSharesIt) {
   const std::string path = ::testing::TempDir() + "/factory.ffm";
   QModel m;
@@ -136,6 +269,25 @@ TEST(MadqnPolicy, ShippedDefaultModelLoads) {
   EXPECT_EQ(p->model().net.output_size(), 9);
   // Small enough to ship in the repository (a few MB at most).
   EXPECT_LT(p->model().net.num_params() * 4, 4 * 1024 * 1024);
+}
+
+TEST(MadqnPolicy, ShippedModelSpendsALimitedTankBetterThanTheHeuristic) {
+  // Statistical: 50 agents, capacity 10, legacy refill (Table II, experiment 2), 120 episodes on
+  // seeds far from the evaluation seeds. Over 1,000 episodes the shipped model wins 77.7% there
+  // and the heuristic 32.7% (docs/results.md); 120 episodes put the two about 7 standard errors
+  // apart, so a margin of 20 points fails only if the model or its tank rule is broken.
+  core::WorldConfig wc;
+  wc.agents = 50;
+  wc.capacity = 10;
+  wc.refill = core::RefillMode::kLegacy;
+  const core::EvalSummary madqn =
+      core::Evaluate(wc, core::MakePolicyFactory("madqn", ""), 700'000'000, 120, 2);
+  const core::EvalSummary heuristic =
+      core::Evaluate(wc, core::MakePolicyFactory("heuristic", ""), 700'000'000, 120, 2);
+  EXPECT_GT(madqn.win, heuristic.win + 0.20) << "madqn " << madqn.win << " heuristic " << heuristic.win;
+  const auto factory = core::MakePolicyFactory("madqn", "");
+  auto policy = factory();
+  EXPECT_EQ(dynamic_cast<const MadqnPolicy&>(*policy).model().action_rule, ActionRule::kTankEconomy);
 }
 
 TEST(MadqnPolicy, InferenceRunsUnderFlushToZero) {

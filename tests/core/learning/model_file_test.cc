@@ -62,7 +62,8 @@ constexpr size_t kActionsAt = 28;
 constexpr size_t kFirstSizeAt = 40;
 
 TEST(ModelFile, RoundTripIsExact) {
-  for (const FeatureLayout layout : {FeatureLayout::kPaper, FeatureLayout::kExtended}) {
+  for (const FeatureLayout layout :
+       {FeatureLayout::kPaper, FeatureLayout::kExtended, FeatureLayout::kExtendedTank}) {
     const QModel m = SmallModel(layout);
     const QModel back = ParseModel(SerializeModel(m), "m.ffm");
     EXPECT_EQ(back.layout, layout);
@@ -112,9 +113,9 @@ TEST(ModelFile, BadMagicVersionAndTrailingBytes) {
   magic[0] = 'X';
   EXPECT_NE(ErrorOf(magic).find("bad magic"), std::string::npos);
   std::vector<std::uint8_t> version = b;
-  PutU32(version, kVersionAt, 2);
+  PutU32(version, kVersionAt, 3);
   Reseal(version);
-  EXPECT_NE(ErrorOf(version).find("version 2 is not supported"), std::string::npos);
+  EXPECT_NE(ErrorOf(version).find("version 3 is not supported"), std::string::npos);
   std::vector<std::uint8_t> trailing = b;
   trailing.push_back(0);
   EXPECT_NE(ErrorOf(trailing).find("unexpected bytes"), std::string::npos);
@@ -142,6 +143,61 @@ TEST(ModelFile, MismatchedArchitectureIsRejected) {
   PutU32(features, kFeaturesAt, 13);
   Reseal(features);
   EXPECT_NE(ErrorOf(features).find("feature size 13"), std::string::npos);
+}
+
+// Version 2 = version 1 + the action rule (u32) after the activation id.
+constexpr size_t kActionRuleAt = 36;
+
+QModel EconomyModel() {
+  QModel m = SmallModel(FeatureLayout::kExtendedTank);
+  m.action_rule = ActionRule::kTankEconomy;
+  return m;
+}
+
+TEST(ModelFile, ArgmaxModelsAreStillWrittenAsVersion1) {
+  const std::vector<std::uint8_t> v1 = SerializeModel(SmallModel(FeatureLayout::kExtended));
+  std::uint32_t version = 0;
+  std::memcpy(&version, v1.data() + kVersionAt, 4);
+  EXPECT_EQ(version, 1u);
+  EXPECT_EQ(ParseModel(v1, "m.ffm").action_rule, ActionRule::kArgmax);
+  const std::vector<std::uint8_t> v2 = SerializeModel(EconomyModel());
+  std::memcpy(&version, v2.data() + kVersionAt, 4);
+  EXPECT_EQ(version, 2u);
+  EXPECT_EQ(v2.size(), SerializeModel(SmallModel(FeatureLayout::kExtendedTank)).size() + 4);
+}
+
+TEST(ModelFile, ThePreviousShippedModelStillLoads) {
+  // models/madqn_default.ffm as shipped before the tank layout (version 1, layout 2, 35-64-64-9).
+  const QModel old = LoadModel(std::string(FIREFLEET_SOURCE_ROOT) +
+                               "/tests/core/learning/data/madqn_v1_extended.ffm");
+  EXPECT_EQ(old.layout, FeatureLayout::kExtended);
+  EXPECT_EQ(old.action_rule, ActionRule::kArgmax);
+  EXPECT_EQ(old.net.sizes(), (std::vector<int>{35, 64, 64, 9}));
+}
+
+TEST(ModelFile, Version2RoundTripKeepsTheActionRule) {
+  const QModel m = EconomyModel();
+  const std::vector<std::uint8_t> b = SerializeModel(m);
+  const QModel back = ParseModel(b, "m.ffm");
+  EXPECT_EQ(back.action_rule, ActionRule::kTankEconomy);
+  EXPECT_EQ(back.layout, FeatureLayout::kExtendedTank);
+  EXPECT_EQ(back.net.sizes(), m.net.sizes());
+  EXPECT_TRUE(std::equal(m.net.params().begin(), m.net.params().end(), back.net.params().begin()));
+  for (size_t n = 0; n < b.size(); ++n) {
+    ASSERT_NE(ErrorOf({b.begin(), b.begin() + n}).find("truncated"), std::string::npos) << n;
+  }
+  for (size_t i = 0; i < b.size(); ++i) {
+    std::vector<std::uint8_t> c = b;
+    c[i] ^= 0x10;
+    ASSERT_NE(ErrorOf(c).find("model file m.ffm: "), std::string::npos) << "byte " << i;
+  }
+  std::vector<std::uint8_t> rule = b;
+  PutU32(rule, kActionRuleAt, 9);
+  Reseal(rule);
+  EXPECT_NE(ErrorOf(rule).find("unknown action rule id 9"), std::string::npos);
+  EXPECT_EQ(ParseActionRule("tank-economy"), ActionRule::kTankEconomy);
+  EXPECT_STREQ(ActionRuleName(ActionRule::kArgmax), "argmax");
+  EXPECT_THROW(ParseActionRule("mask"), Error);
 }
 
 TEST(ModelFile, NonFiniteWeightsAreRejected) {

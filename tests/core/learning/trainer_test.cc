@@ -89,6 +89,66 @@ TEST(Train, ModelNotesRecordTheHyperParameters) {
   EXPECT_NE(r.model.notes.find("algo = madqn-plus"), std::string::npos);
   EXPECT_NE(r.model.notes.find("selected = run"), std::string::npos);
   EXPECT_EQ(r.model.layout, FeatureLayout::kExtended);
+  EXPECT_EQ(r.model.action_rule, ActionRule::kTankEconomy);
+  EXPECT_NE(r.model.notes.find("action_rule = tank-economy"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("capacities = 0\n"), std::string::npos);
+}
+
+TEST(Train, TankLayoutAndLimitedEpisodesTrain) {
+  // The extended-tank layout with capacity-10 legacy episodes in the mix trains and records both.
+  TrainConfig c = Tiny();
+  c.layout = FeatureLayout::kExtendedTank;
+  c.capacities = {0, 10};
+  c.limited_wasted_drop_penalty = 1.0;
+  c.terminal_on_empty = true;
+  const TrainResult r = Train(c);
+  EXPECT_EQ(r.model.layout, FeatureLayout::kExtendedTank);
+  EXPECT_EQ(r.model.net.input_size(), 37);
+  EXPECT_NE(r.model.notes.find("capacities = 0,10"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("limited_refill = legacy"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("terminal_on_empty = true"), std::string::npos);
+}
+
+bool SameParams(const TrainResult& a, const TrainResult& b) {
+  return std::equal(a.model.net.params().begin(), a.model.net.params().end(),
+                    b.model.net.params().begin());
+}
+
+TEST(Train, LimitedOnlyTermsLeaveUnlimitedTrainingUnchanged) {
+  // The limited-tank penalty and terminal-on-empty act only on agents whose tank is finite: with
+  // unlimited episodes only, the trained network is bit for bit the one without them.
+  TrainConfig base = Tiny();
+  base.capacities = {0};
+  base.limited_wasted_drop_penalty = 0.0;
+  base.terminal_on_empty = false;
+  TrainConfig with = base;
+  with.limited_wasted_drop_penalty = 5.0;
+  with.terminal_on_empty = true;
+  const TrainResult a = Train(base);
+  EXPECT_TRUE(SameParams(a, Train(with)));
+  // With capacity-10 legacy episodes they change the training.
+  base.capacities = {10};
+  base.team_sizes = {8};
+  base.t_limit = 60;
+  with.capacities = {10};
+  with.team_sizes = {8};
+  with.t_limit = 60;
+  const TrainResult b = Train(base);
+  TrainConfig penalty_only = with;
+  penalty_only.terminal_on_empty = false;
+  EXPECT_FALSE(SameParams(b, Train(penalty_only)));
+  TrainConfig terminal_only = with;
+  terminal_only.limited_wasted_drop_penalty = 0.0;
+  EXPECT_FALSE(SameParams(b, Train(terminal_only)));
+}
+
+TEST(Train, DefaultCapacityListKeepsTheRandomStream) {
+  // capacities = {0} draws nothing, so configurations from before the capacity mix replay.
+  TrainConfig a = Tiny();
+  a.capacities = {0};
+  TrainConfig b = a;
+  b.capacities = {0, 0};  // draws (always 0), so the stream shifts
+  EXPECT_FALSE(SameParams(Train(a), Train(b)));
 }
 
 TEST(TrainConfig, BadValuesAreNamed) {
@@ -105,6 +165,15 @@ TEST(TrainConfig, BadValuesAreNamed) {
   EXPECT_THROW(c.Validate(), Error);
   c = Tiny();
   c.gamma = 1.5f;
+  EXPECT_THROW(c.Validate(), Error);
+  c = Tiny();
+  c.capacities = {0, -1};
+  EXPECT_THROW(c.Validate(), Error);
+  c = Tiny();
+  c.capacities.clear();
+  EXPECT_THROW(c.Validate(), Error);
+  c = Tiny();
+  c.limited_wasted_drop_penalty = -1.0;
   EXPECT_THROW(c.Validate(), Error);
 }
 
@@ -126,6 +195,9 @@ TEST(TrainConfig, PaperConfigurationIsSpecSection3) {
   EXPECT_EQ(c.fire_sizes, std::vector<int>{4});
   EXPECT_EQ(c.layout, FeatureLayout::kPaper);
   EXPECT_EQ(c.validate_every, 0);
+  EXPECT_EQ(c.capacities, std::vector<int>{0});
+  EXPECT_EQ(c.limited_wasted_drop_penalty, 0.0);
+  EXPECT_FALSE(c.terminal_on_empty);
 }
 
 }  // namespace
