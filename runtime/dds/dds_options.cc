@@ -22,8 +22,8 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
        "inject faults on every RTPS message sent: delay=MS,jitter=MS,loss=PCT,dup=PCT,seed=N "
        "(default: $FIREFLEET_FAULTS)")
       ("secure", po::bool_switch(&out.secure),
-       "DDS Security: PKI-DH authentication, access control and AES-GCM encryption with this "
-       "process's identity from --security-dir (docs/security.md)")
+       "DDS Security: PKI-DH authentication, access control and AES-GCM encryption; each "
+       "process authenticates as its role's identity in --security-dir (docs/security.md)")
       ("security-dir", po::value(&out.security_dir),
        "directory made by deploy/security/make-security.sh (CA, identities, signed governance "
        "and permissions); implies --secure (default: $FIREFLEET_SECURITY_DIR)");
