@@ -445,6 +445,9 @@ class LoopbackCapture {
 TEST(DdsSecurity, NoPlaintextOnTheWireWhenSecure) {
   const long long seed = 1;
   const int domain = 230;
+  const int probe = socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+  if (probe < 0) GTEST_SKIP() << "capturing lo needs CAP_NET_RAW (root in the namespace)";
+  close(probe);
   // AgentStatus.policy of every agent, and a type name from endpoint discovery. (Topic names
   // are no good: the permissions document, topics and partitions included, travels in clear in
   // the authentication handshake, as DDS Security specifies.)
