@@ -262,9 +262,12 @@ WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
   if (qos.reliable) {
     // No heartbeat piggy-backed on every sample (each one made every reader answer with an
     // ACKNACK and woke two more threads per sample); a periodic heartbeat while samples are
-    // unacknowledged still repairs losses, within kHeartbeatPeriod.
+    // unacknowledged still repairs losses, within kHeartbeatPeriod (or the profile's shorter
+    // period: the fault-lab profile uses 50 ms).
     wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
-    wq.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+    auto& period = wq.reliable_writer_qos().times.heartbeatPeriod;
+    if (kHeartbeatPeriod < period) period = kHeartbeatPeriod;  // a profile may ask for less
+
   }
   impl_->writer = impl_->publisher->create_datawriter(t, wq, impl_.get(),
                                                       fdds::StatusMask::publication_matched());
