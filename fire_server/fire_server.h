@@ -27,7 +27,7 @@ struct FireServerOptions {
   // kRelay: the server also simulates the radio channel: it takes every agent's beacon of the
   // step and broadcasts one RadioFrame with all of them (the agents must run --radio relay).
   dds::Radio radio = dds::Radio::kRelay;
-  int radio_wait_ms = 300;      // relay: longest wait for a step's beacons before broadcasting
+  int radio_wait_ms = 400;      // relay: longest wait for a step's beacons before broadcasting
   int tau_period_ms = 0;        // 0 = lock-step; > 0 = paced: one step every tau_period_ms
   int command_timeout_ms = 2000;  // lock-step: longest wait for the commands of one step
   int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for

@@ -27,8 +27,10 @@ int Main(int argc, char** argv) {
       ("radio", po::value(&radio)->default_value("relay"),
        "relay: simulate the radio channel (take every beacon of a step, broadcast one frame); "
        "direct: agents hear each other (the agents' --radio must match)")
-      ("radio-wait", po::value(&o.radio_wait_ms)->default_value(300),
-       "relay: longest wait (ms) for a step's beacons before broadcasting the frame")
+      ("radio-wait", po::value(&o.radio_wait_ms)->default_value(400),
+       "relay: longest wait (ms) for a step's beacons before broadcasting the frame; keep it "
+       "a little below the agents' --beacon-wait (a beacon may be late because its agent's "
+       "image needed a repair)")
       ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
        "paced mode: one agent step every MS milliseconds (0 = lock-step)")
       ("command-timeout", po::value(&o.command_timeout_ms)->default_value(2000),

@@ -229,6 +229,8 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
                std::to_string(config.fires), "--agents", agents, "--capacity", capacity, "--seed",
                std::to_string(seed), "--domain", domain, "--command-timeout", "5000",
                "--agent-timeout", "10000", "--join-timeout", "60000", "--checkpoint", checkpoint,
+               // The relay waits for a late beacon almost as long as the agents would.
+               "--radio-wait", "850",
                "--json", json},
               dir + "/server.log"};
   std::vector<Proc> uavs;

@@ -399,7 +399,9 @@ int RunLaunch(int argc, char** argv) {
                                   "--episodes", std::to_string(l.episodes),
                                   "--tau-period", std::to_string(l.tau_period_ms),
                                   "--radio", l.radio,
-                                  "--radio-wait", std::to_string(beacon_wait / 2),
+                                  // Almost the agents' own wait: under loss a beacon can be late
+                                  // because its agent's image needed a repair.
+                                  "--radio-wait", std::to_string(std::max(0, beacon_wait - 150)),
                                   "--command-timeout", std::to_string(command_timeout),
                                   "--agent-timeout", std::to_string(agent_timeout),
                                   "--join-timeout", std::to_string(l.join_timeout_ms),
