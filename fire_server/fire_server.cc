@@ -112,8 +112,9 @@ struct FireServer::Impl {
         continue;
       }
       if (s.have_beacon) {
-        // The agent re-sends while it waits: it has not heard the frame. Say it again.
-        if (frame_sent) frame_stale = true;
+        // The agent re-sends while it waits for the frame: it has not heard it. Say it again
+        // (not for an agent that already answered the step: it has moved on).
+        if (frame_sent && !s.have_command) frame_stale = true;
         continue;
       }
       s.have_beacon = true;

@@ -293,10 +293,18 @@ struct UavAgent::Impl {
       if (done()) return;
       const Clock::time_point now = Clock::now();
       if (now >= deadline) return;
-      SendBeaconIfDue(false);
+      // Direct radio: re-send so that peers that lost the beacon hear it. Relayed, re-send only
+      // while this step's frame has not arrived: a repeat tells the server "no frame yet" (or
+      // brings it a lost beacon) and makes it broadcast the frame again to everyone.
+      if (beacon_reader || !HaveFrameFor(last_tau)) SendBeaconIfDue(false);
       waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
                                       now + milliseconds(100)}));
     }
+  }
+
+  // Relay: the frame of step `tau` of the current episode has arrived.
+  bool HaveFrameFor(std::int64_t tau) const {
+    return frame_heard && frame_episode == episode && frame_tau >= tau;
   }
 
   // Live peers whose beacon of step `tau` has not arrived.
@@ -329,7 +337,7 @@ struct UavAgent::Impl {
       Drain();
       const int missing = MissingBeacons(tau);
       if (missing == 0) return;
-      if (frame_heard && frame_episode == episode && frame_tau >= tau) return;
+      if (frame_reader && HaveFrameFor(tau)) return;
       const Clock::time_point now = Clock::now();
       if (now >= deadline) return;
       SendBeaconIfDue(false);
@@ -560,9 +568,9 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
                    o.idle_timeout_ms);
       break;
     }
-    // Idle (waiting for the next image): re-broadcast rarely, just often enough that a peer
-    // that lost our beacon hears it again before its --beacon-wait runs out.
-    if (m.have_beacon &&
+    // Idle (waiting for the next image), direct radio: re-broadcast rarely, just often enough
+    // that a peer that lost our beacon hears it again before its --beacon-wait runs out.
+    if (m.beacon_reader && m.have_beacon &&
         now - m.last_beacon_send >= milliseconds(std::max(o.resend_ms, o.beacon_wait_ms / 2))) {
       m.SendBeaconIfDue(true);
     }
