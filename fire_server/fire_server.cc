@@ -99,12 +99,12 @@ struct FireServer::Impl {
                           std::to_string(b.episode()) + " tau " + std::to_string(b.tau()));
         continue;
       }
-      if (b.tau() < tau) continue;  // an idle agent re-broadcasting its last beacon: harmless
       if (!dds::MaySpeakFor(meta, b.agent_id())) {  // secure runs: not agent K's partition
         rejects.Count(dds::Reject::kNotAuthorized, dds::kBeaconTopic,
                       "agent_id " + std::to_string(b.agent_id()) + " outside its partition");
         continue;
       }
+      if (b.tau() < tau) continue;  // an older step's beacon, re-sent late: harmless
       Slot& s = slots[b.agent_id()];
       if (!IsOwner(s, meta)) {
         rejects.Count(dds::Reject::kNotOwner, dds::kBeaconTopic,

@@ -31,9 +31,11 @@ void RejectLog::Count(Reject r, const char* topic, const std::string& detail) {
   const int i = static_cast<int>(r);
   if (i <= 0 || i >= static_cast<int>(Reject::kCount)) return;
   ++total_;
-  if (++counts_[i] <= 5) {
+  ++counts_[i];
+  std::uint32_t& logged = logged_[{i, topic}];
+  if (++logged <= 5) {
     std::fprintf(stderr, "%s: rejected %s sample (%s): %s%s\n", who_.c_str(), topic,
-                 RejectName(r), detail.c_str(), counts_[i] == 5 ? " (further ones not logged)" : "");
+                 RejectName(r), detail.c_str(), logged == 5 ? " (further ones not logged)" : "");
   }
 }
 

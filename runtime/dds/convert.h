@@ -4,7 +4,9 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 
 #include "runtime/core/agent.h"
 #include "runtime/core/forest.h"
@@ -41,7 +43,8 @@ class RejectLog {
  public:
   // `who` prefixes log lines, e.g. "fire_server".
   explicit RejectLog(std::string who) : who_(std::move(who)) {}
-  // Records one rejection of a sample on `topic`; `detail` is logged for the first 5 per reason.
+  // Records one rejection of a sample on `topic`; `detail` is logged for the first 5 per reason
+  // and topic (so a flood on one topic does not hide the first rejections on another).
   void Count(Reject r, const char* topic, const std::string& detail);
   std::uint32_t total() const { return total_; }
   std::uint32_t count(Reject r) const { return counts_[static_cast<int>(r)]; }
@@ -51,6 +54,7 @@ class RejectLog {
  private:
   std::string who_;
   std::array<std::uint32_t, static_cast<int>(Reject::kCount)> counts_{};
+  std::map<std::pair<int, std::string>, std::uint32_t> logged_;  // (reason, topic) -> count
   std::uint32_t total_ = 0;
 };
 

@@ -169,5 +169,20 @@ TEST(RejectLog, CountsByReason) {
   EXPECT_EQ(log.Summary(), "stale_tau=1 bad_move=2");
 }
 
+TEST(RejectLog, AFloodOnOneTopicDoesNotHideTheFirstRejectionsOnAnother) {
+  RejectLog log("test");
+  testing::internal::CaptureStderr();
+  for (int i = 0; i < 20; ++i) log.Count(Reject::kNotAuthorized, "topic/a", "a");
+  log.Count(Reject::kNotAuthorized, "topic/b", "b");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(log.count(Reject::kNotAuthorized), 21u);
+  EXPECT_NE(err.find("rejected topic/b sample (not_authorized): b"), std::string::npos) << err;
+  std::size_t a_lines = 0;
+  for (std::size_t at = err.find("topic/a"); at != std::string::npos; at = err.find("topic/a", at + 1)) {
+    ++a_lines;
+  }
+  EXPECT_EQ(a_lines, 5u);  // the first five on topic/a, then silence
+}
+
 }  // namespace
 }  // namespace firefleet::dds
