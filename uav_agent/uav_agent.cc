@@ -283,20 +283,26 @@ struct UavAgent::Impl {
     }
   }
 
-  // Waits until `done()` or `deadline`, draining readers and re-sending the beacon.
-  template <typename Done>
-  void WaitFor(Done done, Clock::time_point deadline, const std::atomic<bool>& stop) {
+  // Waits until `missing()` (what is still awaited: 0 = done) is 0 or `deadline`, draining
+  // readers and re-sending the beacon. With a `batch` reader, that reader wakes this thread only
+  // once `missing()` of its samples have arrived, not once per sample (ReaderBase::NotifyAfter).
+  template <typename Missing>
+  void WaitFor(Missing missing, Clock::time_point deadline, const std::atomic<bool>& stop,
+               dds::ReaderBase* batch = nullptr) {
     dds::Waker& waker = participant.waker();
     while (!stop.load()) {
       const std::uint64_t seen = waker.generation();
+      if (batch != nullptr) batch->ResetArrivals();
       Drain();
-      if (done()) return;
+      const int left = missing();
+      if (left == 0) return;
       const Clock::time_point now = Clock::now();
       if (now >= deadline) return;
       // Direct radio: re-send so that peers that lost the beacon hear it. Relayed, re-send only
       // while this step's frame has not arrived: a repeat tells the server "no frame yet" (or
       // brings it a lost beacon) and makes it broadcast the frame again to everyone.
       if (beacon_reader || !HaveFrameFor(last_tau)) SendBeaconIfDue(false);
+      if (batch != nullptr) batch->NotifyAfter(left);
       waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
                                       now + milliseconds(100)}));
     }
@@ -326,25 +332,16 @@ struct UavAgent::Impl {
   }
 
   // Waits (bounded) for the beacons of step `tau` from every peer believed alive. Direct radio:
-  // the beacon reader wakes this thread only when as many beacons as are missing have arrived,
-  // not once per beacon (with C agents that saves C - 2 wake-ups per agent and step). Relay: one
-  // frame carries them all.
+  // the beacon reader wakes this thread only when as many beacons as are missing have arrived
+  // (with C agents that saves C - 2 wake-ups per agent and step). Relay: the step's frame
+  // carries them all and is final, so one frame is what is awaited.
   void WaitForBeacons(std::int64_t tau, Clock::time_point deadline, const std::atomic<bool>& stop) {
-    dds::Waker& waker = participant.waker();
-    while (!stop.load()) {
-      const std::uint64_t seen = waker.generation();
-      radio_in->ResetArrivals();
-      Drain();
-      const int missing = MissingBeacons(tau);
-      if (missing == 0) return;
-      if (frame_reader && HaveFrameFor(tau)) return;
-      const Clock::time_point now = Clock::now();
-      if (now >= deadline) return;
-      SendBeaconIfDue(false);
-      radio_in->NotifyAfter(beacon_reader ? missing : 1);
-      waker.WaitUntil(seen, std::min({deadline, now + milliseconds(options.resend_ms),
-                                      now + milliseconds(100)}));
-    }
+    WaitFor(
+        [&] {
+          if (beacon_reader) return MissingBeacons(tau);
+          return HaveFrameFor(tau) || MissingBeacons(tau) == 0 ? 0 : 1;
+        },
+        deadline, stop, radio_in);
   }
 
   bool PeerAlive(const Peer& peer, Clock::time_point now) const {
@@ -432,11 +429,11 @@ struct UavAgent::Impl {
       }
       // The request went out with the command that emptied the tank; its answer is usually
       // here already. Ask again only if half the wait passes without one (station restarted).
-      const auto answered = [&] { return answer != GrantAnswer::kNone; };
-      WaitFor(answered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
-      if (!answered()) {
+      const auto unanswered = [&] { return answer == GrantAnswer::kNone ? 1 : 0; };
+      WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      if (unanswered() != 0) {
         SendRefillRequest(tau);
-        WaitFor(answered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+        WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
       }
       if (answer == GrantAnswer::kGranted) {
         brain->Refill();
@@ -524,12 +521,15 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   m.PublishStatus(false, -1);
   m.WaitFor(
       [&] {
-        if (m.camera_reader.matched() < 1 || m.command_writer.matched() < 1) return false;
-        if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
-          return m.beacon_writer.matched() >= 1 && m.frame_reader->matched() >= 1;
-        }
-        const int peers = o.agents;  // a reader also matches its own participant's writer
-        return m.beacon_reader->matched() >= peers && m.beacon_writer.matched() >= peers;
+        const bool ready = [&] {
+          if (m.camera_reader.matched() < 1 || m.command_writer.matched() < 1) return false;
+          if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
+            return m.beacon_writer.matched() >= 1 && m.frame_reader->matched() >= 1;
+          }
+          const int peers = o.agents;  // a reader also matches its own participant's writer
+          return m.beacon_reader->matched() >= peers && m.beacon_writer.matched() >= peers;
+        }();
+        return ready ? 0 : 1;
       },
       start + milliseconds(o.join_timeout_ms), stop);
   m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
