@@ -61,7 +61,9 @@ std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& 
           "--seed", std::to_string(w.seed), "--domain", std::to_string(domain),
           "--command-timeout", std::to_string(t.command_timeout),
           "--agent-timeout", std::to_string(t.agent_timeout),
-          "--join-timeout", std::to_string(t.join_timeout), "--json", json};
+          "--join-timeout", std::to_string(t.join_timeout),
+          // The relay waits for late beacons almost as long as the agents do (as launch sets it).
+          "--radio-wait", std::to_string(t.beacon_wait - 150), "--json", json};
 }
 
 std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Timeouts& t) {

@@ -43,7 +43,9 @@ std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::st
   return {BinDir() + "/fire_server", "--forest", "20", "--fires", "2", "--agents",
           std::to_string(kAgents), "--seed", std::to_string(kSeed), "--domain",
           std::to_string(kDomain), "--command-timeout", "4000", "--agent-timeout", "8000",
-          "--join-timeout", "30000", "--checkpoint", checkpoint, "--json", json};
+          "--join-timeout", "30000", "--checkpoint", checkpoint, "--json", json,
+          // The agents wait 1000 ms for beacons; the relay almost as long (as launch sets it).
+          "--radio-wait", "850"};
 }
 
 // The checkpoint's model-update count, or -1 while there is none.
