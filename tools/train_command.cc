@@ -55,7 +55,11 @@ int RunTrain(int argc, char** argv) {
       ("seed", po::value<long long>(), "training seed")
       ("hidden", po::value<std::string>(), "hidden layer widths, e.g. 256,256")
       ("features", po::value<std::string>(), "feature layout: paper | extended | extended-tank")
-      ("action-rule", po::value<std::string>(), "greedy move choice: argmax | tank-economy")
+      ("action-rule", po::value<std::string>(),
+       "greedy move choice of the model (validation, run time): argmax | tank-economy | "
+       "beacon-economy")
+      ("train-action-rule", po::value<std::string>(),
+       "greedy move choice in training episodes: argmax | tank-economy | beacon-economy")
       ("team-sizes", po::value<std::string>(), "team sizes drawn per episode, e.g. 10,10,50")
       ("fire-sizes", po::value<std::string>(), "initial F x F fires drawn per episode, e.g. 4,10")
       ("capacities", po::value<std::string>(),
@@ -87,6 +91,8 @@ int RunTrain(int argc, char** argv) {
       ("final-candidates", po::value<int>(), "best screened networks re-evaluated at the end")
       ("final-validation-episodes", po::value<int>(),
        "episodes per cell of the final re-evaluation (0 = trust the screening)")
+      ("selection-margin-cap", po::value<double>(),
+       "largest margin above its target one validation cell adds to the selection score")
       ("threads", po::value<int>(), "threads for validation episodes")
       ("checkpoint", po::value(&checkpoint), "checkpoint file (default: OUT.ckpt)")
       ("checkpoint-every", po::value(&checkpoint_every)->default_value(10),
@@ -121,6 +127,9 @@ int RunTrain(int argc, char** argv) {
   if (vm.count("hidden")) c.hidden = ParseIntList(vm["hidden"].as<std::string>(), "hidden");
   if (vm.count("features")) c.layout = learning::ParseFeatureLayout(vm["features"].as<std::string>());
   if (vm.count("action-rule")) c.action_rule = learning::ParseActionRule(vm["action-rule"].as<std::string>());
+  if (vm.count("train-action-rule")) {
+    c.train_action_rule = learning::ParseActionRule(vm["train-action-rule"].as<std::string>());
+  }
   if (vm.count("team-sizes")) {
     c.team_sizes = ParseIntList(vm["team-sizes"].as<std::string>(), "team-sizes");
   }
@@ -162,6 +171,9 @@ int RunTrain(int argc, char** argv) {
   if (vm.count("final-candidates")) c.final_candidates = vm["final-candidates"].as<int>();
   if (vm.count("final-validation-episodes")) {
     c.final_validation_episodes = vm["final-validation-episodes"].as<int>();
+  }
+  if (vm.count("selection-margin-cap")) {
+    c.selection_margin_cap = vm["selection-margin-cap"].as<double>();
   }
   if (vm.count("threads")) c.threads = vm["threads"].as<int>();
   c.Validate();

@@ -467,7 +467,10 @@ struct UavAgent::Impl {
     obs.nearest = core::NearestAgent(options.id, obs.p, heard);
     nearest_id = obs.nearest ? obs.nearest->id : -1;
 
-    obs = brain->Sense(obs);
+    // The step tells the brain where the model-update interval began; the heard beacons feed
+    // its memory of the trees treated in that interval (the beacon-economy action rule).
+    obs.tau = tau;
+    obs = brain->Sense(obs, heard);
     chooser.Choose(std::span<const core::Observation>(&obs, 1), *policy, moves);
     const core::Decision d = brain->Commit(obs, moves[0]);
     command_writer.Write(dds::ToCommand(options.id, episode, tau, d));

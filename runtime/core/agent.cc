@@ -1,5 +1,6 @@
 #include "runtime/core/agent.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -249,9 +250,38 @@ RefillMode ParseRefillMode(const std::string& name) {
   return RefillMode::kStation;
 }
 
-AgentBrain::AgentBrain(int id, int capacity, RefillMode mode)
-    : id_(id), capacity_(capacity), mode_(mode), tank_(capacity) {
+AgentBrain::AgentBrain(int id, int capacity, RefillMode mode, int u_limit)
+    : id_(id), capacity_(capacity), mode_(mode), u_limit_(u_limit), tank_(capacity) {
   FIREFLEET_THROW_UNLESS(capacity >= 0, "capacity must be >= 0 (0 = unlimited), got ", capacity);
+  FIREFLEET_THROW_UNLESS(u_limit >= 1, "u_limit must be >= 1, got ", u_limit);
+}
+
+Observation AgentBrain::Sense(Observation obs, std::span<const Beacon> heard) {
+  obs = Sense(obs);
+  if (obs.tau < 0) return obs;
+  if (obs.tau % u_limit_ == 0) {
+    // A model update came after the previous step (or the episode starts): no tree is treated.
+    treated_.clear();
+  } else {
+    // The positions after the previous step, which was in this interval: whoever stands on a
+    // burning tree dumped on it then. Only cells this agent can still reach in the interval.
+    const auto remember = [&](Vec2i c) {
+      if (std::max(std::abs(c.x - obs.p.x), std::abs(c.y - obs.p.y)) > u_limit_ + 1) return;
+      if (std::find(treated_.begin(), treated_.end(), c) == treated_.end()) treated_.push_back(c);
+    };
+    remember(obs.p);
+    for (const Beacon& b : heard) {
+      if (b.id != id_) remember(b.p);
+    }
+  }
+  obs.treated = 0;
+  for (int m = 0; m < kNumMoves; ++m) {
+    const Vec2i target = obs.p + Delta(static_cast<Move>(m));
+    if (std::find(treated_.begin(), treated_.end(), target) != treated_.end()) {
+      obs.treated |= static_cast<std::uint16_t>(1u << m);
+    }
+  }
+  return obs;
 }
 
 Observation AgentBrain::Sense(Observation obs) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -55,6 +56,16 @@ struct Observation {
   // d, 0 = unlimited. Read by the MADQN tank-economy action rule and the extended-tank layout.
   int tank = -1;
   int capacity = 0;
+  // The agent step this observation belongs to (the camera's tau; -1 = unknown). With it the
+  // AgentBrain knows where the current model-update interval began (SPEC §2: an update after
+  // every u_limit steps, the first after the first u_limit steps).
+  std::int64_t tau = -1;
+  // Filled by AgentBrain::Sense(obs, heard): bit m set when the target cell of move m (index of
+  // geometry.h's order) is a cell this agent or an agent it heard stood on after a step of the
+  // current model-update interval. An agent that stands on a burning tree has dumped on it, so a
+  // burning target with its bit set is already treated until the next update. Read by the MADQN
+  // beacon-economy action rule; the features never use it.
+  std::uint16_t treated = 0;
 };
 
 // The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.
@@ -101,12 +112,16 @@ struct Decision {
   bool to_station = false;  // after moving (and dropping), fly to the base station
 };
 
-// An agent's onboard state: memory c and its retardant tank. The same class runs in the
-// in-process simulator and in the uav_agent process.
+// The model-update interval an agent assumes when it is not told (SPEC §2's default u_limit).
+inline constexpr int kDefaultULimit = 6;
+
+// An agent's onboard state: memory c, its retardant tank and the cells it knows to be treated in
+// the current model-update interval. The same class runs in the in-process simulator and in the
+// uav_agent process.
 class AgentBrain {
  public:
-  // capacity 0 = unlimited.
-  AgentBrain(int id, int capacity, RefillMode mode);
+  // capacity 0 = unlimited; u_limit = agent steps per model update (the world's, SPEC §2).
+  AgentBrain(int id, int capacity, RefillMode mode, int u_limit = kDefaultULimit);
 
   int id() const { return id_; }
   bool memory() const { return memory_; }
@@ -119,6 +134,15 @@ class AgentBrain {
   // Updates memory c from the image of `obs` (the image taken before moving) and returns obs
   // with its `memory` field set.
   Observation Sense(Observation obs);
+  // Sense() plus the interval memory: when obs.tau >= 0, forgets the remembered cells at the
+  // start of a model-update interval (tau % u_limit == 0), else remembers obs.p and every heard
+  // beacon position within u_limit + 1 cells (Chebyshev) of obs.p (the positions after the
+  // previous step, which belongs to the same interval). Then sets obs.treated from the memory.
+  // `heard` may contain this agent's own id (skipped; obs.p is used). Allocates only while the
+  // memory grows past its largest size so far.
+  Observation Sense(Observation obs, std::span<const Beacon> heard);
+  // Cells remembered as treated in the current interval (agent frame), for tests.
+  std::span<const Vec2i> treated_cells() const { return treated_; }
 
   // Turns the policy's move into the step's decision: retardant, tank accounting and refill.
   // `obs` is the one returned by Sense() this step.
@@ -131,6 +155,8 @@ class AgentBrain {
   int id_;
   int capacity_;
   RefillMode mode_;
+  int u_limit_;
+  std::vector<Vec2i> treated_;  // cells stood on since the interval began, no duplicates
   int tank_;
   bool memory_ = false;
   bool parked_ = false;        // never mode: empty for good

@@ -23,7 +23,7 @@ EpisodeResult ResultOf(const World& world, std::uint64_t seed) {
 Simulation::Simulation(const WorldConfig& config, std::uint64_t seed)
     : seed_(seed), world_(config, seed) {
   brains_.reserve(config.agents);
-  for (int k = 0; k < config.agents; ++k) brains_.emplace_back(k, config.capacity, config.refill);
+  for (int k = 0; k < config.agents; ++k) brains_.emplace_back(k, config.capacity, config.refill, config.u_limit);
   obs_.resize(config.agents);
   beacons_.resize(config.agents);
   decisions_.resize(config.agents);
@@ -39,7 +39,8 @@ const std::vector<Observation>& Simulation::Sense() {
     o.image = world_.Camera(k);
     o.q_fire = world_.q_fire();
     o.nearest = NearestAgent(k, o.p, beacons_);
-    obs_[k] = brains_[k].Sense(o);
+    o.tau = world_.tau();
+    obs_[k] = brains_[k].Sense(o, beacons_);
   }
   return obs_;
 }

@@ -52,8 +52,9 @@ class Simulation {
   std::span<const AgentBrain> brains() const { return brains_; }
   bool Done() const { return world_.Done(); }
 
-  // Phase 1 of a step: every agent's observation (camera, alert, nearest beacon), with memory
-  // c updated from its image.
+  // Phase 1 of a step: every agent's observation (camera, alert, nearest beacon, step tau), with
+  // memory c updated from its image and the treated cells from all agents' beacons
+  // (AgentBrain::Sense(obs, heard), as uav_agent does with the beacons it heard).
   const std::vector<Observation>& Sense();
   // Phase 2: the chosen move of every agent (moves.size() == agents); applies retardant, tank
   // and refill rules, then moves the world one step. Returns true on a model update.

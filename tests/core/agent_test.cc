@@ -1,6 +1,8 @@
 // Sensors, radio, memory, features, the approach rule and the tank / refill rules (SPEC §2).
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "runtime/core/agent.h"
 #include "runtime/core/check.h"
 #include "runtime/core/world.h"
@@ -75,6 +77,42 @@ TEST(Memory, BecomesTrueOnFireOrBurntCellAndStays) {
   EXPECT_TRUE(brain.Sense(obs).memory);
   obs.image = ImageFromRows({"...", "...", "..."});
   EXPECT_TRUE(brain.Sense(obs).memory);
+}
+
+TEST(IntervalMemory, RemembersWhereHeardAgentsStoodUntilTheNextModelUpdate) {
+  AgentBrain brain(0, 10, RefillMode::kLegacy, 6);
+  const auto bit = [](Move m) { return static_cast<std::uint16_t>(1u << Index(m)); };
+  Observation obs;
+  obs.p = {10, 10};
+  obs.tau = 1;  // after step 0, in the interval of steps 0..5
+  // Agent 1 stands right of us, agent 2 far away (out of reach this interval), then our own id.
+  std::vector<Beacon> heard = {{1, {11, 10}}, {2, {30, 30}}, {0, {10, 10}}};
+  Observation o = brain.Sense(obs, heard);
+  EXPECT_EQ(o.treated, bit(Move::kStay) | bit(Move::kRight));
+  EXPECT_EQ(brain.treated_cells().size(), 2u);  // (30, 30) is more than u_limit + 1 away
+  // Next step: we moved up; agent 1 moved on. Both earlier cells are still remembered.
+  obs.p = {10, 11};
+  obs.tau = 2;
+  heard = {{1, {12, 10}}};
+  o = brain.Sense(obs, heard);
+  EXPECT_EQ(o.treated, bit(Move::kStay) | bit(Move::kDown) | bit(Move::kDownRight));
+  EXPECT_EQ(brain.treated_cells().size(), 4u);
+  // Sensing the same step again (a replay) adds nothing.
+  EXPECT_EQ(brain.Sense(obs, heard).treated, o.treated);
+  EXPECT_EQ(brain.treated_cells().size(), 4u);
+  // tau 6: the forest updated after step 5, so nothing is treated, not even our own cell.
+  obs.tau = 6;
+  o = brain.Sense(obs, heard);
+  EXPECT_EQ(o.treated, 0);
+  EXPECT_TRUE(brain.treated_cells().empty());
+  obs.tau = 7;
+  EXPECT_EQ(brain.Sense(obs, heard).treated, bit(Move::kStay));
+  // Without a step (tau -1) or through the one-argument Sense the memory is not touched.
+  obs.tau = -1;
+  EXPECT_EQ(brain.Sense(obs, heard).treated, 0);
+  EXPECT_EQ(brain.Sense(obs).treated, 0);
+  EXPECT_EQ(brain.treated_cells().size(), 2u);
+  EXPECT_THROW(AgentBrain(0, 10, RefillMode::kLegacy, 0), Error);
 }
 
 TEST(Features, LayoutIsImageThenRotationYieldAndNeighbourVectors) {

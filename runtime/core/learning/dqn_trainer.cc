@@ -27,7 +27,10 @@ TrainConfig TrainConfig::Plus() {
   TrainConfig c;
   c.algo = "madqn-plus";
   c.layout = FeatureLayout::kExtended;
-  c.action_rule = ActionRule::kTankEconomy;
+  c.action_rule = ActionRule::kBeaconEconomy;
+  // Training episodes keep tank-economy (with their unlimited tanks: the plain argmax), so the
+  // six runs are those of the earlier recipe; beacon-economy acts in validation and at run time.
+  c.train_action_rule = ActionRule::kTankEconomy;
   c.hidden = {64, 64};
   c.team_sizes = {10, 10, 50};
   c.fire_sizes = {4, 4, 10};
@@ -41,8 +44,9 @@ TrainConfig TrainConfig::Plus() {
   c.validate_every = 20;
   c.validate_after = 60;
   c.validation_episodes = 100;
-  c.final_candidates = 4;
-  c.final_validation_episodes = 300;
+  c.final_candidates = 6;
+  c.final_validation_episodes = 400;
+  c.selection_margin_cap = 0.05;
   c.threads = 2;
   // Validation cells: Table II cells the selection can move (the paper's MADQN win as target).
   using core::RefillMode;
@@ -91,6 +95,8 @@ void TrainConfig::Validate() const {
                          "validation needs at least one validation cell");
   FIREFLEET_THROW_UNLESS(final_candidates >= 1, "final candidates must be >= 1, got ",
                          final_candidates);
+  FIREFLEET_THROW_UNLESS(selection_margin_cap >= 0.0, "selection margin cap must be >= 0, got ",
+                         selection_margin_cap);
   FIREFLEET_THROW_UNLESS(final_validation_episodes >= 0,
                          "final validation episodes must be >= 0, got ", final_validation_episodes);
   FIREFLEET_THROW_UNLESS(wasted_drop_penalty >= 0.0, "wasted-drop penalty must be >= 0, got ",
@@ -127,6 +133,7 @@ std::string Describe(const TrainConfig& c) {
     << "features = " << FeatureLayoutName(c.layout) << "\n"
     << "hidden = " << Join(c.hidden) << "\n"
     << "action_rule = " << ActionRuleName(c.action_rule) << "\n"
+    << "train_action_rule = " << ActionRuleName(c.train_action_rule) << "\n"
     << "episodes = " << c.episodes << "\n"
     << "runs = " << c.runs << "\n"
     << "seed = " << c.seed << "\n"
@@ -157,6 +164,7 @@ std::string Describe(const TrainConfig& c) {
   }
   o << "final_candidates = " << c.final_candidates << "\n"
     << "final_validation_episodes = " << c.final_validation_episodes << "\n"
+    << "selection_margin_cap = " << c.selection_margin_cap << "\n"
     << "threads = " << c.threads << "\n";
   return o.str();
 }
@@ -387,7 +395,8 @@ class Run {
           if (rng_.UniformDouble() < eps) {
             moves[k] = core::HeuristicMove(obs[k]);
           } else {
-            moves[k] = static_cast<core::Move>(ChooseMove(config_.action_rule, obs[k], q.col(i).data()));
+            moves[k] = static_cast<core::Move>(
+                ChooseMove(config_.train_action_rule, obs[k], q.col(i).data()));
           }
           const double r = TrainingReward(obs[k], moves[k], sim.world().forest());
           reward_sum += r;
@@ -515,20 +524,21 @@ struct Candidate {
   std::vector<float> params;
 };
 
-// Selection score of per-cell win fractions: the mean margin over the targets minus the mean
-// shortfall, so a cell below its target costs twice what a cell above it earns.
+}  // namespace
+
+// Selection score of per-cell win fractions: the mean margin over the targets (each capped at
+// selection_margin_cap) minus the mean shortfall, so a cell below its target costs twice what a
+// cell above it earns.
 double SelectionScore(const TrainConfig& config, const std::vector<double>& wins) {
   double margin = 0.0;
   double shortfall = 0.0;
   for (size_t i = 0; i < wins.size(); ++i) {
     const double d = wins[i] - config.validation_cells[i].target_win;
-    margin += d;
+    margin += std::min(d, config.selection_margin_cap);
     shortfall += std::max(0.0, -d);
   }
   return (margin - shortfall) / std::max<size_t>(1, wins.size());
 }
-
-}  // namespace
 
 TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
   config.Validate();

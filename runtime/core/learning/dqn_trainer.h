@@ -44,8 +44,10 @@ struct TrainConfig {
   // ---- network ----
   FeatureLayout layout = FeatureLayout::kPaper;
   std::vector<int> hidden = {2048, 2048};  // hidden widths (the reference code: 2 x 2048)
-  // How greedy moves are chosen from the Q-values, in training and in the model written.
+  // How greedy moves are chosen from the Q-values: action_rule in validation and in the model
+  // written (so at run time), train_action_rule for the greedy moves of training episodes.
   ActionRule action_rule = ActionRule::kArgmax;
+  ActionRule train_action_rule = ActionRule::kArgmax;
 
   // ---- DQN ----
   int episodes = 110;                  // training episodes per run
@@ -85,6 +87,9 @@ struct TrainConfig {
   std::vector<ValidationCell> validation_cells;
   int final_candidates = 4;            // best screened networks re-evaluated at the end
   int final_validation_episodes = 300; // per cell, on fresh seeds; 0 = trust the screening
+  // A cell's margin above its target counts at most this much in SelectionScore, so cells far
+  // above their targets do not outvote a cell that is close to its own (1 = no cap in effect).
+  double selection_margin_cap = 1.0;
   int threads = 1;                     // worker threads for validation episodes
 
   // The faithful SPEC §3 configuration ("madqn-paper").
@@ -137,11 +142,15 @@ struct TrainHooks {
   std::function<void(int, int, double, double, const std::vector<double>&)> on_candidate;
 };
 
+// The selection score of per-validation-cell win fractions (wins[i] for validation_cells[i]).
+double SelectionScore(const TrainConfig& config, const std::vector<double>& wins);
+
 // Runs config.runs independent trainings and returns the selected (or the last final) network.
 // With validation on, every validate_every episodes the greedy network plays
 // validation_episodes held-out episodes per validation cell; the final_candidates best by
 // SelectionScore are re-evaluated on final_validation_episodes fresh seeds per cell and the best
-// of those is returned. Score = mean(win - target) - mean(max(0, target - win)).
+// of those is returned. Score = mean(min(win - target, selection_margin_cap)) -
+// mean(max(0, target - win)).
 TrainResult Train(const TrainConfig& config, const TrainHooks& hooks = {});
 
 }  // namespace firefleet::learning

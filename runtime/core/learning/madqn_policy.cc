@@ -16,38 +16,81 @@ int ArgMax(const float* q, int n) {
   return best;
 }
 
-std::uint32_t TankEconomyAllows(const core::Observation& obs) {
-  constexpr std::uint32_t kAll = (1u << core::kNumMoves) - 1;
-  if (obs.capacity <= 0 || obs.tank < 0) return kAll;
-  std::uint32_t allowed = kAll;
+namespace {
+
+constexpr std::uint32_t kAllMoves = (1u << core::kNumMoves) - 1;
+
+bool Finite(const core::Observation& obs) { return obs.capacity > 0 && obs.tank >= 0; }
+
+bool TargetBurns(const core::Observation& obs, int m) {
+  const core::Vec2i d = core::Delta(static_cast<core::Move>(m));
+  return obs.image.AtOffset(d.x, d.y) == core::Tree::kOnFire;
+}
+
+// Moves onto a burning tree excluded because `treated(m, gap)` says a dump there is already made
+// in this interval (gap = Chebyshev distance from the target to the nearest agent, -1 without
+// one), or, with a finite tank, because this agent must yield (e = 1) and the nearest agent is
+// within one cell of the target (both would likely treat the same tree in the same step).
+template <class Treated>
+std::uint32_t Excluded(const core::Observation& obs, Treated treated) {
+  std::uint32_t excluded = 0;
   for (int m = 0; m < core::kNumMoves; ++m) {
-    const core::Vec2i d = core::Delta(static_cast<core::Move>(m));
-    if (obs.image.AtOffset(d.x, d.y) != core::Tree::kOnFire) continue;
-    const bool stay = d.x == 0 && d.y == 0;
-    bool excluded = stay;
+    if (!TargetBurns(obs, m)) continue;
+    int gap = -1;
     if (obs.nearest) {
-      const core::Vec2i target = obs.p + d;
-      const int gap = std::max(std::abs(obs.nearest->p.x - target.x),
-                               std::abs(obs.nearest->p.y - target.y));
-      // The neighbour stands there (it treated that tree), or it is next to the target and
-      // this agent is the one that must yield (both would likely treat the same tree).
-      excluded = excluded || gap == 0 || (gap <= 1 && core::MustYield(obs));
+      const core::Vec2i target = obs.p + core::Delta(static_cast<core::Move>(m));
+      gap = std::max(std::abs(obs.nearest->p.x - target.x), std::abs(obs.nearest->p.y - target.y));
     }
-    if (excluded) allowed &= ~(1u << m);
+    const bool yield = Finite(obs) && gap >= 0 && gap <= 1 && core::MustYield(obs);
+    if (treated(m, gap) || yield) excluded |= 1u << m;
   }
-  return allowed;
+  return excluded;
+}
+
+// The best of `q` over the moves in `mask` (ties to the lower index), -1 if the mask is empty.
+int BestOf(const float* q, std::uint32_t mask) {
+  int best = -1;
+  for (int m = 0; m < core::kNumMoves; ++m) {
+    if ((mask >> m & 1u) && (best < 0 || q[m] > q[best])) best = m;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::uint32_t TankEconomyAllows(const core::Observation& obs) {
+  if (!Finite(obs)) return kAllMoves;
+  // Treated: the agent's own tree (it dumped there when it arrived) and the nearest agent's.
+  return kAllMoves & ~Excluded(obs, [](int m, int gap) {
+           return static_cast<core::Move>(m) == core::Move::kStay || gap == 0;
+         });
+}
+
+std::uint32_t BeaconEconomyAllows(const core::Observation& obs) {
+  // Treated: what the interval memory says (AgentBrain::Sense(obs, heard)), whatever the tank.
+  return kAllMoves & ~Excluded(obs, [&obs](int m, int) { return (obs.treated >> m & 1u) != 0; });
 }
 
 int ChooseMove(ActionRule rule, const core::Observation& obs, const float* q) {
-  if (rule == ActionRule::kArgmax) return ArgMax(q, core::kNumMoves);
-  const std::uint32_t allowed = TankEconomyAllows(obs);
-  int best = -1;
-  for (int m = 0; m < core::kNumMoves; ++m) {
-    if (!(allowed >> m & 1u)) continue;
-    if (best < 0 || q[m] > q[best]) best = m;
+  const int argmax = ArgMax(q, core::kNumMoves);
+  if (rule == ActionRule::kArgmax) return argmax;
+  if (rule == ActionRule::kTankEconomy) {
+    const int best = BestOf(q, TankEconomyAllows(obs));
+    // Every move excluded (a yielding agent inside a burning patch next to its neighbour).
+    return best >= 0 ? best : argmax;
   }
-  // Every move excluded (a yielding agent inside a burning patch next to its neighbour): argmax.
-  return best >= 0 ? best : ArgMax(q, core::kNumMoves);
+  // Beacon economy: keep the network's move unless it is excluded; then the best burning tree
+  // still allowed (the dump the agent meant to make, on a tree that needs it), else the best
+  // allowed move, else (everything excluded) the network's move.
+  const std::uint32_t allowed = BeaconEconomyAllows(obs);
+  if (allowed >> argmax & 1u) return argmax;
+  std::uint32_t burning = 0;
+  for (int m = 0; m < core::kNumMoves; ++m) {
+    if (TargetBurns(obs, m)) burning |= 1u << m;
+  }
+  int best = BestOf(q, allowed & burning);
+  if (best < 0) best = BestOf(q, allowed);
+  return best >= 0 ? best : argmax;
 }
 
 MadqnPolicy::MadqnPolicy(std::shared_ptr<const QModel> model)

@@ -47,7 +47,18 @@ int ArgMax(const float* q, int n);
 // agent's own camera, tank and nearest beacon only; a dump on a tree already treated in the
 // same model-update interval is wasted (SPEC §2), which is what the rule avoids.
 std::uint32_t TankEconomyAllows(const core::Observation& obs);
-// The argmax of `q` over the moves `rule` allows for `obs` (ties to the lower index).
+// ActionRule::kBeaconEconomy: bit m set when move m is allowed. A move onto a burning tree (per
+// the image) is not allowed if its target cell is marked in the agent's interval memory
+// (obs.treated, AgentBrain::Sense(obs, heard): this agent or an agent it heard stood on it after
+// a step of the current model-update interval, so it holds retardant until the next update),
+// whatever the tank; while the tank is finite, also not if this agent must yield (e = 1) and
+// the target is within one cell (Chebyshev) of the nearest agent. Uses the agent's own camera,
+// tank, clock and the beacons it heard only.
+std::uint32_t BeaconEconomyAllows(const core::Observation& obs);
+// The move `rule` takes for `obs` given its Q-values `q` (9 values; ties to the lower index).
+// argmax: the argmax. tank-economy: the argmax over TankEconomyAllows. beacon-economy: the
+// argmax if BeaconEconomyAllows allows it, else the best allowed move onto a burning tree, else
+// the best allowed move. When every move is excluded, the argmax.
 int ChooseMove(ActionRule rule, const core::Observation& obs, const float* q);
 
 }  // namespace firefleet::learning

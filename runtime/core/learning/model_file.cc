@@ -73,6 +73,7 @@ const char* ActionRuleName(ActionRule rule) {
   switch (rule) {
     case ActionRule::kArgmax: return "argmax";
     case ActionRule::kTankEconomy: return "tank-economy";
+    case ActionRule::kBeaconEconomy: return "beacon-economy";
   }
   return "?";
 }
@@ -80,8 +81,9 @@ const char* ActionRuleName(ActionRule rule) {
 ActionRule ParseActionRule(const std::string& name) {
   if (name == "argmax") return ActionRule::kArgmax;
   if (name == "tank-economy") return ActionRule::kTankEconomy;
+  if (name == "beacon-economy") return ActionRule::kBeaconEconomy;
   FIREFLEET_THROW_UNLESS(false, "unknown action rule '", name,
-                         "' (expected argmax or tank-economy)");
+                         "' (expected argmax, tank-economy or beacon-economy)");
   return ActionRule::kArgmax;
 }
 
@@ -95,10 +97,14 @@ std::vector<std::uint8_t> SerializeModel(const QModel& model) {
   FIREFLEET_THROW_UNLESS(sizes.back() == core::kNumMoves, "model: network output ", sizes.back(),
                          " != ", core::kNumMoves, " moves");
   FIREFLEET_THROW_UNLESS(model.notes.size() <= kMaxNotes, "model: notes longer than ", kMaxNotes);
-  const bool v2 = model.action_rule != ActionRule::kArgmax;
+  // The oldest version that can hold the rule: argmax 1, tank-economy 2, beacon-economy 3.
+  const std::uint32_t version = model.action_rule == ActionRule::kArgmax         ? 1
+                                : model.action_rule == ActionRule::kTankEconomy ? 2
+                                                                                : 3;
+  const bool v2 = version >= 2;
   Writer w;
   w.Raw(kModelMagic, sizeof kModelMagic);
-  w.U32(v2 ? 2 : 1);
+  w.U32(version);
   w.U32(static_cast<std::uint32_t>(model.layout));
   w.U32(static_cast<std::uint32_t>(features));
   w.U32(static_cast<std::uint32_t>(model.camera_h));
@@ -124,8 +130,9 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
   FIREFLEET_THROW_UNLESS(std::memcmp(magic, kModelMagic, sizeof magic) == 0, "model file ", name,
                          ": not a firefleet model (bad magic number)");
   const std::uint32_t version = r.U32("the version");
-  FIREFLEET_THROW_UNLESS(version == 1 || version == 2, "model file ", name, ": format version ",
-                         version, " is not supported (this build reads versions 1 and 2)");
+  FIREFLEET_THROW_UNLESS(version >= 1 && version <= kModelVersion, "model file ", name,
+                         ": format version ", version,
+                         " is not supported (this build reads versions 1 to ", kModelVersion, ")");
   const std::uint32_t layout_id = r.U32("the feature layout");
   const std::uint32_t features = r.U32("the feature size");
   const std::uint32_t camera_h = r.U32("the camera height");
@@ -179,8 +186,13 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
                          actions, " actions, expected ", core::kNumMoves);
   FIREFLEET_THROW_UNLESS(activation == kActivationRelu, "model file ", name,
                          ": unknown activation id ", activation);
-  FIREFLEET_THROW_UNLESS(rule <= static_cast<std::uint32_t>(ActionRule::kTankEconomy), "model file ",
-                         name, ": unknown action rule id ", rule);
+  FIREFLEET_THROW_UNLESS(rule <= static_cast<std::uint32_t>(ActionRule::kBeaconEconomy),
+                         "model file ", name, ": unknown action rule id ", rule);
+  // Version 2 files predate the interval memory; version 3 is what a beacon-economy file is.
+  FIREFLEET_THROW_UNLESS((rule == static_cast<std::uint32_t>(ActionRule::kBeaconEconomy)) ==
+                             (version == 3),
+                         "model file ", name, ": action rule id ", rule,
+                         " does not belong in format version ", version);
   QModel model;
   model.action_rule = static_cast<ActionRule>(rule);
   model.layout = layout;

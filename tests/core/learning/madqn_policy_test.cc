@@ -143,11 +143,17 @@ TEST(ExtendedTankFeatures, AreTheExtendedOnesPlusTheOwnTank) {
   EXPECT_FALSE(IsKnownFeatureLayout(4));
 }
 
-TEST(ExtendedTankFeatures, SimulationReportsTheOwnTank) {
+// A capacity-10, legacy-refill world of `agents` agents (Table II, experiment 2).
+core::WorldConfig LegacyCapacityWorld(int agents) {
   core::WorldConfig wc;
-  wc.agents = 20;
+  wc.agents = agents;
   wc.capacity = 10;
   wc.refill = core::RefillMode::kLegacy;
+  return wc;
+}
+
+TEST(ExtendedTankFeatures, SimulationReportsTheOwnTank) {
+  const core::WorldConfig wc = LegacyCapacityWorld(20);
   core::Simulation sim(wc, 3);
   core::HeuristicPolicy h;
   core::MoveChooser chooser;
@@ -241,6 +247,88 @@ TEST(TankEconomyRule, PolicyAppliesTheModelsRule) {
   EXPECT_EQ(out, core::Move::kUp);
 }
 
+TEST(BeaconEconomyRule, ExcludesRememberedTreatedTreesAndYieldsOnlyWithAFiniteTank) {
+  constexpr std::uint32_t kAll = 0x1ff;
+  const auto bit = [](core::Move m) { return 1u << core::Index(m); };
+  // Own cell, the cell above and the cell to the right burn; the memory says the cell above and
+  // the burnt cell to the left were stood on in this interval, the own cell was not (an update
+  // came since this agent arrived, so staying treats it again).
+  core::Observation o = ObsWithImage("010" "211" "000");
+  o.treated = static_cast<std::uint16_t>(bit(core::Move::kUp) | bit(core::Move::kLeft));
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll & ~bit(core::Move::kUp));  // left is burnt: allowed
+  o.capacity = 10;
+  o.tank = 3;
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll & ~bit(core::Move::kUp));
+  o.treated |= static_cast<std::uint16_t>(bit(core::Move::kStay));
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll & ~bit(core::Move::kUp) & ~bit(core::Move::kStay));
+  // The yield part is tank-economy's and only with a finite tank: the higher id leaves burning
+  // trees next to its neighbour.
+  o.treated = 0;
+  o.nearest = core::Beacon{3, {12, 11}};  // two right, one up: next to the right cell only
+  o.id = 1;
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll);
+  o.id = 7;
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll & ~bit(core::Move::kRight));
+  o.tank = -1;  // legacy tank driven negative: unlimited, no yield
+  EXPECT_EQ(BeaconEconomyAllows(o), kAll);
+}
+
+TEST(BeaconEconomyRule, KeepsTheNetworksMoveUnlessExcludedThenPrefersAnUntreatedFire) {
+  const auto idx = [](core::Move m) { return core::Index(m); };
+  // Burning: own cell, up, right. Treated: up.
+  core::Observation o = ObsWithImage("010" "011" "000");
+  o.treated = static_cast<std::uint16_t>(1u << idx(core::Move::kUp));
+  float q[9] = {0, 9, 0, 8, 1, 2, 0, 0, 0};  // up 9 (treated), left 8 (healthy), right 2, stay 1
+  // Unlimited tank: up is excluded; the best untreated burning target (right) beats left.
+  EXPECT_EQ(ChooseMove(ActionRule::kBeaconEconomy, o, q), idx(core::Move::kRight));
+  EXPECT_EQ(ChooseMove(ActionRule::kArgmax, o, q), idx(core::Move::kUp));
+  EXPECT_EQ(ChooseMove(ActionRule::kTankEconomy, o, q), idx(core::Move::kUp));  // unlimited
+  // Allowed argmax: kept.
+  q[3] = 10;
+  EXPECT_EQ(ChooseMove(ActionRule::kBeaconEconomy, o, q), idx(core::Move::kLeft));
+  q[3] = 8;
+  // No untreated burning target left: the best allowed move (left).
+  o.treated = static_cast<std::uint16_t>((1u << idx(core::Move::kUp)) |
+                                         (1u << idx(core::Move::kRight)) |
+                                         (1u << idx(core::Move::kStay)));
+  EXPECT_EQ(ChooseMove(ActionRule::kBeaconEconomy, o, q), idx(core::Move::kLeft));
+  // Every target burning and treated: everything is excluded, so the network's move.
+  core::Observation all = ObsWithImage("111" "111" "111");
+  all.treated = 0x1ff;
+  EXPECT_EQ(ChooseMove(ActionRule::kBeaconEconomy, all, q), idx(core::Move::kUp));
+}
+
+TEST(BeaconEconomyRule, SimulatorNeverMarksATreeWithoutRetardant) {
+  // Soundness of the interval memory built from all beacons: whenever a burning target's bit is
+  // set, the world really holds retardant on it (a dump there would be wasted). With legacy
+  // refill every agent that stands on a burning tree has dumped on it. Also: the memory is empty
+  // right after each model update, and it does mark trees.
+  const core::WorldConfig wc = LegacyCapacityWorld(50);
+  core::Simulation sim(wc, 11);
+  core::HeuristicPolicy h;
+  core::MoveChooser chooser;
+  std::vector<core::Move> moves;
+  int marked_burning = 0;
+  for (int step = 0; step < 240 && !sim.Done(); ++step) {
+    const std::vector<core::Observation>& obs = sim.Sense();
+    for (const core::Observation& o : obs) {
+      ASSERT_EQ(o.tau, sim.world().tau());
+      if (o.tau % wc.u_limit == 0) EXPECT_EQ(o.treated, 0) << "tau " << o.tau;
+      for (int m = 0; m < core::kNumMoves; ++m) {
+        const core::Vec2i d = core::Delta(static_cast<core::Move>(m));
+        if (!(o.treated >> m & 1u) || o.image.AtOffset(d.x, d.y) != core::Tree::kOnFire) continue;
+        const core::Cell c = core::AgentFrameToCell(wc.forest.height, o.p + d);
+        ASSERT_TRUE(sim.world().forest().HasRetardant(c.row, c.col))
+            << "agent " << o.id << " tau " << o.tau << " move " << m;
+        ++marked_burning;
+      }
+    }
+    chooser.Choose(obs, h, moves);
+    sim.Act(moves);
+  }
+  EXPECT_GT(marked_burning, 100);
+}
+
 TEST(MadqnPolicy, FactoryLoadsTheFileOnceAndSharesIt) {
   const std::string path = ::testing::TempDir() + "/factory.ffm";
   QModel m;
@@ -273,21 +361,38 @@ TEST(MadqnPolicy, ShippedDefaultModelLoads) {
 
 TEST(MadqnPolicy, ShippedModelSpendsALimitedTankBetterThanTheHeuristic) {
   // Statistical: 50 agents, capacity 10, legacy refill (Table II, experiment 2), 120 episodes on
-  // seeds far from the evaluation seeds. Over 1,000 episodes the shipped model wins 77.7% there
-  // and the heuristic 32.7% (docs/results.md); 120 episodes put the two about 7 standard errors
-  // apart, so a margin of 20 points fails only if the model or its tank rule is broken.
-  core::WorldConfig wc;
-  wc.agents = 50;
-  wc.capacity = 10;
-  wc.refill = core::RefillMode::kLegacy;
+  // seeds far from the evaluation seeds. Over 1,000 episodes the shipped model wins WIN_MADQN%
+  // there and the heuristic 32.7% (docs/results.md); 120 episodes put the two about 12 standard
+  // errors apart, so a margin of 30 points fails only if the model or its rule is broken.
+  const core::WorldConfig wc = LegacyCapacityWorld(50);
   const core::EvalSummary madqn =
       core::Evaluate(wc, core::MakePolicyFactory("madqn", ""), 700'000'000, 120, 2);
   const core::EvalSummary heuristic =
       core::Evaluate(wc, core::MakePolicyFactory("heuristic", ""), 700'000'000, 120, 2);
-  EXPECT_GT(madqn.win, heuristic.win + 0.20) << "madqn " << madqn.win << " heuristic " << heuristic.win;
+  EXPECT_GT(madqn.win, heuristic.win + 0.30) << "madqn " << madqn.win << " heuristic " << heuristic.win;
   const auto factory = core::MakePolicyFactory("madqn", "");
   auto policy = factory();
-  EXPECT_EQ(dynamic_cast<const MadqnPolicy&>(*policy).model().action_rule, ActionRule::kTankEconomy);
+  EXPECT_EQ(dynamic_cast<const MadqnPolicy&>(*policy).model().action_rule,
+            ActionRule::kBeaconEconomy);
+}
+
+TEST(MadqnPolicy, ShippedNetworkWinsMoreWithTheBeaconMemoryThanWithTheNearestBeaconOnly) {
+  // Statistical, the same network under two rules on the same 120 held-out episodes of the
+  // 50-agent capacity-10 legacy cell: beacon-economy (the interval memory of all heard beacons)
+  // against tank-economy (the nearest beacon only). On 500 held-out episodes the previous
+  // network won 89.6% against 76.2% (docs/results.md); a margin of 5 points is about 2.5
+  // standard errors below that difference.
+  const core::WorldConfig wc = LegacyCapacityWorld(50);
+  auto beacon = std::make_shared<const QModel>(LoadModel(DefaultModelPath()));
+  auto tank = std::make_shared<QModel>(*beacon);
+  tank->action_rule = ActionRule::kTankEconomy;
+  const auto factory = [](std::shared_ptr<const QModel> m) -> core::PolicyFactory {
+    return [m] { return std::make_unique<MadqnPolicy>(m); };
+  };
+  const core::EvalSummary with_memory = core::Evaluate(wc, factory(beacon), 710'000'000, 120, 2);
+  const core::EvalSummary nearest_only = core::Evaluate(wc, factory(tank), 710'000'000, 120, 2);
+  EXPECT_GT(with_memory.win, nearest_only.win + 0.05)
+      << "beacon-economy " << with_memory.win << " tank-economy " << nearest_only.win;
 }
 
 TEST(MadqnPolicy, InferenceRunsUnderFlushToZero) {

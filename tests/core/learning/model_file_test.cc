@@ -113,9 +113,9 @@ TEST(ModelFile, BadMagicVersionAndTrailingBytes) {
   magic[0] = 'X';
   EXPECT_NE(ErrorOf(magic).find("bad magic"), std::string::npos);
   std::vector<std::uint8_t> version = b;
-  PutU32(version, kVersionAt, 3);
+  PutU32(version, kVersionAt, 4);
   Reseal(version);
-  EXPECT_NE(ErrorOf(version).find("version 3 is not supported"), std::string::npos);
+  EXPECT_NE(ErrorOf(version).find("version 4 is not supported"), std::string::npos);
   std::vector<std::uint8_t> trailing = b;
   trailing.push_back(0);
   EXPECT_NE(ErrorOf(trailing).find("unexpected bytes"), std::string::npos);
@@ -198,6 +198,35 @@ TEST(ModelFile, Version2RoundTripKeepsTheActionRule) {
   EXPECT_EQ(ParseActionRule("tank-economy"), ActionRule::kTankEconomy);
   EXPECT_STREQ(ActionRuleName(ActionRule::kArgmax), "argmax");
   EXPECT_THROW(ParseActionRule("mask"), Error);
+}
+
+TEST(ModelFile, BeaconEconomyIsVersion3AndTheRuleMustMatchTheVersion) {
+  QModel m = SmallModel(FeatureLayout::kExtended);
+  m.action_rule = ActionRule::kBeaconEconomy;
+  const std::vector<std::uint8_t> b = SerializeModel(m);
+  std::uint32_t version = 0;
+  std::memcpy(&version, b.data() + kVersionAt, 4);
+  EXPECT_EQ(version, 3u);
+  QModel tank = m;
+  tank.action_rule = ActionRule::kTankEconomy;
+  EXPECT_EQ(b.size(), SerializeModel(tank).size());  // version 2's byte layout
+  EXPECT_EQ(ParseModel(b, "m.ffm").action_rule, ActionRule::kBeaconEconomy);
+  for (size_t n = 0; n < b.size(); ++n) {
+    ASSERT_NE(ErrorOf({b.begin(), b.begin() + n}).find("truncated"), std::string::npos) << n;
+  }
+  // A version 2 file cannot carry the memory rule, nor a version 3 file the older rules.
+  std::vector<std::uint8_t> v2 = b;
+  PutU32(v2, kVersionAt, 2);
+  Reseal(v2);
+  EXPECT_NE(ErrorOf(v2).find("action rule id 2 does not belong in format version 2"),
+            std::string::npos);
+  std::vector<std::uint8_t> v3 = SerializeModel(EconomyModel());
+  PutU32(v3, kVersionAt, 3);
+  Reseal(v3);
+  EXPECT_NE(ErrorOf(v3).find("action rule id 1 does not belong in format version 3"),
+            std::string::npos);
+  EXPECT_EQ(ParseActionRule("beacon-economy"), ActionRule::kBeaconEconomy);
+  EXPECT_STREQ(ActionRuleName(ActionRule::kBeaconEconomy), "beacon-economy");
 }
 
 TEST(ModelFile, NonFiniteWeightsAreRejected) {

@@ -89,8 +89,10 @@ TEST(Train, ModelNotesRecordTheHyperParameters) {
   EXPECT_NE(r.model.notes.find("algo = madqn-plus"), std::string::npos);
   EXPECT_NE(r.model.notes.find("selected = run"), std::string::npos);
   EXPECT_EQ(r.model.layout, FeatureLayout::kExtended);
-  EXPECT_EQ(r.model.action_rule, ActionRule::kTankEconomy);
-  EXPECT_NE(r.model.notes.find("action_rule = tank-economy"), std::string::npos);
+  EXPECT_EQ(r.model.action_rule, ActionRule::kBeaconEconomy);
+  EXPECT_NE(r.model.notes.find("\naction_rule = beacon-economy\n"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("train_action_rule = tank-economy\n"), std::string::npos);
+  EXPECT_NE(r.model.notes.find("selection_margin_cap = 0.05\n"), std::string::npos);
   EXPECT_NE(r.model.notes.find("capacities = 0\n"), std::string::npos);
 }
 
@@ -174,6 +176,24 @@ TEST(TrainConfig, BadValuesAreNamed) {
   EXPECT_THROW(c.Validate(), Error);
   c = Tiny();
   c.limited_wasted_drop_penalty = -1.0;
+  EXPECT_THROW(c.Validate(), Error);
+}
+
+TEST(TrainConfig, SelectionScoreCapsEachCellsMargin) {
+  TrainConfig c;
+  c.validation_cells.resize(2);
+  c.validation_cells[0].target_win = 0.5;
+  c.validation_cells[1].target_win = 0.2;
+  // No cap: (0.1 + 0.3) / 2; a shortfall counts twice: (-0.1 - 0.1 + 0.3) / 2.
+  EXPECT_NEAR(SelectionScore(c, {0.6, 0.5}), 0.2, 1e-12);
+  EXPECT_NEAR(SelectionScore(c, {0.4, 0.5}), 0.05, 1e-12);
+  c.selection_margin_cap = 0.05;
+  // Capped: a cell far above its target earns no more than 0.05, so the close cell decides.
+  EXPECT_NEAR(SelectionScore(c, {0.6, 0.5}), 0.05, 1e-12);
+  EXPECT_NEAR(SelectionScore(c, {0.52, 0.9}), 0.035, 1e-12);
+  EXPECT_GT(SelectionScore(c, {0.56, 0.3}), SelectionScore(c, {0.52, 0.9}));
+  EXPECT_NEAR(SelectionScore(c, {0.4, 0.5}), -0.075, 1e-12);
+  c.selection_margin_cap = -0.1;
   EXPECT_THROW(c.Validate(), Error);
 }
 
