@@ -30,6 +30,7 @@ struct Slot {
   Participant12 owner{};
   bool ready = false;        // the owner said its discovery is done
   bool alive = false;        // waited for in lock-step
+  bool given_up = false;     // was alive, then silent for longer than the agent timeout
   Clock::time_point last_seen{};
   bool have_command = false;  // a valid command for the current step arrived
   msg::AgentCommand command;
@@ -117,6 +118,7 @@ struct FireServer::Impl {
         if (frame_sent && !s.have_command) frame_stale = true;
         continue;
       }
+      TakeBack(s, b.agent_id(), "its beacon");
       s.have_beacon = true;
       s.beacon.agent_id(b.agent_id());
       s.beacon.x(b.x());
@@ -191,7 +193,11 @@ struct FireServer::Impl {
       s.owner = meta.participant();
       s.ready = st.ready();
       s.last_seen = Clock::now();
-      if (s.ready) s.alive = true;
+      if (s.ready && s.given_up) {
+        TakeBack(s, st.agent_id(), "its status");
+      } else if (s.ready) {
+        s.alive = true;
+      }
     }
   }
 
@@ -210,6 +216,12 @@ struct FireServer::Impl {
                           " move (" + std::to_string(c.dx()) + "," + std::to_string(c.dy()) +
                           ") at episode " + std::to_string(episode) + " tau " +
                           std::to_string(tau));
+        // An agent the server gave up on that answers an older step lags behind (after a
+        // partition, say): wait for it again, or it would never catch up with the lock-step.
+        if (r == dds::Reject::kStaleTau && dds::MaySpeakFor(meta, c.agent_id()) &&
+            IsOwner(slots[c.agent_id()], meta)) {
+          TakeBack(slots[c.agent_id()], c.agent_id(), "a late command");
+        }
         continue;
       }
       if (!dds::MaySpeakFor(meta, c.agent_id())) {
@@ -231,13 +243,19 @@ struct FireServer::Impl {
       }
       s.have_command = true;
       s.command = c;
-      s.last_seen = Clock::now();
-      if (!s.alive) {
-        std::fprintf(stderr, "fire_server: agent %u is back (tau %lld)\n", c.agent_id(),
-                     static_cast<long long>(tau));
-      }
-      s.alive = true;
+      TakeBack(s, c.agent_id(), "its command");
     }
+  }
+
+  // An agent heard from (its own participant, this episode): waited for in lock-step again if
+  // the server had given up on it.
+  void TakeBack(Slot& s, std::uint32_t id, const char* how) {
+    s.last_seen = Clock::now();
+    if (s.alive) return;
+    s.alive = true;
+    s.given_up = false;
+    std::fprintf(stderr, "fire_server: agent %u is back (tau %lld, %s)\n", id,
+                 static_cast<long long>(tau), how);
   }
 
   // Live agents whose command for the current step has not arrived.
@@ -379,6 +397,7 @@ struct FireServer::Impl {
         if (s.bound) ++out.missed_commands;
         if (s.alive && now - s.last_seen > std::chrono::milliseconds(options.agent_timeout_ms)) {
           s.alive = false;
+          s.given_up = true;
           std::fprintf(stderr,
                        "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n",
                        k, options.agent_timeout_ms, static_cast<long long>(tau));

@@ -12,17 +12,28 @@
 // capacity 10 so that agents need refills), agent_kill (SIGKILL one agent for good).
 // Loss, delay and duplication come from the Fast DDS fault transport
 // (runtime/dds/fault_transport.h) over UDP on loopback (deploy/faultlab/firefleet_faults.xml).
+//
+// Lab cells put every process on its own virtual host (deploy/faultlab/lab.sh: one network
+// namespace per process, veth pairs to a bridge, all inside the cell's private namespaces) and
+// apply the fault to the links: cap64 (HTB, 64 kbit/s each way on every agent's link, like an
+// HF radio), partition (a third of the agents cut off from every other host for kPartitionS s
+// from a third of the way in, then healed) and netloss20 (nftables, 20 % of the packets on every
+// agent's link dropped in each direction). `--lab` runs the other cells on lab hosts too, and
+// `--tau-period` runs every cell paced (wall clock), as a deployment runs.
+#include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -53,7 +64,20 @@ struct Cell {
   bool server_restart = false;
   bool station_down = false;
   bool agent_kill = false;
+  // Lab faults (every process on its own lab host).
+  std::string cap;         // HTB rate on every agent host's link, each way ("" = none)
+  int link_loss = 0;       // nftables loss % on every agent host's link, each way
+  bool partition = false;  // a third of the agents cut off for kPartitionS s, then healed
+  int pace_ms = 0;         // paced at this period unless --tau-period says otherwise
+  bool discovery_server = false;  // discovery through a Discovery Server on the server's host
+  std::string radio;              // forces --radio ("" = the campaign's)
+
+  bool NeedsLab() const { return !cap.empty() || link_loss > 0 || partition; }
 };
+
+// How long the partition cell keeps its agents cut off: longer than fire_server's agent
+// timeout (10 s here), so the server gives up on them and must take them back after the heal.
+constexpr int kPartitionS = 12;
 
 const std::vector<Cell>& AllCells() {
   static const std::vector<Cell> cells = {
@@ -67,6 +91,14 @@ const std::vector<Cell>& AllCells() {
       {"server_restart", "", -1, true, false, false},
       {"station_down", "", 10, false, true, false},
       {"agent_kill", "", -1, false, false, true},
+      // The HF radio: what agents send each other and the station, capped; the simulator's
+      // link (camera images, commands: fire_server's host) at full speed. Beacons go agent to
+      // agent (direct radio), discovery through a Discovery Server on fire_server's host
+      // (docs/faults.md: simple discovery alone needs ~250 kB per agent).
+      {"cap64", "", -1, false, false, false, "64kbit", 0, false, 0, true, "direct"},
+      // Paced: in lock-step the other agents would finish the episode before the heal.
+      {"partition", "", -1, false, false, false, "", 0, true, 100},
+      {"netloss20", "", -1, false, false, false, "", 20, false},
   };
   return cells;
 }
@@ -75,11 +107,15 @@ struct CampaignOptions {
   CommonOptions world;
   std::string seeds = "1,2,3";
   std::string cells = "none,loss5,loss20,loss40,delay50,delay200,dup10,server_restart,"
-                      "station_down,agent_kill";
+                      "station_down,agent_kill,cap64,partition,netloss20";
   int deadline_s = 240;
   std::string markdown;
   std::string work_dir = "/tmp/firefleet-campaign";
   int domain = 90;
+  bool lab = false;       // every cell on lab hosts (lab cells always are)
+  bool discovery_server = false;  // every lab cell discovers through a Discovery Server
+  int tau_period_ms = 0;  // paced cells (0 = lock-step)
+  std::string radio = "relay";
 };
 
 // One finished cell.
@@ -93,6 +129,7 @@ struct CellResult {
   double f_ref = -1;
   bool digest_match = false;
   int stalls = 0;
+  int taken_back = 0;  // agents the server had given up on and waited for again
   int crashes = 0;
   long long tau_final = 0;
   long long tau_ref = 0;
@@ -104,6 +141,7 @@ nlohmann::json ToJson(const CellResult& r) {
   return {{"cell", r.cell},         {"seed", r.seed},           {"completed", r.completed},
           {"timed_out", r.timed_out}, {"steps_lost", r.steps_lost}, {"f", r.f},
           {"f_ref", r.f_ref},       {"digest_match", r.digest_match}, {"stalls", r.stalls},
+          {"taken_back", r.taken_back},
           {"crashes", r.crashes},   {"tau_final", r.tau_final}, {"tau_ref", r.tau_ref},
           {"wall_s", r.wall_s},     {"note", r.note}};
 }
@@ -145,6 +183,7 @@ struct Proc {
   std::string name;
   std::vector<std::string> argv;
   std::string log;
+  std::string netns;  // lab host's network namespace ("" = the cell's own)
   pid_t pid = -1;
   bool running = false;
   bool killed_by_us = false;
@@ -160,6 +199,13 @@ struct Proc {
       if (f != nullptr) {
         dup2(fileno(f), STDOUT_FILENO);
         dup2(fileno(f), STDERR_FILENO);
+      }
+      if (!netns.empty()) {
+        const int fd = open(("/run/netns/" + netns).c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0 || setns(fd, CLONE_NEWNET) != 0) {
+          std::fprintf(stderr, "campaign: cannot enter lab host %s\n", netns.c_str());
+          _exit(126);
+        }
       }
       execv(args[0], args.data());
       _exit(127);
@@ -194,6 +240,64 @@ int CheckpointT(const std::string& path) {
   }
 }
 
+// The fault lab of one cell: deploy/faultlab/lab.sh with the cell's own state directory, run
+// inside the cell's private network and mount namespaces (a private /run/netns, so the lab
+// hosts of concurrent cells never meet and vanish with the cell).
+class Lab {
+ public:
+  // `discovery_server`: the profile makes every participant a client of a Discovery Server on
+  // host srv.
+  Lab(const std::string& dir, int agents, bool discovery_server) : log_(dir + "/lab.log") {
+    std::error_code ec;
+    fs::create_directories("/run/netns", ec);
+    FIREFLEET_THROW_UNLESS(mount("tmpfs", "/run/netns", "tmpfs", 0, "size=1m") == 0,
+                           "campaign: cannot mount a private /run/netns");
+    setenv("FIREFLEET_LAB_STATE", (dir + "/lab").c_str(), 1);
+    std::string names = "srv stn";
+    for (int k = 0; k < agents; ++k) names += " " + AgentHost(k);
+    Run("up " + names);
+    profile_ = dir + "/lab.xml";
+    Run("profile " + profile_ + (discovery_server ? " srv" : ""));
+    std::ifstream hosts(dir + "/lab/hosts");
+    std::string name, address;
+    while (hosts >> name >> address) addresses_.emplace_back(name, address);
+  }
+  std::string Address(const std::string& name) const {
+    for (const auto& [n, a] : addresses_) {
+      if (n == name) return a;
+    }
+    FIREFLEET_THROW_UNLESS(false, "campaign: no lab host ", name);
+    return "";
+  }
+  static std::string AgentHost(int k) { return "a" + std::to_string(k); }
+  // The network namespace of lab host `name` (lab.sh's naming).
+  static std::string Netns(const std::string& name) { return "ff-" + name; }
+  const std::string& profile() const { return profile_; }
+  // Bytes host `name`'s link has sent and received so far.
+  std::pair<long long, long long> Bytes(const std::string& name) const {
+    const std::string cmd =
+        std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/lab.sh bytes " + name;
+    long long tx = -1, rx = -1;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+      if (std::fscanf(p, "%lld %lld", &tx, &rx) != 2) tx = rx = -1;
+      pclose(p);
+    }
+    return {tx, rx};
+  }
+  // Runs `lab.sh ARGS`; throws when it fails.
+  void Run(const std::string& args) const {
+    const std::string cmd = std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/lab.sh " +
+                            args + " >> " + log_ + " 2>&1";
+    FIREFLEET_THROW_UNLESS(std::system(cmd.c_str()) == 0, "campaign: lab.sh ", args,
+                           " failed (see ", log_, ")");
+  }
+
+ private:
+  std::string log_;
+  std::string profile_;
+  std::vector<std::pair<std::string, std::string>> addresses_;
+};
+
 // Runs one cell in the current (already private) namespace; writes the result JSON to `out`.
 CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long seed,
                        const std::string& dir) {
@@ -208,8 +312,25 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
   r.tau_ref = ref.tau_final;
 
   const std::string bin = SelfDir();
-  const std::string profile =
+  std::string profile =
       std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/firefleet_faults.xml";
+  std::unique_ptr<Lab> lab;
+  std::string link_note;
+  const bool with_ds = (o.lab || cell.NeedsLab()) && (o.discovery_server || cell.discovery_server);
+  if (o.lab || cell.NeedsLab()) {
+    lab = std::make_unique<Lab>(dir, config.agents, with_ds);
+    profile = lab->profile();
+    for (int k = 0; k < config.agents; ++k) {
+      if (!cell.cap.empty()) lab->Run("cap " + Lab::AgentHost(k) + " " + cell.cap + " srv");
+      if (cell.link_loss > 0) {
+        lab->Run("loss " + Lab::AgentHost(k) + " " + std::to_string(cell.link_loss));
+      }
+    }
+  }
+  // Paced cells: an agent waits for beacons at most 2/5 of a step, the relay 3/4 of that.
+  const int tau_period = o.tau_period_ms > 0 ? o.tau_period_ms : cell.pace_ms;
+  const int beacon_wait = tau_period > 0 ? std::clamp(tau_period * 2 / 5, 20, 1000) : 1000;
+  const int radio_wait = tau_period > 0 ? beacon_wait * 3 / 4 : beacon_wait - 150;
   setenv("FIREFLEET_DDS_PROFILE", profile.c_str(), 1);
   if (cell.faults.empty()) {
     unsetenv("FIREFLEET_FAULTS");
@@ -217,6 +338,11 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     setenv("FIREFLEET_FAULTS", (cell.faults + ",seed=" + std::to_string(seed)).c_str(), 1);
   }
   const std::string domain = std::to_string(o.domain);
+  const std::string radio = cell.radio.empty() ? o.radio : cell.radio;
+  // Beacon repeats while waiting: every 50 ms (uav_agent's default); through a capped radio
+  // at most one repeat per step, or the repeats themselves fill the link (10 agents x 9 peers
+  // x 20 repeats/s x ~110 B is four times 64 kbit/s).
+  const int resend = cell.cap.empty() ? 50 : 400;
   const std::string agents = std::to_string(config.agents);
   const std::string capacity = std::to_string(config.capacity);
   const std::string checkpoint = dir + "/world.ffwc";
@@ -230,16 +356,31 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
                std::to_string(seed), "--domain", domain, "--command-timeout", "5000",
                "--agent-timeout", "10000", "--join-timeout", "60000", "--checkpoint", checkpoint,
                // The relay waits for a late beacon almost as long as the agents would.
-               "--radio-wait", "850",
-               "--json", json},
+               "--radio", radio, "--radio-wait", std::to_string(radio_wait),
+               "--tau-period", std::to_string(tau_period), "--json", json},
               dir + "/server.log"};
   std::vector<Proc> uavs;
   for (int k = 0; k < config.agents; ++k) {
     uavs.push_back({"uav_agent_" + std::to_string(k),
                     {bin + "/uav_agent", "--id", std::to_string(k), "--agents", agents,
-                     "--capacity", capacity, "--domain", domain, "--beacon-wait", "1000",
-                     "--peer-timeout", "12000", "--refill-wait", "1000"},
+                     "--capacity", capacity, "--domain", domain, "--radio", radio,
+                     "--beacon-wait", std::to_string(beacon_wait), "--peer-timeout", "12000",
+                     "--refill-wait", "1000", "--resend", std::to_string(resend), "--verbose"},
                     dir + "/agent" + std::to_string(k) + ".log"});
+  }
+  Proc discovery{"discovery_server",
+                 {"/usr/bin/env", "fastdds", "discovery", "-i", "0", "-l",
+                  lab ? lab->Address("srv") : "", "-p", "11811"},
+                 dir + "/discovery.log"};
+  if (lab) {
+    discovery.netns = Lab::Netns("srv");
+    server.netns = Lab::Netns("srv");
+    station.netns = Lab::Netns("stn");
+    for (int k = 0; k < config.agents; ++k) uavs[k].netns = Lab::Netns(Lab::AgentHost(k));
+  }
+  if (with_ds) {
+    discovery.Start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   station.Start();
   for (Proc& a : uavs) a.Start();
@@ -247,10 +388,23 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
 
   const Clock::time_point start = Clock::now();
   const Clock::time_point deadline = start + std::chrono::seconds(o.deadline_s);
+  // What the campaign did and when (seconds since the start, the world's last checkpointed t).
+  std::ofstream events(dir + "/events.log");
+  const auto event = [&](const std::string& what) {
+    events << std::chrono::duration<double>(Clock::now() - start).count() << " s, t "
+           << CheckpointT(checkpoint) << ": " << what << std::endl;
+  };
   bool fault_done = false;
   Clock::time_point restart_at{};
   Proc* to_restart = nullptr;
+  Clock::time_point heal_at{};
+  bool partitioned = false;
+  bool first_update = false;
   const int fault_t = std::max(1, ref.t_final / 3);
+  const bool timed_fault =
+      cell.server_restart || cell.station_down || cell.agent_kill || cell.partition;
+  std::string cut_off;  // the partitioned agents' hosts
+  for (int k = 0; k < std::max(1, config.agents / 3); ++k) cut_off += " " + Lab::AgentHost(k);
   while (Clock::now() < deadline) {
     server.Poll();
     station.Poll();
@@ -258,23 +412,43 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     if (to_restart != nullptr && Clock::now() >= restart_at) {
       to_restart->argv[0] = to_restart->argv[0];  // same command line
       to_restart->Start();
+      event(to_restart->name + " restarted");
       to_restart = nullptr;
     }
+    if (partitioned && Clock::now() >= heal_at) {
+      lab->Run("heal");
+      partitioned = false;
+      event("healed");
+    }
     if (!server.running && to_restart != &server) break;
-    if (!fault_done && (cell.server_restart || cell.station_down || cell.agent_kill) &&
-        CheckpointT(checkpoint) >= fault_t) {
+    if (lab && !first_update && CheckpointT(checkpoint) >= 1) {
+      first_update = true;  // discovery is over: what did it cost?
+      const auto [tx, rx] = lab->Bytes(Lab::AgentHost(0));
+      event("first model update; bytes so far: a0 sent " + std::to_string(tx) + " received " +
+            std::to_string(rx));
+    }
+    if (!fault_done && timed_fault && CheckpointT(checkpoint) >= fault_t) {
       fault_done = true;
-      if (cell.server_restart) {
+      if (cell.partition) {
+        event("partition" + cut_off);
+        lab->Run("partition 0" + cut_off);
+        event("partitioned");
+        partitioned = true;
+        heal_at = Clock::now() + std::chrono::seconds(kPartitionS);
+      } else if (cell.server_restart) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));  // between two updates
         server.Kill();
+        event("fire_server killed");
         to_restart = &server;
         restart_at = Clock::now() + std::chrono::seconds(2);
       } else if (cell.station_down) {
         station.Kill();
+        event("base_station killed");
         to_restart = &station;
         restart_at = Clock::now() + std::chrono::seconds(5);
       } else {
         uavs[uavs.size() / 2].Kill();
+        event(uavs[uavs.size() / 2].name + " killed");
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -292,15 +466,42 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     a.Kill();
   }
   station.Kill();
-  r.crashes = server.Crashed() + station.Crashed();
+  discovery.Kill();
+  if (lab) {
+    // What the agents' links carried (discovery included), against an HF radio's 64 kbit/s.
+    long long tx = 0, rx = 0;
+    for (int k = 0; k < config.agents; ++k) {
+      const auto [t, x] = lab->Bytes(Lab::AgentHost(k));
+      tx += t;
+      rx += x;
+    }
+    const auto [stx, srx] = lab->Bytes("srv");
+    event("bytes: agents' links sent " + std::to_string(tx) + " received " + std::to_string(rx) +
+          ", fire_server's sent " + std::to_string(stx) + " received " + std::to_string(srx));
+    const double kbit_s = 8.0 / 1000.0 / std::max(1e-9, r.wall_s) / config.agents;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "agent link %.1f kbit/s out %.1f in", tx * kbit_s,
+                  rx * kbit_s);
+    link_note = buf;
+  }
+  r.crashes = server.Crashed() + station.Crashed() + discovery.Crashed();
   for (const Proc& a : uavs) r.crashes += a.Crashed();
   const std::string server_log = ReadText(dir + "/server.log");
   r.stalls = CountOf(server_log, "no longer waited for");
-  if (fault_done && (cell.server_restart || cell.station_down || cell.agent_kill)) {
+  r.taken_back = CountOf(server_log, "is back (tau");
+  if (fault_done && timed_fault) {
     r.note = cell.server_restart ? "server killed at t " + std::to_string(fault_t)
              : cell.station_down ? "station down 5 s from t " + std::to_string(fault_t)
+             : cell.partition    ? "agents" + cut_off + " cut off " + std::to_string(kPartitionS) +
+                                    " s from t " + std::to_string(fault_t)
                                  : "agent killed at t " + std::to_string(fault_t);
   }
+  if (r.taken_back > 0) {
+    r.note += (r.note.empty() ? "" : ", ") + std::to_string(r.taken_back) + " taken back";
+  }
+  if (lab) r.note += (r.note.empty() ? "lab hosts, " : ", lab hosts, ") + link_note;
+  if (with_ds) r.note += ", discovery server";
+  if (tau_period > 0) r.note += ", paced " + std::to_string(tau_period) + " ms";
   try {
     const nlohmann::json j = nlohmann::json::parse(ReadText(json));
     const nlohmann::json& e = j.at("episodes").at(0);
@@ -373,6 +574,7 @@ CellResult RunCell(const CampaignOptions& o, const Cell& cell, long long seed) {
     r.f_ref = j.at("f_ref");
     r.digest_match = j.at("digest_match");
     r.stalls = j.at("stalls");
+    r.taken_back = j.at("taken_back");
     r.crashes = j.at("crashes");
     r.tau_final = j.at("tau_final");
     r.tau_ref = j.at("tau_ref");
@@ -415,12 +617,21 @@ int RunCampaign(int argc, char** argv) {
       ("seeds", po::value(&o.seeds)->default_value(o.seeds), "comma-separated seeds")
       ("cells", po::value(&o.cells)->default_value(o.cells),
        "comma-separated cells: none loss5 loss20 loss40 delay50 delay200 dup10 server_restart "
-       "station_down agent_kill")
+       "station_down agent_kill cap64 partition netloss20 (the last three on lab hosts)")
       ("deadline", po::value(&o.deadline_s)->default_value(o.deadline_s),
        "seconds a cell may take before all of its processes are killed")
       ("work-dir", po::value(&o.work_dir)->default_value(o.work_dir),
        "logs and JSON of every cell")
       ("domain", po::value(&o.domain)->default_value(o.domain), "DDS domain id of the cells")
+      ("lab", po::bool_switch(&o.lab),
+       "run every cell with each process on its own virtual host (deploy/faultlab/lab.sh)")
+      ("discovery-server", po::bool_switch(&o.discovery_server),
+       "lab cells discover through a Discovery Server (fastdds discovery) on fire_server's host "
+       "(cap64 always does)")
+      ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
+       "paced cells: one agent step every MS milliseconds of wall clock (0 = lock-step)")
+      ("radio", po::value(&o.radio)->default_value(o.radio),
+       "relay (fire_server relays the beacons) or direct (agents broadcast them)")
       ("markdown", po::value(&o.markdown), "also write the table as Markdown to FILE");
   // clang-format on
   po::variables_map vm;
@@ -437,6 +648,12 @@ int RunCampaign(int argc, char** argv) {
   if (!vm.count("fires") || vm["fires"].defaulted()) o.world.world.fires = 2;
   FinishWorldOptions(o.world);
   FIREFLEET_THROW_UNLESS(o.deadline_s >= 10, "--deadline must be >= 10 s, got ", o.deadline_s);
+  FIREFLEET_THROW_UNLESS(o.tau_period_ms >= 0, "--tau-period must be >= 0, got ", o.tau_period_ms);
+  FIREFLEET_THROW_UNLESS(o.radio == "relay" || o.radio == "direct",
+                         "--radio must be relay or direct, got '", o.radio, "'");
+  FIREFLEET_THROW_UNLESS(o.world.world.agents <= 200,
+                         "campaign: at most 200 agents (one lab host each), got ",
+                         o.world.world.agents);
   FIREFLEET_THROW_UNLESS(o.world.policy == "heuristic",
                          "campaign runs the heuristic policy only, got --policy ", o.world.policy);
   std::vector<Cell> cells;

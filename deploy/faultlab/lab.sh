@@ -8,17 +8,23 @@
 #   lab.sh down                  remove every lab host and the switch
 #   lab.sh hosts                 list "NAME ADDRESS"
 #   lab.sh exec NAME CMD...      run CMD inside host NAME
-#   lab.sh profile [FILE]        write the multi-host Fast DDS profile for the current hosts
+#   lab.sh profile [FILE [DS]]   write the multi-host Fast DDS profile for the current hosts;
+#                                with DS: discovery through a Discovery Server on host DS
+#                                (fastdds discovery -i 0 -l <DS address> -p 11811)
 #   lab.sh loss NAME PCT         drop PCT % of the packets on NAME's link, each direction
-#   lab.sh cap NAME RATE         cap NAME's egress bandwidth (HTB), e.g. 64kbit
+#   lab.sh cap NAME RATE [EXEMPT...]  cap NAME's link in both directions (HTB), e.g. 64kbit;
+#                                traffic with the EXEMPT hosts is not capped (a radio link
+#                                beside a full-speed one, e.g. the simulator's)
 #   lab.sh partition SECS NAME...  cut NAMEs off from the other hosts for SECS s, then heal
 #                                  (SECS = 0: until `lab.sh heal`)
 #   lab.sh heal                  remove every partition
-#   lab.sh clear [NAME]          remove loss, caps and partitions (of NAME, or of all hosts)
+#   lab.sh clear [NAME]          remove NAME's loss and cap (no NAME: every fault of the lab)
 #   lab.sh status                show hosts and the faults in force
+#   lab.sh bytes NAME            bytes NAME's link sent and received so far: "TX RX"
 #
-# Faults use nftables (numgen random for loss, address drops for partitions) and HTB, which this
-# kernel has; it has no netem, so delay and jitter come from firefleet's Fast DDS fault transport.
+# Faults use nftables on the switch (numgen random for loss, address drops for partitions) and
+# HTB on both ends of a link, which this kernel has; it has no netem, so delay and jitter come
+# from firefleet's Fast DDS fault transport.
 set -euo pipefail
 
 readonly PREFIX=ff-
@@ -87,61 +93,95 @@ cmd_exec() {
 }
 
 cmd_profile() {
-  local out=${1:-/dev/stdout}
+  local out=${1:-/dev/stdout} ds=${2:-} ds_addr=""
   [ -n "$(list_hosts)" ] || die "no lab hosts (lab.sh up first)"
+  [ -z "$ds" ] || ds_addr=$(address_of "$ds")
   {
     cat <<'XML'
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- firefleet multi-host profile for the fault lab (written by deploy/faultlab/lab.sh profile).
-     UDPv4 only (shared memory would bypass the faults), unicast discovery to every lab host. -->
+     UDPv4 only (shared memory would bypass the faults), unicast discovery to every lab host.
+     One firefleet process per lab host, so participant id 0 is enough: a wider range would
+     multiply the discovery announcements, which matters under a 64 kbit/s cap. The participant
+     profile has firefleet's default name, so FIREFLEET_DDS_PROFILE alone selects it. Reliable
+     writers send 50 ms heartbeats (as deploy/faultlab/firefleet_faults.xml) so that a lost
+     sample costs a fraction of a step. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
         <transport_id>firefleet_lab_udp</transport_id>
         <type>UDPv4</type>
-        <maxInitialPeersRange>40</maxInitialPeersRange>
+        <maxInitialPeersRange>1</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="firefleet_lab" is_default_profile="true">
+    <participant profile_name="firefleet_local" is_default_profile="true">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports><transport_id>firefleet_lab_udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>6</sec></leaseDuration>
-            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
-          </discovery_config>
-          <initialPeersList>
 XML
-    list_hosts | while read -r _ addr; do
-      echo "            <locator><udpv4><address>$addr</address></udpv4></locator>"
-    done
+    if [ -n "$ds_addr" ]; then
+      # Clients talk to the server only; Fast DDS's Discovery Server (v2) forwards to each
+      # client just the endpoints it matches, so agents never learn each other's endpoints.
+      cat <<XML
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>$ds_addr</address><port>11811</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+XML
+    fi
     cat <<'XML'
-          </initialPeersList>
+            <leaseDuration><sec>30</sec></leaseDuration>
+            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
+          </discovery_config>
+XML
+    if [ -z "$ds_addr" ]; then
+      echo "          <initialPeersList>"
+      list_hosts | while read -r _ addr; do
+        echo "            <locator><udpv4><address>$addr</address></udpv4></locator>"
+      done
+      echo "          </initialPeersList>"
+    fi
+    cat <<'XML'
           <mutation_tries>1000</mutation_tries>
         </builtin>
       </rtps>
     </participant>
+    <data_writer profile_name="firefleet_lab_writer" is_default_profile="true">
+      <times>
+        <initialHeartbeatDelay><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><nanosec>2000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="firefleet_lab_reader" is_default_profile="true">
+      <times>
+        <initialAcknackDelay><nanosec>2000000</nanosec></initialAcknackDelay>
+        <heartbeatResponseDelay><nanosec>2000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
   </profiles>
 </dds>
 XML
   } > "$out"
 }
 
-# One nftables table per host holds that host's faults: chains "loss" and "partition".
-ensure_table() {
-  local ns="$PREFIX$1"
-  ip netns exec "$ns" nft list table inet fflab >/dev/null 2>&1 && return
-  ip netns exec "$ns" nft -f - <<'NFT'
-table inet fflab {
-  chain loss_in { type filter hook input priority 0; policy accept; }
-  chain loss_out { type filter hook output priority 0; policy accept; }
-  chain part_in { type filter hook input priority 10; policy accept; }
-  chain part_out { type filter hook output priority 10; policy accept; }
+# Loss and partitions live on the switch, as a radio channel's would: an nftables bridge table
+# in the switch namespace drops frames between the ports. The sender's socket never sees an
+# error (a drop in the host's own output hook would fail its sendmsg with EPERM, which no real
+# lossy link does). Chain loss_NAME holds NAME's link loss, chain part the partitions.
+ensure_switch_table() {
+  nft_switch list table bridge fflab >/dev/null 2>&1 && return
+  printf 'add table bridge fflab\nadd chain bridge fflab part { type filter hook forward priority 10; policy accept; }\n' |
+    nft_switch -f -
 }
-NFT
-}
+nft_switch() { ip netns exec "$SWITCH" nft "$@"; }
 
 cmd_loss() {
   need_root
@@ -149,28 +189,59 @@ cmd_loss() {
   local name=$1 pct=$2
   address_of "$name" >/dev/null
   [[ "$pct" =~ ^[0-9]+$ ]] && [ "$pct" -le 100 ] || die "loss must be an integer 0..100, got '$pct'"
-  ensure_table "$name"
-  local ns="$PREFIX$name"
-  ip netns exec "$ns" nft flush chain inet fflab loss_in
-  ip netns exec "$ns" nft flush chain inet fflab loss_out
+  ensure_switch_table
+  local chain="loss_$name"
+  nft_switch list chain bridge fflab "$chain" >/dev/null 2>&1 ||
+    nft_switch add chain bridge fflab "$chain" '{ type filter hook forward priority 0; policy accept; }'
+  nft_switch flush chain bridge fflab "$chain"
   if [ "$pct" -gt 0 ]; then
-    # Each packet leaving or entering the host's link is dropped with probability pct %, so a
-    # round trip through this host alone survives with (1 - pct/100)^2. Never on lo.
-    ip netns exec "$ns" nft add rule inet fflab loss_out oifname eth0 numgen random mod 100 \< "$pct" drop
-    ip netns exec "$ns" nft add rule inet fflab loss_in iifname eth0 numgen random mod 100 \< "$pct" drop
+    # Each frame from or to NAME is lost with probability pct %, independently per direction,
+    # so a round trip through NAME's link alone survives with (1 - pct/100)^2.
+    printf 'add rule bridge fflab %s iifname "v-%s" numgen random mod 100 < %s drop\nadd rule bridge fflab %s oifname "v-%s" numgen random mod 100 < %s drop\n' \
+      "$chain" "$name" "$pct" "$chain" "$name" "$pct" | nft_switch -f -
   fi
 }
 
 cmd_cap() {
   need_root
-  [ $# -eq 2 ] || die "usage: lab.sh cap NAME RATE (e.g. 64kbit)"
+  [ $# -ge 2 ] || die "usage: lab.sh cap NAME RATE [EXEMPT...] (e.g. 64kbit)"
   local name=$1 rate=$2
+  shift 2
   address_of "$name" >/dev/null
   [[ "$rate" =~ ^[0-9]+(bit|kbit|mbit)$ ]] || die "rate must look like 64kbit, got '$rate'"
-  local ns="$PREFIX$name"
-  ip netns exec "$ns" tc qdisc del dev eth0 root 2>/dev/null || true
-  ip netns exec "$ns" tc qdisc add dev eth0 root handle 1: htb default 10
-  ip netns exec "$ns" tc class add dev eth0 parent 1: classid 1:10 htb rate "$rate" ceil "$rate"
+  local exempt=() e
+  for e in "$@"; do exempt+=("$(address_of "$e")"); done
+  # Both directions, like a radio link: the host's own egress (eth0, by destination) and the
+  # switch port's egress towards the host (v-NAME, by source). HTB queues what exceeds the rate.
+  htb_cap "$PREFIX$name" eth0 "$rate" dst "${exempt[@]}"
+  htb_cap "$SWITCH" "v-$name" "$rate" src "${exempt[@]}"
+}
+
+htb_cap() {
+  local ns=$1 dev=$2 rate=$3 side=$4 bits
+  shift 4
+  case "$rate" in
+    *mbit) bits=$((${rate%mbit} * 1000000)) ;;
+    *kbit) bits=$((${rate%kbit} * 1000)) ;;
+    *) bits=${rate%bit} ;;
+  esac
+  # A radio modem's buffer is small: at most half a second of the link's rate (at least two
+  # full frames) waits; what does not fit is dropped. A deep queue (the veth default holds 1000
+  # packets, a minute at 64 kbit/s) would hold samples far past every DDS timer instead.
+  local queue=$((bits / 16))
+  [ "$queue" -ge 3000 ] || queue=3000
+  ip netns exec "$ns" tc qdisc del dev "$dev" root 2>/dev/null || true
+  ip netns exec "$ns" tc qdisc add dev "$dev" root handle 1: htb default 10
+  ip netns exec "$ns" tc class add dev "$dev" parent 1: classid 1:10 htb rate "$rate" ceil "$rate"
+  ip netns exec "$ns" tc qdisc add dev "$dev" parent 1:10 handle 10: bfifo limit "$queue"
+  # Exempt peers: their own class at full speed.
+  [ $# -gt 0 ] || return 0
+  ip netns exec "$ns" tc class add dev "$dev" parent 1: classid 1:20 htb rate 10gbit
+  local addr
+  for addr in "$@"; do
+    ip netns exec "$ns" tc filter add dev "$dev" parent 1: protocol ip prio 1 u32 \
+      match ip "$side" "$addr/32" flowid 1:20
+  done
 }
 
 cmd_partition() {
@@ -179,59 +250,60 @@ cmd_partition() {
   local secs=$1
   shift
   [[ "$secs" =~ ^[0-9]+$ ]] || die "SECS must be a non-negative integer, got '$secs'"
-  local inside=("$@") name
-  for name in "${inside[@]}"; do address_of "$name" >/dev/null; done
-  # Every host in the group drops traffic to and from every host outside it.
-  while read -r other addr; do
-    local in_group=0
-    for name in "${inside[@]}"; do [ "$name" = "$other" ] && in_group=1; done
-    [ $in_group -eq 1 ] && continue
-    for name in "${inside[@]}"; do
-      ensure_table "$name"
-      ip netns exec "$PREFIX$name" nft add rule inet fflab part_out ip daddr "$addr" drop
-      ip netns exec "$PREFIX$name" nft add rule inet fflab part_in ip saddr "$addr" drop
-    done
-  done < <(list_hosts)
+  local name group=""
+  for name in "$@"; do group+="${group:+, }$(address_of "$name")"; done
+  ensure_switch_table
+  # No frame crosses between the group and the other hosts; inside each side all is well.
+  printf 'add rule bridge fflab part ip saddr { %s } ip daddr != { %s } drop\nadd rule bridge fflab part ip daddr { %s } ip saddr != { %s } drop\n' \
+    "$group" "$group" "$group" "$group" | nft_switch -f -
   if [ "$secs" -gt 0 ]; then
     sleep "$secs"
-    for name in "${inside[@]}"; do heal_host "$name"; done
+    cmd_heal
   fi
-}
-
-heal_host() {
-  local ns="$PREFIX$1"
-  ip netns exec "$ns" nft list table inet fflab >/dev/null 2>&1 || return 0
-  ip netns exec "$ns" nft flush chain inet fflab part_in
-  ip netns exec "$ns" nft flush chain inet fflab part_out
 }
 
 cmd_heal() {
   need_root
-  for name in $(list_hosts | awk '{print $1}'); do heal_host "$name"; done
+  nft_switch flush chain bridge fflab part 2>/dev/null || true
 }
 
 cmd_clear() {
   need_root
-  local names
-  if [ $# -ge 1 ]; then names=$1; else names=$(list_hosts | awk '{print $1}'); fi
-  for name in $names; do
-    local ns="$PREFIX$name"
+  if [ $# -ge 1 ]; then
+    local name=$1
     address_of "$name" >/dev/null
-    ip netns exec "$ns" nft delete table inet fflab 2>/dev/null || true
-    ip netns exec "$ns" tc qdisc del dev eth0 root 2>/dev/null || true
+    nft_switch delete chain bridge fflab "loss_$name" 2>/dev/null || true
+    ip netns exec "$PREFIX$name" tc qdisc del dev eth0 root 2>/dev/null || true
+    ip netns exec "$SWITCH" tc qdisc del dev "v-$name" root 2>/dev/null || true
+    return
+  fi
+  nft_switch delete table bridge fflab 2>/dev/null || true
+  for name in $(list_hosts | awk '{print $1}'); do
+    ip netns exec "$PREFIX$name" tc qdisc del dev eth0 root 2>/dev/null || true
+    ip netns exec "$SWITCH" tc qdisc del dev "v-$name" root 2>/dev/null || true
   done
 }
 
 cmd_status() {
   list_hosts | while read -r name addr; do
     echo "== $name $addr"
-    ip netns exec "$PREFIX$name" nft list table inet fflab 2>/dev/null | grep -E 'drop' | sed 's/^\s*/   nft: /' || true
-    ip netns exec "$PREFIX$name" tc qdisc show dev eth0 2>/dev/null | grep htb | sed 's/^/   tc: /' || true
+    nft_switch list chain bridge fflab "loss_$name" 2>/dev/null | grep -E 'drop' | sed 's/^\s*/   loss: /' || true
+    ip netns exec "$PREFIX$name" tc qdisc show dev eth0 2>/dev/null | grep htb | sed 's/^/   cap out: /' || true
+    ip netns exec "$SWITCH" tc qdisc show dev "v-$name" 2>/dev/null | grep htb | sed 's/^/   cap in: /' || true
   done
+  echo "== partitions"
+  nft_switch list chain bridge fflab part 2>/dev/null | grep -E 'drop' | sed 's/^\s*/   /' || true
+}
+
+cmd_bytes() {
+  [ $# -eq 1 ] || die "usage: lab.sh bytes NAME"
+  address_of "$1" >/dev/null
+  ip netns exec "$PREFIX$1" sh -c \
+    'echo "$(cat /sys/class/net/eth0/statistics/tx_bytes) $(cat /sys/class/net/eth0/statistics/rx_bytes)"'
 }
 
 main() {
-  [ $# -ge 1 ] || { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+  [ $# -ge 1 ] || { sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
   local cmd=$1
   shift
   case "$cmd" in
@@ -246,7 +318,8 @@ main() {
     heal) cmd_heal ;;
     clear) cmd_clear "$@" ;;
     status) cmd_status ;;
-    -h|--help|help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//' ;;
+    bytes) cmd_bytes "$@" ;;
+    -h|--help|help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//' ;;
     *) die "unknown command '$cmd' (lab.sh --help)" ;;
   esac
 }

@@ -36,3 +36,36 @@ add_test(NAME ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
   COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>)
 set_tests_properties(ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
   PROPERTIES TIMEOUT 120 LABELS faults)
+
+# The fault lab's virtual hosts, loss, partitions and caps, measured with plain UDP.
+add_executable(fault_lab_test
+  lab_test.cc
+)
+target_link_libraries(fault_lab_test PRIVATE GTest::gtest_main)
+target_compile_definitions(fault_lab_test PRIVATE FIREFLEET_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+set(fault_lab_tests
+  FaultLab.HostsReachEachOtherOverTheSwitch
+  FaultLab.LinkLossDropsThatFractionAndTheSenderSeesNoError
+  FaultLab.PartitionCutsTheGroupOffUntilHealed
+  FaultLab.CapHoldsTheLinkNearItsRateBothWays
+  FaultLab.CapSparesTheExemptHosts
+)
+foreach(name ${fault_lab_tests})
+  add_test(NAME ${name}
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:fault_lab_test>
+            --gtest_filter=${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60 LABELS faults)
+endforeach()
+
+# The campaign's partition cell on lab hosts: given up, taken back after the heal (~1 min).
+add_executable(campaign_test
+  campaign_test.cc
+)
+target_link_libraries(campaign_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(campaign_test PRIVATE
+  FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:firefleet>")
+add_dependencies(campaign_test firefleet fire_server uav_agent base_station)
+add_test(NAME Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
+  COMMAND $<TARGET_FILE:campaign_test>)
+set_tests_properties(Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
+  PROPERTIES TIMEOUT 200 LABELS faults)
