@@ -374,6 +374,7 @@ struct FireServer::Impl {
     const std::uint32_t rejected_before = rejects.total();
     std::vector<core::Decision> decisions(world.num_agents());
     const Clock::time_point start = Clock::now();
+    const std::int64_t first_tau = tau;  // a resumed episode's pace counts from here
     const bool paced = options.tau_period_ms > 0;
     int last_progress_t = -1;
     while (!world.Done() && !stop.load()) {
@@ -382,7 +383,7 @@ struct FireServer::Impl {
       const Clock::time_point step_start = Clock::now();
       PublishStep(world);
       const Clock::time_point deadline =
-          paced ? start + std::chrono::milliseconds(options.tau_period_ms) * (tau + 1)
+          paced ? start + std::chrono::milliseconds(options.tau_period_ms) * (tau - first_tau + 1)
                 : step_start + std::chrono::milliseconds(options.command_timeout_ms);
       CollectCommands(step_start, deadline, paced, stop);
       if (stop.load()) break;
@@ -422,7 +423,7 @@ struct FireServer::Impl {
                        "fire_server: episode %u  t %4d  tau %6lld  on fire %4d  healthy %.4f  "
                        "%.0f steps/s\n",
                        episode, world.t(), static_cast<long long>(tau), world.forest().on_fire(),
-                       world.forest().HealthyFraction(), tau / std::max(1e-9, SecondsSince(start)));
+                       world.forest().HealthyFraction(), (tau - first_tau) / std::max(1e-9, SecondsSince(start)));
         }
       }
     }

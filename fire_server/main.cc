@@ -70,7 +70,10 @@ int Main(int argc, char** argv) {
     j["discovery_s"] = e.discovery_s;
     j["wall_s"] = e.wall_s;
     j["resumed_tau"] = e.resumed_tau;
-    j["tau_per_s"] = e.wall_s > 0 ? e.result.tau_final / e.wall_s : 0.0;
+    // Steps this server played (a resumed episode's earlier steps were another server's).
+    const double played =
+        static_cast<double>(e.result.tau_final - std::max<std::int64_t>(0, e.resumed_tau));
+    j["tau_per_s"] = e.wall_s > 0 ? played / e.wall_s : 0.0;
     list.push_back(j);
     std::printf("episode %u: f %.4f  t_final %d  tau_final %lld  digest %s  rejected %u  missed %u\n",
                 static_cast<unsigned>(list.size() - 1), e.result.f, e.result.t_final,

@@ -33,9 +33,15 @@ target_compile_definitions(server_restart_test PRIVATE
   FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
 add_dependencies(server_restart_test fire_server uav_agent base_station)
 add_test(NAME ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
-  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>)
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>
+          --gtest_filter=ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches)
 set_tests_properties(ServerRestart.KilledServerResumesFromCheckpointAndTheDigestMatches
   PROPERTIES TIMEOUT 120 LABELS faults)
+add_test(NAME ServerRestart.PacedServerResumesAtItsPace
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>
+          --gtest_filter=ServerRestart.PacedServerResumesAtItsPace)
+set_tests_properties(ServerRestart.PacedServerResumesAtItsPace
+  PROPERTIES TIMEOUT 150 LABELS faults)
 
 # The fault lab's virtual hosts, loss, partitions and caps, measured with plain UDP.
 add_executable(fault_lab_test

@@ -39,13 +39,29 @@ core::EpisodeResult Uninterrupted() {
   return core::RunEpisode(c, kSeed, &policy);
 }
 
-std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::string& json) {
+// `tau_period_ms` > 0: paced, with short beacon waits (agents 40 ms, relay 30 ms).
+std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::string& json,
+                                    int tau_period_ms = 0) {
   return {BinDir() + "/fire_server", "--forest", "20", "--fires", "2", "--agents",
           std::to_string(kAgents), "--seed", std::to_string(kSeed), "--domain",
           std::to_string(kDomain), "--command-timeout", "4000", "--agent-timeout", "8000",
           "--join-timeout", "30000", "--checkpoint", checkpoint, "--json", json,
           // The agents wait 1000 ms for beacons; the relay almost as long (as launch sets it).
-          "--radio-wait", "850"};
+          "--radio-wait", tau_period_ms > 0 ? "30" : "850", "--tau-period",
+          std::to_string(tau_period_ms)};
+}
+
+std::vector<std::unique_ptr<Process>> StartAgents(const std::string& dir, int tau_period_ms = 0) {
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int k = 0; k < kAgents; ++k) {
+    agents.push_back(std::make_unique<Process>(
+        std::vector<std::string>{BinDir() + "/uav_agent", "--id", std::to_string(k), "--agents",
+                                 std::to_string(kAgents), "--domain", std::to_string(kDomain),
+                                 "--beacon-wait", tau_period_ms > 0 ? "40" : "1000",
+                                 "--peer-timeout", "10000"},
+        dir + "/agent" + std::to_string(k) + ".log"));
+  }
+  return agents;
 }
 
 // The checkpoint's model-update count, or -1 while there is none.
@@ -65,14 +81,7 @@ TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
   const std::string checkpoint = dir + "/world.ffwc";
   Process station({BinDir() + "/base_station", "--domain", std::to_string(kDomain)},
                   dir + "/station.log");
-  std::vector<std::unique_ptr<Process>> agents;
-  for (int k = 0; k < kAgents; ++k) {
-    agents.push_back(std::make_unique<Process>(
-        std::vector<std::string>{BinDir() + "/uav_agent", "--id", std::to_string(k), "--agents",
-                                 std::to_string(kAgents), "--domain", std::to_string(kDomain),
-                                 "--beacon-wait", "1000", "--peer-timeout", "10000"},
-        dir + "/agent" + std::to_string(k) + ".log"));
-  }
+  std::vector<std::unique_ptr<Process>> agents = StartAgents(dir);
   auto server = std::make_unique<Process>(ServerArgs(checkpoint, dir + "/first.json"),
                                           dir + "/first.log");
   // Kill between two model updates, a third of the way in.
@@ -110,6 +119,51 @@ TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
     ASSERT_TRUE(agents[k]->Wait(15000)) << "agent " << k << " did not finish";
     EXPECT_TRUE(agents[k]->exited_ok()) << agents[k]->log();
   }
+  station.Signal(SIGTERM);
+  station.Wait(5000);
+  testing::CleanSharedMemory();
+}
+
+// Paced (wall clock): the restarted server keeps the pace from the step it resumes at; it does
+// not first wait out the steps the killed server already played.
+TEST(ServerRestart, PacedServerResumesAtItsPace) {
+  setenv("FIREFLEET_DDS_PROFILE",
+         (std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/firefleet_faults.xml").c_str(), 1);
+  constexpr int kPeriodMs = 50;
+  const core::EpisodeResult ref = Uninterrupted();
+  const std::string dir = testing::TestDir("server-restart-paced");
+  const std::string checkpoint = dir + "/world.ffwc";
+  Process station({BinDir() + "/base_station", "--domain", std::to_string(kDomain)},
+                  dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents = StartAgents(dir, kPeriodMs);
+  auto server = std::make_unique<Process>(ServerArgs(checkpoint, dir + "/first.json", kPeriodMs),
+                                          dir + "/first.log");
+  const int kill_t = ref.t_final / 2;
+  const auto deadline = Clock::now() + std::chrono::seconds(90);
+  while (CheckpointT(checkpoint) < kill_t && Clock::now() < deadline && server->running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_GE(CheckpointT(checkpoint), kill_t) << server->log();
+  server->Kill();
+  testing::CleanSharedMemory();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const auto restart = Clock::now();
+  Process second(ServerArgs(checkpoint, dir + "/second.json", kPeriodMs), dir + "/second.log");
+  ASSERT_TRUE(second.Wait(120000)) << "restarted fire_server did not finish\n" << second.log();
+  const double wall = std::chrono::duration<double>(Clock::now() - restart).count();
+  ASSERT_TRUE(second.exited_ok()) << second.log();
+  const nlohmann::json e =
+      nlohmann::json::parse(testing::ReadFile(dir + "/second.json")).at("episodes").at(0);
+  const long long resumed = e.at("resumed_tau").get<long long>();
+  const long long played = e.at("tau_final").get<long long>() - resumed;
+  ASSERT_GT(resumed, 0);
+  ASSERT_GT(played, 20);
+  // The steps it played at 50 ms each, plus discovery and exit (a few seconds); waiting out
+  // the first server's `resumed` steps again would add resumed x 50 ms (~5.7 s here).
+  EXPECT_LT(wall, played * kPeriodMs / 1000.0 + 3.0) << "resumed at tau " << resumed;
+  EXPECT_GT(wall, played * kPeriodMs / 1000.0 - 1.0) << "not paced";
+  EXPECT_GT(e.at("f").get<double>(), 0.0);
+  for (auto& a : agents) a->Wait(15000);
   station.Signal(SIGTERM);
   station.Wait(5000);
   testing::CleanSharedMemory();
