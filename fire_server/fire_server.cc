@@ -375,6 +375,7 @@ struct FireServer::Impl {
     std::vector<core::Decision> decisions(world.num_agents());
     const Clock::time_point start = Clock::now();
     const std::int64_t first_tau = tau;  // a resumed episode's pace counts from here
+    Clock::time_point pace_start = start;
     const bool paced = options.tau_period_ms > 0;
     int last_progress_t = -1;
     while (!world.Done() && !stop.load()) {
@@ -382,12 +383,18 @@ struct FireServer::Impl {
       frame_sent = frame_stale = false;
       const Clock::time_point step_start = Clock::now();
       PublishStep(world);
+      // Paced: the clock starts once the first step's commands are in (that step runs as in
+      // lock-step), so the first deliveries after discovery or a restart do not cost the whole
+      // fleet a step; from then on step tau ends at pace_start + (tau - first_tau) periods.
+      const bool paced_step = paced && tau > first_tau;
       const Clock::time_point deadline =
-          paced ? start + std::chrono::milliseconds(options.tau_period_ms) * (tau - first_tau + 1)
-                : step_start + std::chrono::milliseconds(options.command_timeout_ms);
-      CollectCommands(step_start, deadline, paced, stop);
+          paced_step
+              ? pace_start + std::chrono::milliseconds(options.tau_period_ms) * (tau - first_tau)
+              : step_start + std::chrono::milliseconds(options.command_timeout_ms);
+      CollectCommands(step_start, deadline, paced_step, stop);
       if (stop.load()) break;
       const Clock::time_point now = Clock::now();
+      if (tau == first_tau) pace_start = now;
       for (int k = 0; k < world.num_agents(); ++k) {
         Slot& s = slots[k];
         if (s.have_command) {

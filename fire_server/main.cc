@@ -32,7 +32,8 @@ int Main(int argc, char** argv) {
        "a little below the agents' --beacon-wait (a beacon may be late because its agent's "
        "image needed a repair)")
       ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
-       "paced mode: one agent step every MS milliseconds (0 = lock-step)")
+       "paced mode: one agent step every MS milliseconds of wall clock, from the first step's "
+       "commands on (0 = lock-step)")
       ("command-timeout", po::value(&o.command_timeout_ms)->default_value(2000),
        "lock-step: longest wait (ms) for the commands of one step; a missing one means hover")
       ("agent-timeout", po::value(&o.agent_timeout_ms)->default_value(3000),
