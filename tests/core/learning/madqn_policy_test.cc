@@ -302,31 +302,37 @@ TEST(BeaconEconomyRule, SimulatorNeverMarksATreeWithoutRetardant) {
   // Soundness of the interval memory built from all beacons: whenever a burning target's bit is
   // set, the world really holds retardant on it (a dump there would be wasted). With legacy
   // refill every agent that stands on a burning tree has dumped on it. Also: the memory is empty
-  // right after each model update, and it does mark trees.
-  const core::WorldConfig wc = LegacyCapacityWorld(50);
-  core::Simulation sim(wc, 11);
-  core::HeuristicPolicy h;
-  core::MoveChooser chooser;
-  std::vector<core::Move> moves;
-  int marked_burning = 0;
-  for (int step = 0; step < 240 && !sim.Done(); ++step) {
-    const std::vector<core::Observation>& obs = sim.Sense();
-    for (const core::Observation& o : obs) {
-      ASSERT_EQ(o.tau, sim.world().tau());
-      if (o.tau % wc.u_limit == 0) EXPECT_EQ(o.treated, 0) << "tau " << o.tau;
-      for (int m = 0; m < core::kNumMoves; ++m) {
-        const core::Vec2i d = core::Delta(static_cast<core::Move>(m));
-        if (!(o.treated >> m & 1u) || o.image.AtOffset(d.x, d.y) != core::Tree::kOnFire) continue;
-        const core::Cell c = core::AgentFrameToCell(wc.forest.height, o.p + d);
-        ASSERT_TRUE(sim.world().forest().HasRetardant(c.row, c.col))
-            << "agent " << o.id << " tau " << o.tau << " move " << m;
-        ++marked_burning;
+  // right after each model update, and it does mark trees. With u_limit 3 too: the simulation
+  // gives its brains the world's interval (a brain assuming 6 would keep stale cells).
+  for (const int u_limit : {6, 3}) {
+    core::WorldConfig wc = LegacyCapacityWorld(50);
+    wc.u_limit = u_limit;
+    core::Simulation sim(wc, 11);
+    core::HeuristicPolicy h;
+    core::MoveChooser chooser;
+    std::vector<core::Move> moves;
+    int marked_burning = 0;
+    for (int step = 0; step < 240 && !sim.Done(); ++step) {
+      const std::vector<core::Observation>& obs = sim.Sense();
+      for (const core::Observation& o : obs) {
+        ASSERT_EQ(o.tau, sim.world().tau());
+        if (o.tau % wc.u_limit == 0) {
+          EXPECT_EQ(o.treated, 0) << "tau " << o.tau;
+        }
+        for (int m = 0; m < core::kNumMoves; ++m) {
+          const core::Vec2i d = core::Delta(static_cast<core::Move>(m));
+          if (!(o.treated >> m & 1u) || o.image.AtOffset(d.x, d.y) != core::Tree::kOnFire) continue;
+          const core::Cell c = core::AgentFrameToCell(wc.forest.height, o.p + d);
+          ASSERT_TRUE(sim.world().forest().HasRetardant(c.row, c.col))
+              << "agent " << o.id << " tau " << o.tau << " move " << m;
+          ++marked_burning;
+        }
       }
+      chooser.Choose(obs, h, moves);
+      sim.Act(moves);
     }
-    chooser.Choose(obs, h, moves);
-    sim.Act(moves);
+    EXPECT_GT(marked_burning, 100) << "u_limit " << u_limit;
   }
-  EXPECT_GT(marked_burning, 100);
 }
 
 TEST(MadqnPolicy, FactoryLoadsTheFileOnceAndSharesIt) {
@@ -361,9 +367,10 @@ TEST(MadqnPolicy, ShippedDefaultModelLoads) {
 
 TEST(MadqnPolicy, ShippedModelSpendsALimitedTankBetterThanTheHeuristic) {
   // Statistical: 50 agents, capacity 10, legacy refill (Table II, experiment 2), 120 episodes on
-  // seeds far from the evaluation seeds. Over 1,000 episodes the shipped model wins WIN_MADQN%
-  // there and the heuristic 32.7% (docs/results.md); 120 episodes put the two about 12 standard
-  // errors apart, so a margin of 30 points fails only if the model or its rule is broken.
+  // seeds far from the evaluation seeds. Over 1,000 episodes the shipped model wins 86.8%
+  // there and the heuristic 32.7% (docs/results.md); 120 episodes put the two about 10 standard
+  // errors apart, so a margin of 30 points (4.5 below) fails only if the model or its rule is
+  // broken.
   const core::WorldConfig wc = LegacyCapacityWorld(50);
   const core::EvalSummary madqn =
       core::Evaluate(wc, core::MakePolicyFactory("madqn", ""), 700'000'000, 120, 2);
@@ -379,9 +386,10 @@ TEST(MadqnPolicy, ShippedModelSpendsALimitedTankBetterThanTheHeuristic) {
 TEST(MadqnPolicy, ShippedNetworkWinsMoreWithTheBeaconMemoryThanWithTheNearestBeaconOnly) {
   // Statistical, the same network under two rules on the same 120 held-out episodes of the
   // 50-agent capacity-10 legacy cell: beacon-economy (the interval memory of all heard beacons)
-  // against tank-economy (the nearest beacon only). On 500 held-out episodes the previous
-  // network won 89.6% against 76.2% (docs/results.md); a margin of 5 points is about 2.5
-  // standard errors below that difference.
+  // against tank-economy (the nearest beacon only). On 500 held-out episodes (seeds from
+  // 2,000,000,000) the shipped network wins 89.2% against 75.0% (the previous one 89.6% against
+  // 76.2%, docs/results.md); with 120 episodes a margin of 5 points is about 2 standard errors
+  // below that difference.
   const core::WorldConfig wc = LegacyCapacityWorld(50);
   auto beacon = std::make_shared<const QModel>(LoadModel(DefaultModelPath()));
   auto tank = std::make_shared<QModel>(*beacon);
