@@ -58,19 +58,19 @@ using Clock = std::chrono::steady_clock;
 
 // One column of the matrix.
 struct Cell {
-  std::string name;
-  std::string faults;   // FIREFLEET_FAULTS for every process ("" = none)
+  std::string name{};
+  std::string faults{};  // FIREFLEET_FAULTS for every process ("" = none)
   int capacity = -1;    // overrides --capacity when >= 0
   bool server_restart = false;
   bool station_down = false;
   bool agent_kill = false;
   // Lab faults (every process on its own lab host).
-  std::string cap;         // HTB rate on every agent host's link, each way ("" = none)
+  std::string cap{};       // HTB rate on every agent host's link, each way ("" = none)
   int link_loss = 0;       // nftables loss % on every agent host's link, each way
   bool partition = false;  // a third of the agents cut off for kPartitionS s, then healed
   int pace_ms = 0;         // paced at this period unless --tau-period says otherwise
   bool discovery_server = false;  // discovery through a Discovery Server on the server's host
-  std::string radio;              // forces --radio ("" = the campaign's)
+  std::string radio{};            // forces --radio ("" = the campaign's)
 
   bool NeedsLab() const { return !cap.empty() || link_loss > 0 || partition; }
 };
@@ -81,25 +81,26 @@ constexpr int kPartitionS = 12;
 
 const std::vector<Cell>& AllCells() {
   static const std::vector<Cell> cells = {
-      {"none", "", -1, false, false, false},
-      {"loss5", "loss=5", -1, false, false, false},
-      {"loss20", "loss=20", -1, false, false, false},
-      {"loss40", "loss=40", -1, false, false, false},
-      {"delay50", "delay=50", -1, false, false, false},
-      {"delay200", "delay=200", -1, false, false, false},
-      {"dup10", "dup=10", -1, false, false, false},
-      {"server_restart", "", -1, true, false, false},
-      {"station_down", "", 10, false, true, false},
-      {"agent_kill", "", -1, false, false, true},
+      {.name = "none"},
+      {.name = "loss5", .faults = "loss=5"},
+      {.name = "loss20", .faults = "loss=20"},
+      {.name = "loss40", .faults = "loss=40"},
+      {.name = "delay50", .faults = "delay=50"},
+      {.name = "delay200", .faults = "delay=200"},
+      {.name = "dup10", .faults = "dup=10"},
+      {.name = "server_restart", .server_restart = true},
+      {.name = "station_down", .capacity = 10, .station_down = true},
+      {.name = "agent_kill", .agent_kill = true},
       // The HF radio: what agents send each other and the station, capped; the simulator's
       // link (camera images, commands: fire_server's host) at full speed. Beacons go agent to
       // agent (direct radio), discovery through a Discovery Server on fire_server's host
       // (docs/faults.md: simple discovery alone needs ~250 kB per agent).
-      {"cap64", "", -1, false, false, false, "64kbit", 0, false, 0, true, "direct"},
+      {.name = "cap64", .cap = "64kbit", .discovery_server = true, .radio = "direct"},
       // Paced: in lock-step the other agents would finish the episode before the heal.
-      {"partition", "", -1, false, false, false, "", 0, true, 100},
-      {"netloss20", "", -1, false, false, false, "", 20, false},
+      {.name = "partition", .partition = true, .pace_ms = 100},
+      {.name = "netloss20", .link_loss = 20},
   };
+
   return cells;
 }
 
@@ -180,10 +181,10 @@ int CountOf(const std::string& text, const std::string& needle) {
 
 // A process of one cell, started by fork/exec with its output in `log`.
 struct Proc {
-  std::string name;
+  std::string name{};
   std::vector<std::string> argv;
   std::string log;
-  std::string netns;  // lab host's network namespace ("" = the cell's own)
+  std::string netns{};  // lab host's network namespace ("" = the cell's own)
   pid_t pid = -1;
   bool running = false;
   bool killed_by_us = false;
@@ -254,7 +255,7 @@ class Lab {
                            "campaign: cannot mount a private /run/netns");
     setenv("FIREFLEET_LAB_STATE", (dir + "/lab").c_str(), 1);
     std::string names = "srv stn";
-    for (int k = 0; k < agents; ++k) names += " " + AgentHost(k);
+    for (int k = 0; k < agents; ++k) (names += ' ') += AgentHost(k);
     Run("up " + names);
     profile_ = dir + "/lab.xml";
     Run("profile " + profile_ + (discovery_server ? " srv" : ""));
@@ -269,7 +270,11 @@ class Lab {
     FIREFLEET_THROW_UNLESS(false, "campaign: no lab host ", name);
     return "";
   }
-  static std::string AgentHost(int k) { return "a" + std::to_string(k); }
+  static std::string AgentHost(int k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "a%d", k);
+    return name;
+  }
   // The network namespace of lab host `name` (lab.sh's naming).
   static std::string Netns(const std::string& name) { return "ff-" + name; }
   const std::string& profile() const { return profile_; }
@@ -404,7 +409,7 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
   const bool timed_fault =
       cell.server_restart || cell.station_down || cell.agent_kill || cell.partition;
   std::string cut_off;  // the partitioned agents' hosts
-  for (int k = 0; k < std::max(1, config.agents / 3); ++k) cut_off += " " + Lab::AgentHost(k);
+  for (int k = 0; k < std::max(1, config.agents / 3); ++k) (cut_off += ' ') += Lab::AgentHost(k);
   while (Clock::now() < deadline) {
     server.Poll();
     station.Poll();

@@ -367,6 +367,7 @@ int RunLaunch(int argc, char** argv) {
                                     "--agents", std::to_string(agents),
                                     "--policy", o.policy,
                                     "--capacity", std::to_string(o.world.capacity),
+                                    "--u-limit", std::to_string(o.world.u_limit),
                                     "--refill", o.refill,
                                     "--radio", l.radio,
                                     "--beacon-wait", std::to_string(beacon_wait),

@@ -25,6 +25,8 @@ int Main(int argc, char** argv) {
       ("policy", po::value(&o.policy)->default_value("heuristic"), "heuristic | madqn")
       ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
       ("capacity", po::value(&o.capacity)->default_value(0), "retardant capacity d (0 = unlimited)")
+      ("u-limit", po::value(&o.u_limit)->default_value(o.u_limit),
+       "agent steps per model update (the world's; must match fire_server --u-limit)")
       ("refill", po::value(&refill)->default_value("station"), "station | never | legacy")
       ("radio", po::value(&radio)->default_value("relay"),
        "relay: peers' beacons arrive in fire_server's radio frame (fire_server --radio relay); "

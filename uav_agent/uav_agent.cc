@@ -391,7 +391,7 @@ struct UavAgent::Impl {
     if (!in_episode || cam.episode() != episode) {
       in_episode = true;
       episode = cam.episode();
-      brain.emplace(options.id, options.capacity, options.refill);
+      brain.emplace(options.id, options.capacity, options.refill, options.u_limit);
       request_seq = 0;
       request_open = false;
       episode_start = now;
@@ -501,6 +501,7 @@ UavAgent::UavAgent(const UavAgentOptions& options) {
   FIREFLEET_THROW_UNLESS(options.id >= 0 && options.id < options.agents, "--id must be in [0, ",
                          options.agents, "), got ", options.id);
   FIREFLEET_THROW_UNLESS(options.capacity >= 0, "--capacity must be >= 0, got ", options.capacity);
+  FIREFLEET_THROW_UNLESS(options.u_limit >= 1, "--u-limit must be >= 1, got ", options.u_limit);
   FIREFLEET_THROW_UNLESS(options.beacon_wait_ms >= 0 && options.peer_timeout_ms >= 0 &&
                              options.refill_wait_ms >= 0 && options.resend_ms >= 1 &&
                              options.join_timeout_ms >= 0 && options.idle_timeout_ms >= 0,

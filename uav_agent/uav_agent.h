@@ -18,6 +18,9 @@ struct UavAgentOptions {
   int id = 0;                  // this agent's id, 0 <= id < agents
   int agents = 10;             // C: ids of the other agents are 0..C-1
   int capacity = 0;            // retardant capacity d; 0 = unlimited
+  // Agent steps per model update (the world's u_limit): where the brain's interval memory of
+  // treated trees starts over. Must match fire_server's --u-limit.
+  int u_limit = core::kDefaultULimit;
   core::RefillMode refill = core::RefillMode::kStation;
   std::string policy = "heuristic";  // heuristic | madqn
   std::string model;           // madqn model file; empty = shipped default
