@@ -39,6 +39,7 @@ set(dds_multiprocess_tests
   LateAgentIsWaitedForAndTheDigestMatches
   LaunchedEpisodeMatchesInProcessDigest
   LaunchedLimitedCapacityEpisodeMatchesInProcessDigest
+  MadqnLaunchWithAnotherULimitMatchesSim
   RogueCommandsChangeNothing
 )
 foreach(name ${dds_multiprocess_tests})

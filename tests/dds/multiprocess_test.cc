@@ -158,6 +158,29 @@ TEST(DdsRuntime, DirectRadioEpisodeMatchesInProcessDigest) {
   RunLaunchAndCompare({4, 0, 2}, 207, "launch-direct", "direct");
 }
 
+// MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
+// trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
+// the launched fleet plays exactly `firefleet sim`.
+TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
+  const std::string dir = testing::TestDir("launch-madqn-ulimit");
+  const std::vector<std::string> world = {"--forest", "20", "--fires", "2", "--agents", "4",
+                                          "--policy", "madqn", "--u-limit", "3", "--seed", "4"};
+  std::vector<std::string> sim = {BinDir() + "/firefleet", "sim", "--json", dir + "/sim.json"};
+  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain", "208",
+                                     "--quiet", "--logs", dir, "--json", dir + "/launch.json"};
+  sim.insert(sim.end(), world.begin(), world.end());
+  launch.insert(launch.end(), world.begin(), world.end());
+  Process in_process(sim, dir + "/sim.log");
+  ASSERT_TRUE(in_process.Wait(60000) && in_process.exited_ok()) << in_process.log();
+  Process launched(launch, dir + "/launch.log");
+  ASSERT_TRUE(launched.Wait(120000)) << "launch did not finish";
+  ASSERT_TRUE(launched.exited_ok()) << launched.log();
+  const nlohmann::json a = ReadJson(dir + "/sim.json");
+  const nlohmann::json b = ReadJson(dir + "/launch.json");
+  EXPECT_EQ(b.at("forest_digest").get<std::string>(), a.at("forest_digest").get<std::string>());
+  EXPECT_EQ(b.at("tau_final").get<long long>(), a.at("tau_final").get<long long>());
+}
+
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
   // capacity 1: every drop empties the tank, so agents keep asking the station for refills.
   RunLaunchAndCompare({4, 1, 3}, 202, "launch-limited");
