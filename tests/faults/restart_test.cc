@@ -158,9 +158,10 @@ TEST(ServerRestart, PacedServerResumesAtItsPace) {
   const long long played = e.at("tau_final").get<long long>() - resumed;
   ASSERT_GT(resumed, 0);
   ASSERT_GT(played, 20);
-  // The steps it played at 50 ms each, plus discovery and exit (a few seconds); waiting out
-  // the first server's `resumed` steps again would add resumed x 50 ms (~5.7 s here).
-  EXPECT_LT(wall, played * kPeriodMs / 1000.0 + 3.0) << "resumed at tau " << resumed;
+  // The steps it played at 50 ms each, plus discovery, the first (lock-step) step and exit:
+  // 2.5-3.1 s measured. Waiting out the first server's `resumed` steps again added resumed x
+  // 50 ms on top (8.1 s over the played steps in the run that found it).
+  EXPECT_LT(wall, played * kPeriodMs / 1000.0 + 5.0) << "resumed at tau " << resumed;
   EXPECT_GT(wall, played * kPeriodMs / 1000.0 - 1.0) << "not paced";
   EXPECT_GT(e.at("f").get<double>(), 0.0);
   for (auto& a : agents) a->Wait(15000);
