@@ -21,5 +21,11 @@ if(FIREFLEET_WITH_DDS)
   target_link_libraries(viz_dds_tests PRIVATE firefleet_viz_dds GTest::gtest_main)
   target_compile_definitions(viz_dds_tests PRIVATE FIREFLEET_BIN="$<TARGET_FILE:firefleet>")
   add_dependencies(viz_dds_tests firefleet)
-  gtest_discover_tests(viz_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  gtest_discover_tests(viz_dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-RecordLaunch.*"
+    PROPERTIES TIMEOUT 60)
+  # The recording of a launch must catch every keep-last-1 tick and camera sample; beside
+  # another launch on the 2 cores (ctest -j2) the recorder missed one in 2 of 3 CI runs
+  # (docs/visualisation.md), so it runs alone.
+  gtest_discover_tests(viz_dds_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "RecordLaunch.*"
+    PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
 endif()
