@@ -426,13 +426,16 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
       event("healed");
     }
     if (!server.running && to_restart != &server) break;
-    if (lab && !first_update && CheckpointT(checkpoint) >= 1) {
+    // The world's last checkpointed model update, read (parsed from disk) at most once a poll.
+    const bool watch_t = (lab && !first_update) || (!fault_done && timed_fault);
+    const int t_now = watch_t ? CheckpointT(checkpoint) : -1;
+    if (lab && !first_update && t_now >= 1) {
       first_update = true;  // discovery is over: what did it cost?
       const auto [tx, rx] = lab->Bytes(Lab::AgentHost(0));
       event("first model update; bytes so far: a0 sent " + std::to_string(tx) + " received " +
             std::to_string(rx));
     }
-    if (!fault_done && timed_fault && CheckpointT(checkpoint) >= fault_t) {
+    if (!fault_done && timed_fault && t_now >= fault_t) {
       fault_done = true;
       if (cell.partition) {
         event("partition" + cut_off);

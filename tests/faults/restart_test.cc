@@ -70,6 +70,16 @@ int CheckpointT(const std::string& path) {
   return core::LoadCheckpointFile(path).t;
 }
 
+// Polls until the server has checkpointed model update `t` (or it exits, or `seconds` pass);
+// returns the update reached.
+int WaitForCheckpoint(const std::string& checkpoint, int t, int seconds, Process& server) {
+  const auto deadline = Clock::now() + std::chrono::seconds(seconds);
+  while (CheckpointT(checkpoint) < t && Clock::now() < deadline && server.running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return CheckpointT(checkpoint);
+}
+
 TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
   // UDP on loopback, no shared memory: with the SHM transport a restarted fire_server was, in
   // about one run in three, not heard by the agents for 30 s (stale SHM ports of the killed one).
@@ -86,11 +96,7 @@ TEST(ServerRestart, KilledServerResumesFromCheckpointAndTheDigestMatches) {
                                           dir + "/first.log");
   // Kill between two model updates, a third of the way in.
   const int kill_t = ref.t_final / 3;
-  const auto deadline = Clock::now() + std::chrono::seconds(60);
-  while (CheckpointT(checkpoint) < kill_t && Clock::now() < deadline && server->running()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ASSERT_GE(CheckpointT(checkpoint), kill_t) << server->log();
+  ASSERT_GE(WaitForCheckpoint(checkpoint, kill_t, 60, *server), kill_t) << server->log();
   std::this_thread::sleep_for(std::chrono::milliseconds(15));  // a few steps past the update
   server->Kill();
   // The killed server's shared-memory ports stay behind; a new participant reusing them is not
@@ -139,11 +145,7 @@ TEST(ServerRestart, PacedServerResumesAtItsPace) {
   auto server = std::make_unique<Process>(ServerArgs(checkpoint, dir + "/first.json", kPeriodMs),
                                           dir + "/first.log");
   const int kill_t = ref.t_final / 2;
-  const auto deadline = Clock::now() + std::chrono::seconds(90);
-  while (CheckpointT(checkpoint) < kill_t && Clock::now() < deadline && server->running()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ASSERT_GE(CheckpointT(checkpoint), kill_t) << server->log();
+  ASSERT_GE(WaitForCheckpoint(checkpoint, kill_t, 90, *server), kill_t) << server->log();
   server->Kill();
   testing::CleanSharedMemory();
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
@@ -159,7 +161,7 @@ TEST(ServerRestart, PacedServerResumesAtItsPace) {
   ASSERT_GT(resumed, 0);
   ASSERT_GT(played, 20);
   // The steps it played at 50 ms each, plus discovery, the first (lock-step) step and exit:
-  // 2.5-3.1 s measured. Waiting out the first server's `resumed` steps again added resumed x
+  // 3.07 s in one CI run. Waiting out the first server's `resumed` steps again added resumed x
   // 50 ms on top (8.1 s over the played steps in the run that found it).
   EXPECT_LT(wall, played * kPeriodMs / 1000.0 + 5.0) << "resumed at tau " << resumed;
   EXPECT_GT(wall, played * kPeriodMs / 1000.0 - 1.0) << "not paced";
