@@ -81,10 +81,10 @@ int RunBridge(int argc, char** argv) {
     participant.waker().WaitUntil(seen, now + std::chrono::milliseconds(100));
   }
   std::printf("samples: %lld\nsent: %lld\ndropped: %lld\nrefused client messages: %lld\n"
-              "rejected samples: %lld\n",
+              "rejected samples: %lld\nnot from the owner (dropped): %lld\n",
               static_cast<long long>(samples), static_cast<long long>(server.sent()),
               static_cast<long long>(server.dropped()), static_cast<long long>(server.refused()),
-              static_cast<long long>(view.rejected()));
+              static_cast<long long>(view.rejected()), tap.refused());
   return 0;
 }
 

@@ -73,6 +73,7 @@ int RunMonitor(int argc, char** argv) {
     for (size_t i = 0; i < viz::AllTopics().size(); ++i) {
       state.SetMatched(static_cast<int>(i), tap.matched(static_cast<int>(i)));
     }
+    state.SetNotOwner(tap.refused());
     const std::string screen = state.Screen(seconds(now));
     // Home, draw, clear what is left of an older, longer screen.
     std::fputs(tty ? "\033[H" : "\n", stdout);

@@ -213,8 +213,8 @@ int RunRecord(int argc, char** argv) {
   std::int64_t recorded = 0;  // DDS samples (the MCAP file also has the derived messages)
   for (std::int64_t n : per_topic) recorded += n;
   const std::int64_t derived = samples() - recorded;
-  std::printf("recording: %s\nformat: %s\nsamples: %lld\n", out.c_str(), format.c_str(),
-              static_cast<long long>(recorded));
+  std::printf("recording: %s\nformat: %s\nsamples: %lld\nnot from the owner (dropped): %lld\n",
+              out.c_str(), format.c_str(), static_cast<long long>(recorded), tap.refused());
   if (mcap_writer) {
     std::printf("foxglove messages: %lld  (rejected samples: %lld)\nchunks: %u\n",
                 static_cast<long long>(derived), static_cast<long long>(foxglove_view.rejected()),

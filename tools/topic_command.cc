@@ -140,6 +140,7 @@ struct Listen {
   dds::ParticipantOptions dds_options;
   std::string topic;
   double duration_s = 0;
+  bool any_source = false;
 };
 
 // Parses `firefleet topic VERB TOPIC [options]` with the verb's own options in `desc` plus the
@@ -151,7 +152,10 @@ std::optional<int> ParseListen(int argc, char** argv, const char* verb, po::opti
   l.topic = PositionalTopic(argc, argv);
   viz::AddParticipantOptions(desc, l.dds_options);
   desc.add_options()("duration", po::value(&l.duration_s)->default_value(0),
-                     "stop after S seconds (0 = at Ctrl-C or when done)");
+                     "stop after S seconds (0 = at Ctrl-C or when done)")
+      ("any-source", po::bool_switch(&l.any_source),
+       "show samples of fire_server's and base_station's topics from every participant (by "
+       "default only from the one each topic is bound to, as the nodes do)");
   po::variables_map vm;
   const int skip = l.topic.empty() ? 0 : 1;  // argv[1] is TOPIC: leave it out of the options
   std::vector<char*> args = {argv[0]};
@@ -168,7 +172,7 @@ template <typename OnSample, typename Tick>
 void ListenLoop(const Listen& l, int topic, OnSample&& on_sample, Tick&& tick) {
   dds::StopSignal stop;
   dds::Participant participant(l.dds_options);
-  viz::TopicTap tap(participant, 256, {topic});
+  viz::TopicTap tap(participant, 256, {topic}, l.any_source);
   const Clock::time_point start = Clock::now();
   bool more = true;
   while (more && !stop.stop()) {
@@ -180,6 +184,10 @@ void ListenLoop(const Listen& l, int topic, OnSample&& on_sample, Tick&& tick) {
     tick(now);
     if (l.duration_s > 0 && now - start >= std::chrono::duration<double>(l.duration_s)) break;
     participant.waker().WaitUntil(seen, now + std::chrono::milliseconds(100));
+  }
+  if (tap.refused() > 0) {
+    std::fprintf(stderr, "topic: dropped %lld samples not from the topic's owner (--any-source shows them)\n",
+                 tap.refused());
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct UavAgent::Impl {
   // participant only after the old one was silent (a restart). See dds::SourceBinding.
   dds::SourceBinding server{dds::kServerSilence};
   dds::SourceBinding station{dds::kStationSilence};
+  // The other agents' own topics (beacons with --radio direct, robot poses): agent K's samples
+  // only from the participant first heard for K (re-bound after the peer timeout), and nothing
+  // more from a participant caught speaking for two ids.
+  dds::ClaimTable claims;
+  std::map<std::uint32_t, dds::SourceBinding> peer_sources;
   // The newest image refused because it came from a participant other than the bound server:
   // a restarted fire_server's first image, used once the old server has been silent long enough.
   std::optional<msg::CameraImage> candidate;
@@ -197,6 +203,28 @@ struct UavAgent::Impl {
     return false;
   }
 
+  // Whether a sample of agent `id`'s own topic may come from `meta`'s participant: not a caught
+  // forger, and with `bind`, the participant `id` is bound to (poses have their own binding,
+  // DrainPoses).
+  bool FromPeer(std::uint32_t id, const dds::SampleMeta& meta, const char* topic, bool bind) {
+    if (id >= static_cast<std::uint32_t>(dds::kMaxAgents)) return true;  // refused by its check
+    const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
+    if (claim == dds::ClaimTable::Verdict::kCaught) {
+      std::fprintf(stderr,
+                   "uav_agent %d: a participant spoke for agent %u after speaking for another "
+                   "agent: a forger; everything it sends is dropped from now on\n",
+                   options.id, id);
+      events.Emit("banned", {{"agent", options.id}, {"as", id}, {"topic", topic}});
+    }
+    bool ok = claim == dds::ClaimTable::Verdict::kOk;
+    if (ok && bind) {
+      auto it = peer_sources.try_emplace(id, milliseconds(options.peer_timeout_ms)).first;
+      ok = dds::SourceBinding::Accepted(it->second.Hear(meta.participant(), Clock::now()));
+    }
+    if (!ok) rejects.Count(dds::Reject::kNotOwner, topic, "agent_id " + std::to_string(id));
+    return ok;
+  }
+
   void NoteRebound(const char* node, const char* topic) {
     std::fprintf(stderr, "uav_agent %d: %s is now another participant (the one before was "
                  "silent; a restart)\n", options.id, node);
@@ -273,6 +301,7 @@ struct UavAgent::Impl {
                         "agent_id " + std::to_string(b.agent_id()));
           continue;
         }
+        if (!FromPeer(b.agent_id(), beacon_meta, dds::kBeaconTopic, true)) continue;
         Hear(b);
       }
     }
@@ -344,6 +373,7 @@ struct UavAgent::Impl {
     while (pose_reader->Take(m, &meta)) {
       // Our own poses come back on the same topic (and nobody else speaks for our robot).
       if (m.agent_id() == static_cast<std::uint32_t>(options.id)) continue;
+      if (!FromPeer(m.agent_id(), meta, dds::kPoseTopic, false)) continue;
       dds::Reject r = dds::CheckPose(m, meta, options.agents, options.arena);
       if (r == dds::Reject::kNone && in_episode && m.episode() != episode) r = dds::Reject::kWrongEpisode;
       if (r == dds::Reject::kNone) {
@@ -672,12 +702,16 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   Impl& m = *impl_;
   const UavAgentOptions& o = m.options;
   const Clock::time_point start = Clock::now();
-  // Discovery: the server's camera writer and command reader, every peer's beacon endpoints.
+  // Discovery: the server's camera writer and command reader, every peer's beacon endpoints,
+  // and with limited tanks base_station's info heard (which binds its grants: an agent that
+  // discovers the station only after the fleet started would bind whoever it heard first).
+  const bool needs_station = o.capacity > 0 && o.refill == core::RefillMode::kStation;
   m.PublishStatus(false, -1);
   m.WaitFor(
       [&] {
         const bool ready = [&] {
           if (m.camera_reader.matched() < 1 || m.command_writer.matched() < 1) return false;
+          if (needs_station && !m.station.bound()) return false;
           if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
             return m.beacon_writer.matched() >= 1 && m.frame_reader->matched() >= 1;
           }

@@ -61,6 +61,41 @@ class SourceBinding {
   Clock::time_point last_{};
 };
 
+// The tools' guard (monitor, recorder, bridge, topic echo): they subscribe to every topic, so
+// they hold one SourceBinding per node that alone writes a topic -- fire_server (camera, radio
+// frame, fire alert, tick, forest, result) and base_station (grants, info) -- with the same
+// silences as the nodes, and count what they refuse.
+class OwnerBindings {
+ public:
+  using Clock = SourceBinding::Clock;
+  using ParticipantId = SourceBinding::ParticipantId;
+  enum class Owner { kNone, kFireServer, kBaseStation };
+
+  OwnerBindings(std::chrono::milliseconds server_silence,
+                std::chrono::milliseconds station_silence)
+      : server_(server_silence), station_(station_silence) {}
+
+  // Whether a sample from `from` on a topic that `owner` writes may be used. kNone: a topic
+  // that many participants write (agents' topics), always accepted here.
+  bool Accept(Owner owner, const ParticipantId& from, Clock::time_point now) {
+    if (owner == Owner::kNone) return true;
+    SourceBinding& b = owner == Owner::kFireServer ? server_ : station_;
+    const SourceBinding::Verdict v = b.Hear(from, now);
+    if (v == SourceBinding::Verdict::kRebound) ++rebound_;
+    if (SourceBinding::Accepted(v)) return true;
+    ++refused_;
+    return false;
+  }
+  long long refused() const { return refused_; }
+  long long rebound() const { return rebound_; }
+
+ private:
+  SourceBinding server_;
+  SourceBinding station_;
+  long long refused_ = 0;
+  long long rebound_ = 0;
+};
+
 // Which agent id each participant speaks for. An agent process speaks for one id, always the
 // same (a restarted agent is a new participant), so a participant heard speaking for a second
 // id is a forger: from then on everything it sends is dropped (Fast DDS 2.9 cannot ignore a

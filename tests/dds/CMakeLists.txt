@@ -74,6 +74,7 @@ set(dds_multiprocess_tests
   MadqnLaunchWithAnotherULimitMatchesSim
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing
+  HostileFloodWithDirectRadioChangesNothing
 )
 foreach(name ${dds_multiprocess_tests})
   add_test(NAME DdsRuntime.${name}

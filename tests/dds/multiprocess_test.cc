@@ -494,13 +494,10 @@ TEST(DdsRuntime, RogueCommandsChangeNothing) {
 // the run ends. Every node binds each topic to its owner (the roster, dds::SourceBinding), so
 // the launched episode still ends with the in-process digest, nobody is driven out (no exit,
 // no respawn) and the forgeries are counted as rejections.
-TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) {
-  // Unlimited tanks: with capacity 2 (agents asking for refills) about 3 runs in 8 stalled at
-  // one refill wait per step -- an agent did not apply a grant the station sent it while the
-  // flood ran -- which is not explained yet (docs/security.md).
-  const World w{4, 0, 7};
-  const int domain = 213;
-  const std::string dir = testing::TestDir("hostile");
+// `radio`: relay (fire_server collects the beacons) or direct (agents hear each other's).
+void FloodEveryTopic(const std::string& radio, int domain) {
+  const World w{4, 2, 7};  // limited tanks: refill requests and grants are flooded too
+  const std::string dir = testing::TestDir("hostile-" + radio);
   Observer observer(domain);  // the honest clock: the rogue forges ticks too
   dds::ParticipantOptions ro;
   ro.domain_id = domain;
@@ -524,10 +521,15 @@ TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) {
   dds::Writer<msg::RefillRequest> requests(rogue, dds::kRefillRequestTopic, dds::kRefillQos);
   dds::Writer<msg::RobotPose> poses(rogue, dds::kPoseTopic, dds::kPoseQos);
 
+  // A tool binds fire_server's topics as the agents do: the first result it shows is the run's,
+  // not one of the rogue's many (f 1, no digest).
+  Process echo({BinDir() + "/firefleet", "topic", "echo", dds::kResultTopic, "--count", "1",
+                "--domain", std::to_string(domain)},
+               dir + "/echo.log");
   Process launch({BinDir() + "/firefleet", "launch", "--forest", "20", "--fires", "2", "--agents",
                   std::to_string(w.agents), "--capacity", std::to_string(w.capacity), "--seed",
-                  std::to_string(w.seed), "--domain", std::to_string(domain), "--quiet", "--logs",
-                  dir, "--json", dir + "/launch.json"},
+                  std::to_string(w.seed), "--radio", radio, "--domain", std::to_string(domain),
+                  "--quiet", "--logs", dir, "--json", dir + "/launch.json"},
                  dir + "/launch.log");
   ASSERT_GE(observer.WaitForTau(1, 90000), 1) << launch.log();
 
@@ -613,13 +615,29 @@ TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) {
   ExpectSameEpisode(j, InProcess(w));
   EXPECT_TRUE(j.at("exits").empty()) << j.at("exits").dump();
   EXPECT_GT(j.at("rejected").get<int>(), 0);
-  for (const char* reason : {"not_owner", "future_tau"}) {
+  ASSERT_TRUE(echo.Wait(10000)) << echo.log();
+  {
+    std::istringstream lines(echo.log());
+    std::string line, shown;
+    while (std::getline(lines, line)) {
+      if (!line.empty() && line[0] == '{') shown = line;
+    }
+    ASSERT_FALSE(shown.empty()) << echo.log();
+    const nlohmann::json r = nlohmann::json::parse(shown);
+    EXPECT_EQ(r.at("forest_digest"), j.at("forest_digest")) << shown;
+    EXPECT_NE(echo.log().find("not from the topic's owner"), std::string::npos) << echo.log();
+  }
+  // fire_server's own rejections (the relay also checks the beacons' steps).
+  std::vector<const char*> reasons = {"not_owner"};
+  if (radio == "relay") reasons.push_back("future_tau");
+  for (const char* reason : reasons) {
     EXPECT_NE(j.at("rejects").get<std::string>().find(reason), std::string::npos)
         << reason << " not in " << j.at("rejects");
   }
   // fire_server and base_station caught the rogue speaking for a second agent id and dropped
-  // everything it sent from then on.
-  EXPECT_EQ(j.at("events").value("banned", 0), 2) << j.at("events").dump();
+  // everything it sent from then on; with direct radio every agent did too (beacons).
+  EXPECT_EQ(j.at("events").value("banned", 0), radio == "direct" ? 2 + w.agents : 2)
+      << j.at("events").dump();
   // Each node reports what it refused, by reason, in the launch JSON.
   const nlohmann::json& node_rejects = j.at("node_rejects");
   EXPECT_EQ(node_rejects.size(), static_cast<std::size_t>(w.agents + 2)) << node_rejects.dump();
@@ -636,6 +654,10 @@ TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) {
     EXPECT_NE(log.find("not_owner"), std::string::npos) << "agent " << k << ": " << log;
   }
 }
+
+TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) { FloodEveryTopic("relay", 213); }
+
+TEST(DdsRuntime, HostileFloodWithDirectRadioChangesNothing) { FloodEveryTopic("direct", 200); }
 
 }  // namespace
 }  // namespace firefleet

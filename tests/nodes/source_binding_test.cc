@@ -60,5 +60,27 @@ TEST(ClaimTable, AParticipantSpeakingForASecondIdIsBannedForGood) {
   EXPECT_EQ(c.Claim(P(9), 3), ClaimTable::Verdict::kOk);
 }
 
+TEST(OwnerBindings, EachOwnerIsBoundApartAndAgentTopicsAreOpen) {
+  using O = OwnerBindings::Owner;
+  OwnerBindings o(milliseconds(1000), milliseconds(10000));
+  // fire_server's participant is heard first on its topics, the station's on its own.
+  EXPECT_TRUE(o.Accept(O::kFireServer, P(1), t0));
+  EXPECT_TRUE(o.Accept(O::kBaseStation, P(2), t0));
+  // A rogue on either: refused; the station may not speak for fire_server either.
+  EXPECT_FALSE(o.Accept(O::kFireServer, P(9), t0 + milliseconds(10)));
+  EXPECT_FALSE(o.Accept(O::kBaseStation, P(9), t0 + milliseconds(10)));
+  EXPECT_FALSE(o.Accept(O::kFireServer, P(2), t0 + milliseconds(20)));
+  // Agents' topics are written by many participants: not bound here.
+  EXPECT_TRUE(o.Accept(O::kNone, P(9), t0 + milliseconds(30)));
+  EXPECT_EQ(o.refused(), 3);
+  // fire_server silent for 1 s (a restart): its new participant takes the topics; the station,
+  // with its 10 s silence, is still bound.
+  EXPECT_TRUE(o.Accept(O::kFireServer, P(3), t0 + milliseconds(1100)));
+  EXPECT_FALSE(o.Accept(O::kBaseStation, P(3), t0 + milliseconds(1100)));
+  EXPECT_FALSE(o.Accept(O::kFireServer, P(1), t0 + milliseconds(1200)));
+  EXPECT_EQ(o.rebound(), 1);
+  EXPECT_EQ(o.refused(), 5);
+}
+
 }  // namespace
 }  // namespace firefleet::dds

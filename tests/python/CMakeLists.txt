@@ -21,7 +21,9 @@ foreach(name IN LISTS python_tests)
               "${Python3_EXECUTABLE} cannot import pytest and numpy (apt-get install python3-pytest python3-numpy)")
     set_tests_properties(Python.${name} PROPERTIES WILL_FAIL ON)
   endif()
+  # pytest exits 5 when a module skipped itself whole (torch_example_test without torch, an
+  # optional package of 232 others): ctest reports that as skipped, not passed nor failed.
   set_tests_properties(Python.${name} PROPERTIES
-    TIMEOUT 300 LABELS python
+    TIMEOUT 300 LABELS python SKIP_RETURN_CODE 5
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FIREFLEET_BIN=${CMAKE_BINARY_DIR}/bin;FIREFLEET_SOURCE_ROOT=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()

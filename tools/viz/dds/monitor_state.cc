@@ -249,6 +249,7 @@ std::string MonitorState::Screen(double now_s) const {
                 "undecodable %lld",
                 static_cast<long long>(tick_gaps_), static_cast<long long>(camera_gaps()),
                 static_cast<long long>(beacon_gaps()), static_cast<long long>(undecodable_));
+  if (not_owner_ > 0) out += Format("  not from the owner %lld", not_owner_);
   if (result_) {
     out += Format("  server rejected %u  missed commands %u", result_->rejected(),
                   result_->missed_commands());

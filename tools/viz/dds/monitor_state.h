@@ -29,6 +29,8 @@ class MonitorState {
   void OnSample(int topic, const std::vector<std::uint8_t>& cdr, double now_s);
   // Matched writers per topic, as the DDS readers report them (shown beside the counters).
   void SetMatched(int topic, int writers);
+  // Samples the tap dropped because they did not come from the topic's owner (TopicTap).
+  void SetNotOwner(long long n) { not_owner_ = n; }
 
   // The screen at `now_s`: lines of text, with ANSI colour codes when options.colour.
   std::string Screen(double now_s) const;
@@ -68,6 +70,7 @@ class MonitorState {
   double station_at_ = -1;
   std::int64_t tick_gaps_ = 0;
   std::int64_t undecodable_ = 0;
+  long long not_owner_ = 0;
   std::vector<std::int64_t> samples_;
   std::vector<int> matched_;
   // Steps per second over a sliding window of (time, tau) pairs.

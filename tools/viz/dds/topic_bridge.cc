@@ -149,10 +149,34 @@ int TopicIndex(const std::string& name) {
   return -1;
 }
 
-TopicTap::TopicTap(dds::Participant& participant, int depth, const std::vector<int>& only) {
+namespace {
+
+dds::OwnerBindings::Owner OwnerOf(const std::string& topic) {
+  using O = dds::OwnerBindings::Owner;
+  for (const char* t : {dds::kCameraTopic, dds::kRadioFrameTopic, dds::kFireAlertTopic,
+                        dds::kTickTopic, dds::kForestTopic, dds::kResultTopic}) {
+    if (topic == t) return O::kFireServer;
+  }
+  if (topic == dds::kRefillGrantTopic || topic == dds::kStationInfoTopic) return O::kBaseStation;
+  return O::kNone;
+}
+
+}  // namespace
+
+TopicTap::TopicTap(dds::Participant& participant, int depth, const std::vector<int>& only,
+                   bool any_source)
+    : any_source_(any_source), owners_(dds::kServerSilence, dds::kStationSilence) {
   ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
     const int index = static_cast<int>(channels_.size());
-    if (!only.empty() && std::find(only.begin(), only.end(), index) == only.end()) {
+    owner_of_.push_back(OwnerOf(name));
+    const bool wanted = only.empty() || std::find(only.begin(), only.end(), index) != only.end();
+    // The owners' keep-alives (fire_server's tick, base_station's info) bind their topics even
+    // when only another of them is shown: without them `topic echo` of the result would bind
+    // whoever sent a result first.
+    const bool keep_alive = !any_source && (std::string(name) == dds::kTickTopic ||
+                                            std::string(name) == dds::kStationInfoTopic);
+    bind_only_.push_back(!wanted && keep_alive);
+    if (!wanted && !keep_alive) {
       channels_.push_back(nullptr);
       return;
     }
@@ -164,9 +188,28 @@ TopicTap::TopicTap(dds::Participant& participant, int depth, const std::vector<i
 TopicTap::~TopicTap() = default;
 
 int TopicTap::Drain(const Sink& sink) {
+  const Sink owned = [&](int topic, const std::array<std::uint8_t, 16>& writer,
+                         const std::vector<std::uint8_t>& cdr) {
+    dds::OwnerBindings::ParticipantId from;
+    std::copy_n(writer.begin(), from.size(), from.begin());  // the GUID prefix
+    if (owners_.Accept(owner_of_[topic], from, dds::OwnerBindings::Clock::now())) {
+      sink(topic, writer, cdr);
+    }
+  };
+  const Sink bind_only = [&](int topic, const std::array<std::uint8_t, 16>& writer,
+                             const std::vector<std::uint8_t>&) {
+    dds::OwnerBindings::ParticipantId from;
+    std::copy_n(writer.begin(), from.size(), from.begin());
+    owners_.Accept(owner_of_[topic], from, dds::OwnerBindings::Clock::now());
+  };
   int n = 0;
   for (size_t i = 0; i < channels_.size(); ++i) {
-    if (channels_[i]) n += channels_[i]->Drain(static_cast<int>(i), sink);
+    if (!channels_[i]) continue;
+    if (bind_only_[i]) {
+      channels_[i]->Drain(static_cast<int>(i), bind_only);
+    } else {
+      n += channels_[i]->Drain(static_cast<int>(i), any_source_ ? sink : owned);
+    }
   }
   return n;
 }

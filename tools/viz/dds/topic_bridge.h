@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "runtime/dds/participant.h"
+#include "runtime/dds/source_binding.h"
 #include "runtime/dds/topics.h"
 
 namespace firefleet::viz {
@@ -29,13 +30,17 @@ int TopicIndex(const std::string& name);
 
 class Channel;
 
-// Subscribes to every topic. Readers notify the participant's waker on data.
+// Subscribes to every topic. Readers notify the participant's waker on data. Samples on the
+// topics only fire_server or base_station writes are passed on only from the participant each is
+// bound to (dds::OwnerBindings, as the agents do); the others are dropped and counted.
 class TopicTap {
  public:
   // `depth` is the per-instance history of each reader (deep, so that a slow drain loses
   // nothing); reliability and durability follow each topic's QoS. A non-empty `only` subscribes
-  // to those topic indices alone (firefleet topic echo).
-  TopicTap(dds::Participant& participant, int depth, const std::vector<int>& only = {});
+  // to those topic indices alone (firefleet topic echo). `any_source` passes every sample on,
+  // forged or not (a forensic look at the wire).
+  TopicTap(dds::Participant& participant, int depth, const std::vector<int>& only = {},
+           bool any_source = false);
   ~TopicTap();
 
   // Takes every pending sample of every topic and calls `sink(topic, writer_guid, cdr)` for
@@ -45,9 +50,15 @@ class TopicTap {
   int Drain(const Sink& sink);
   // Writers currently matched on topic `topic`.
   int matched(int topic) const;
+  // Samples dropped because they did not come from the topic's owner.
+  long long refused() const { return owners_.refused(); }
 
  private:
   std::vector<std::unique_ptr<Channel>> channels_;
+  std::vector<dds::OwnerBindings::Owner> owner_of_;  // per topic index
+  std::vector<bool> bind_only_;  // a keep-alive read only to bind its owner (not in `only`)
+  bool any_source_;
+  dds::OwnerBindings owners_;
 };
 
 // Publishes stored samples on every topic.
