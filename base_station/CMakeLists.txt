@@ -3,7 +3,7 @@ add_library(firefleet_base_station
   base_station.cc
 )
 target_link_libraries(firefleet_base_station
-  PUBLIC firefleet_core firefleet_dds firefleet_events)
+  PUBLIC firefleet_core firefleet_dds firefleet_events firefleet_cli)
 
 add_executable(base_station
   main.cc

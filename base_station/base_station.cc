@@ -1,4 +1,5 @@
 #include "base_station/base_station.h"
+#include "runtime/cli/log.h"
 
 #include <algorithm>
 #include <chrono>
@@ -71,7 +72,7 @@ struct BaseStation::Impl {
   bool FromAgent(std::uint32_t id, const dds::SampleMeta& meta) {
     const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
-      std::fprintf(stderr,
+      cli::Log(cli::LogLevel::kWarn,
                    "base_station: a participant spoke for agent %u after speaking for another "
                    "agent: a forger; everything it sends is dropped from now on\n", id);
       events.Emit("banned", {{"agent", id}});

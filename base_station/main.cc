@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "base_station/base_station.h"
+#include "runtime/cli/log.h"
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/dds/dds_options.h"
 #include "runtime/dds/stop_signal.h"
@@ -10,6 +11,7 @@
 namespace {
 
 namespace po = boost::program_options;
+namespace cli = firefleet::cli;
 using firefleet::base_station::BaseStation;
 using firefleet::base_station::BaseStationOptions;
 
@@ -25,6 +27,7 @@ int Main(int argc, char** argv) {
           vm)) {
     return 0;
   }
+  cli::SetLogLevel(cli::ParseLogLevel(c.log_level));
   BaseStationOptions o;
   o.position = {c.station_x, c.station_y};
   o.capacity = c.capacity;
@@ -37,7 +40,7 @@ int Main(int argc, char** argv) {
   const auto stats = station.Run(stop.flag());
   firefleet::events::EventLog(o.events, "base_station")
       .Emit("rejects", {{"total", stats.rejected}, {"by_reason", station.RejectSummary()}});
-  std::fprintf(stderr, "base_station: %u granted, %u refused, %u repeated; rejected: %s\n",
+  cli::Log(cli::LogLevel::kInfo, "base_station: %u granted, %u refused, %u repeated; rejected: %s\n",
                stats.granted, stats.refused, stats.repeated, station.RejectSummary().c_str());
   return 0;
 }

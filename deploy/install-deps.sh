@@ -11,7 +11,7 @@ packages=(
   # numerics, CLI, JSON
   libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
   # pictures and recordings
-  libcairo2-dev libpng-dev libsqlite3-dev
+  libcairo2-dev libpng-dev libsqlite3-dev fonts-dejavu-core
   # MCAP recordings (chunk compression) and the Foxglove WebSocket bridge
   libzstd-dev liblz4-dev libwebsocketpp-dev
   # tests and benchmarks

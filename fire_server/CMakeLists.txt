@@ -12,7 +12,7 @@ add_library(firefleet_fire_server
   fire_server.cc
 )
 target_link_libraries(firefleet_fire_server
-  PUBLIC firefleet_fire_server_parts firefleet_core firefleet_robots firefleet_dds
+  PUBLIC firefleet_fire_server_parts firefleet_core firefleet_robots firefleet_dds firefleet_cli
          firefleet_events)
 
 add_executable(fire_server

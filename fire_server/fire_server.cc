@@ -1,4 +1,5 @@
 #include "fire_server/fire_server.h"
+#include "runtime/cli/log.h"
 
 #include <algorithm>
 #include <chrono>
@@ -106,7 +107,7 @@ struct FireServer::Impl {
   // The roster's verdict on an agent heard from its owner (events and the log line).
   void TakeBack(int id, const char* how) {
     if (!roster.TakeBack(id, Clock::now())) return;
-    std::fprintf(stderr, "fire_server: agent %d is back (tau %lld, %s)\n", id,
+    cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d is back (tau %lld, %s)\n", id,
                  static_cast<long long>(tau), how);
     events.Emit("taken_back", {{"agent", id}, {"episode", episode}, {"tau", tau}, {"how", how}});
   }
@@ -118,7 +119,7 @@ struct FireServer::Impl {
       case dds::ClaimTable::Verdict::kOk:
         return true;
       case dds::ClaimTable::Verdict::kCaught:
-        std::fprintf(stderr,
+        cli::Log(cli::LogLevel::kWarn,
                      "fire_server: a participant spoke for agent %d after speaking for another "
                      "agent: a forger; everything it sends is dropped from now on\n", id);
         events.Emit("banned", {{"agent", id}, {"topic", topic}, {"tau", tau}});
@@ -214,7 +215,7 @@ struct FireServer::Impl {
           stalled = true;
           if (!w.warned_no_pose) {
             w.warned_no_pose = true;
-            std::fprintf(stderr,
+            cli::Log(cli::LogLevel::kWarn,
                          "fire_server: agent %d sent no robot pose for %d ms (tau %lld); not "
                          "waiting for its arrival (is it running --vehicle unicycle?)\n",
                          k, options.agent_timeout_ms, static_cast<long long>(tau));
@@ -281,11 +282,11 @@ struct FireServer::Impl {
         continue;
       }
       if (out.rejoined) {
-        std::fprintf(stderr, "fire_server: agent %d rejoined from a new participant\n", id);
+        cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d rejoined from a new participant\n", id);
         events.Emit("rejoined", {{"agent", id}, {"episode", episode}, {"tau", tau}});
       }
       if (out.taken_back) {
-        std::fprintf(stderr, "fire_server: agent %d is back (tau %lld, its status)\n", id,
+        cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d is back (tau %lld, its status)\n", id,
                      static_cast<long long>(tau));
         events.Emit("taken_back",
                     {{"agent", id}, {"episode", episode}, {"tau", tau}, {"how", "its status"}});
@@ -438,7 +439,7 @@ struct FireServer::Impl {
       core::RestoreCheckpoint(*resume, world);
       tau = world.tau();
       out->resumed_tau = tau;
-      std::fprintf(stderr, "fire_server: episode %u resumed from %s at t %d, tau %lld\n", episode,
+      cli::Log(cli::LogLevel::kInfo, "fire_server: episode %u resumed from %s at t %d, tau %lld\n", episode,
                    options.checkpoint.c_str(), world.t(), static_cast<long long>(tau));
       events.Emit("resumed", {{"episode", episode}, {"t", world.t()}, {"tau", tau}});
     } else {
@@ -456,7 +457,7 @@ struct FireServer::Impl {
     out->joined = WaitForAgents(stop);
     out->discovery_s = SecondsSince(join_start);
     if (options.progress || out->joined < world.num_agents()) {
-      std::fprintf(stderr, "fire_server: episode %u (seed %llu): %d/%d agents ready after %.2f s\n",
+      cli::Log(cli::LogLevel::kInfo, "fire_server: episode %u (seed %llu): %d/%d agents ready after %.2f s\n",
                    episode, static_cast<unsigned long long>(seed), out->joined, world.num_agents(),
                    out->discovery_s);
     }
@@ -484,7 +485,7 @@ struct FireServer::Impl {
     }
     for (const int k : roster.GiveUpSilent(Clock::now(),
                                            std::chrono::milliseconds(options.agent_timeout_ms))) {
-      std::fprintf(stderr,
+      cli::Log(cli::LogLevel::kWarn,
                    "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n", k,
                    options.agent_timeout_ms, static_cast<long long>(tau));
       events.Emit("given_up", {{"agent", k}, {"episode", episode}, {"tau", tau}});
@@ -499,12 +500,12 @@ struct FireServer::Impl {
       cmds += roster.alive(k) ? (roster.has_command(k) ? 'C' : '-') : 'x';
       beacons += relay && relay->has_beacon(k) ? 'B' : '-';
     }
-    std::fprintf(stderr, "tracestep %lld %.1f ms cmds %s beacons %s\n",
+    cli::Log(cli::LogLevel::kInfo, "tracestep %lld %.1f ms cmds %s beacons %s\n",
                  static_cast<long long>(tau), 1e3 * SecondsSince(step_start), cmds.c_str(),
                  beacons.c_str());
     for (int k = 0; k < agents(); ++k) {
       const core::Vec2i d = core::Delta(decisions[static_cast<std::size_t>(k)].move);
-      std::fprintf(stderr, "trace %lld %d %d %d %d\n", static_cast<long long>(tau), k, d.x, d.y,
+      cli::Log(cli::LogLevel::kInfo, "trace %lld %d %d %d %d\n", static_cast<long long>(tau), k, d.x, d.y,
                    decisions[static_cast<std::size_t>(k)].drop ? 1 : 0);
     }
   }
@@ -520,16 +521,18 @@ struct FireServer::Impl {
     if (stop.load()) return std::nullopt;
     std::vector<core::Vec2i> cells = tracker->EndStep(world.poses(), timed_out);
     if (timed_out) {
-      std::fprintf(stderr, "fire_server: step %lld ended on the arrival timeout (%.1f s):",
-                   static_cast<long long>(tau), tracker->StepTime());
+      std::string line;
       for (int k = 0; k < world.num_agents(); ++k) {
         if (cells[k] == targets[k]) continue;
         const auto& p = tracker->latest(k);
-        std::fprintf(stderr, " agent %d at (%.3f, %.3f) cell (%d, %d) not in (%d, %d);", k,
-                     p ? p->pose.x : 0.0, p ? p->pose.y : 0.0, cells[k].x, cells[k].y,
-                     targets[k].x, targets[k].y);
+        char part[160];
+        std::snprintf(part, sizeof(part), " agent %d at (%.3f, %.3f) cell (%d, %d) not in (%d, %d);",
+                      k, p ? p->pose.x : 0.0, p ? p->pose.y : 0.0, cells[k].x, cells[k].y,
+                      targets[k].x, targets[k].y);
+        line += part;
       }
-      std::fprintf(stderr, "\n");
+      cli::Log(cli::LogLevel::kWarn, "fire_server: step %lld ended on the arrival timeout (%.1f s):%s",
+               static_cast<long long>(tau), tracker->StepTime(), line.c_str());
     }
     return cells;
   }
@@ -596,7 +599,7 @@ struct FireServer::Impl {
         SaveCheckpoint(world, seed);  // a completed model update survives a server crash
         forest_writer.Write(dds::ToForestFrame(episode, tau, world.forest()));
         if (options.progress && (world.t() % 10 == 0 || world.Done())) {
-          std::fprintf(stderr,
+          cli::Log(cli::LogLevel::kInfo,
                        "fire_server: episode %u  t %4d  tau %6lld  on fire %4d  healthy %.4f  "
                        "%.0f steps/s\n",
                        episode, world.t(), static_cast<long long>(tau), world.forest().on_fire(),

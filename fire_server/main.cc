@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fire_server/fire_server.h"
+#include "runtime/cli/log.h"
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/core/check.h"
 #include "runtime/core/robots/arena.h"
@@ -15,6 +16,7 @@
 namespace {
 
 namespace po = boost::program_options;
+namespace cli = firefleet::cli;
 using firefleet::fire_server::FireServer;
 using firefleet::fire_server::FireServerOptions;
 
@@ -31,6 +33,7 @@ int Main(int argc, char** argv) {
           vm)) {
     return 0;
   }
+  cli::SetLogLevel(cli::ParseLogLevel(c.log_level));
   firefleet::cli::CommonOptions& world = c.world;
   firefleet::cli::FinishWorldOptions(world);
   FireServerOptions o;
@@ -108,7 +111,7 @@ int Main(int argc, char** argv) {
                         {"stopped", stop.stop()}};
   firefleet::cli::WriteJson(out, world.json);
   if (stop.stop()) {
-    std::fprintf(stderr, "fire_server: stopped by signal after %zu episode(s)\n", episodes.size());
+    cli::Log(cli::LogLevel::kInfo, "fire_server: stopped by signal after %zu episode(s)\n", episodes.size());
     return 130;
   }
   return 0;

@@ -122,6 +122,7 @@ struct CampaignOptions {
   bool discovery_server = false;  // every lab cell discovers through a Discovery Server
   int tau_period_ms = 0;  // paced cells (0 = lock-step)
   std::string radio = "relay";
+  bool quiet = false;  // no per-cell progress lines
 };
 
 // One finished cell.
@@ -612,6 +613,7 @@ int RunCampaign(int argc, char** argv) {
       ("work-dir", po::value(&o.work_dir)->default_value(o.work_dir),
        "logs and JSON of every cell")
       ("domain", po::value(&o.domain)->default_value(o.domain), "DDS domain id of the cells")
+      ("quiet", po::bool_switch(&o.quiet), "no per-cell progress lines on stderr")
       ("lab", po::bool_switch(&o.lab),
        "run every cell with each process on its own virtual host (deploy/faultlab/lab.sh)")
       ("discovery-server", po::bool_switch(&o.discovery_server),
@@ -664,9 +666,9 @@ int RunCampaign(int argc, char** argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (long long seed : seeds) {
     for (const Cell& cell : cells) {
-      std::fprintf(stderr, "campaign: seed %lld cell %s ...\n", seed, cell.name.c_str());
+      if (!o.quiet) std::fprintf(stderr, "campaign: seed %lld cell %s ...\n", seed, cell.name.c_str());
       const CellResult r = RunCell(o, cell, seed);
-      std::fprintf(stderr,
+      if (!o.quiet) std::fprintf(stderr,
                    "campaign: seed %lld cell %-14s completed %s  steps lost %lld  f %.4f (fault-free "
                    "%.4f)  digest %s  stalls %d  crashes %d  %.1f s\n",
                    seed, cell.name.c_str(), r.completed ? "yes" : "NO", r.steps_lost, r.f, r.f_ref,

@@ -13,11 +13,12 @@ int RunEval(int argc, char** argv) {
   CommonOptions o;
   int episodes = 1000;
   int threads = 0;
+  bool quiet = false;
   po::options_description desc("eval options");
   AddWorldOptions(desc, o);
   desc.add_options()("episodes,n", po::value(&episodes)->default_value(1000),
                      "episodes (seeds seed .. seed + N - 1)")(
-      "threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)");
+      "threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
                         "usage: firefleet eval [options]\n"
@@ -31,7 +32,7 @@ int RunEval(int argc, char** argv) {
   core::PolicyFactory factory;
   if (o.world.agents > 0) factory = core::MakePolicyFactory(o.policy, o.model);
 
-  Progress progress("eval", episodes);
+  Progress progress("eval", episodes, quiet);
   const core::EvalSummary s =
       core::Evaluate(o.world, factory, static_cast<std::uint64_t>(o.seed), episodes, threads,
                      [&](int done, int total) {

@@ -37,6 +37,7 @@ int RunRecord(int argc, char** argv) {
   int chunk_kb = 1024;
   std::string arena_file;
   double pose_hz = 10.0;
+  bool quiet_lines = false;
   po::options_description desc("record options");
   viz::AddParticipantOptions(desc, dds_options);
   // clang-format off
@@ -62,7 +63,8 @@ int RunRecord(int argc, char** argv) {
        "the recording for `render --projector`")
       ("pose-hz", po::value(&pose_hz)->default_value(10.0),
        "keep at most this many robot poses per robot and simulated second, plus every pose that "
-       "starts a step or a goal (0 = keep every pose)");
+       "starts a step or a goal (0 = keep every pose)")
+      ("quiet", po::bool_switch(&quiet_lines), "no status lines on stderr (errors still are)");
   // clang-format on
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
@@ -176,8 +178,10 @@ int RunRecord(int argc, char** argv) {
       }
     }
   };
-  std::fprintf(stderr, "record: domain %d -> %s (%zu topics)\n", dds_options.domain_id,
-               out.c_str(), topics.size());
+  if (!quiet_lines) {
+    std::fprintf(stderr, "record: domain %d -> %s (%zu topics)\n", dds_options.domain_id,
+                 out.c_str(), topics.size());
+  }
   while (!stop.stop()) {
     const std::uint64_t seen = participant.waker().generation();
     tap.Drain(sink);
@@ -186,7 +190,7 @@ int RunRecord(int argc, char** argv) {
       commit();
       last_commit = now;
     }
-    if (now - last_report >= std::chrono::seconds(2)) {
+    if (!quiet_lines && now - last_report >= std::chrono::seconds(2)) {
       std::fprintf(stderr, "record: %lld samples, %.1f s\n", static_cast<long long>(samples()),
                    std::chrono::duration<double>(now - start).count());
       last_report = now;

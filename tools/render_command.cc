@@ -20,12 +20,20 @@
 namespace firefleet::tools {
 namespace {
 
-// The GIF shows only recent paths unless --trail was given: whole paths of a long episode
-// cover the lattice.
+// Paths are short unless --trail was given: whole paths of a long episode cover the lattice.
+// The PNG shows the last viz::kAutoTrailUpdates model updates, the GIF the last 6 frames.
 viz::RenderOptions GifRenderOptions(viz::RenderOptions o, const po::variables_map& vm,
                                     const viz::GifOptions& anim) {
-  if (!vm.count("trail") || vm["trail"].defaulted()) o.trail_steps = 6 * anim.steps_per_frame;
+  if (!vm.count("trail")) o.trail_steps = 6 * anim.steps_per_frame;
   return o;
+}
+
+// The header's first line: the settings of the run, as a recording of it gives them (so that
+// both draw the same picture).
+std::string SettingsTitle(const CommonOptions& o) {
+  const core::WorldConfig& w = o.world;
+  return viz::SettingsTitle(o.policy, w.agents, "seed " + std::to_string(o.seed), w.forest.height,
+                            w.forest.width, w.fires);
 }
 
 // The projector view of a recording: `arena_file`, or the arena the recorder stored.
@@ -96,9 +104,9 @@ int RunRender(int argc, char** argv) {
       ("delay-cs", po::value(&anim.delay_cs)->default_value(8), "GIF frame time, 1/100 s")
       ("tau", po::value(&at_tau), "draw the PNG at this agent step instead of the end")
       ("no-trajectories", po::bool_switch(&no_trajectories), "do not draw the agents' paths")
-      ("trail", po::value(&render.trail_steps)->default_value(0),
+      ("trail", po::value(&render.trail_steps),
        "draw only the last N agent steps of each path (0 = the whole path; default: the PNG "
-       "shows the whole path, the GIF the last 6 model updates)")
+       "shows the last 4 model updates, the GIF the last 6 frames)")
       ("title", po::value(&title), "header text (default: the options of the run)")
       ("recording", po::value(&recording),
        "draw an episode of this recording (firefleet record) instead of running one")
@@ -122,7 +130,9 @@ int RunRender(int argc, char** argv) {
                         "usage: firefleet render [options] --png FILE --gif FILE\n"
                         "Runs one episode in-process (the world options as for `sim`) and draws "
                         "it: healthy green,\nburning red, burnt black, UAVs as numbered circles "
-                        "with their paths, the station as a square.\n"
+                        "with their recent paths, the station as a square;\nthe header gives the "
+                        "settings, the clock and the outcome, a key and cell coordinates explain "
+                        "the rest.\n"
                         "       firefleet render --recording FILE --arena ARENA.ini --png FILE "
                         "--gif FILE\n"
                         "Draws a recorded robot run as the projector view: the forest on the "
@@ -137,7 +147,8 @@ int RunRender(int argc, char** argv) {
   if (!vm.count("frame-steps")) anim.steps_per_frame = o.world.u_limit;
   render.trajectories = !no_trajectories;
   FIREFLEET_THROW_UNLESS(episode >= -1, "--episode must be >= 0, got ", episode);
-  FIREFLEET_THROW_UNLESS(render.trail_steps >= 0, "--trail must be >= 0, got ", render.trail_steps);
+  FIREFLEET_THROW_UNLESS(!vm.count("trail") || render.trail_steps >= 0, "--trail must be >= 0, got ",
+                         render.trail_steps);
   FIREFLEET_THROW_UNLESS(render.cell_px >= 2 && render.cell_px <= 64, "--cell-px must be 2..64, got ",
                          render.cell_px);
 
@@ -181,13 +192,7 @@ int RunRender(int argc, char** argv) {
   const core::EpisodeResult r = core::RunEpisode(o.world, static_cast<std::uint64_t>(o.seed),
                                                  policy.get(), &trace);
   viz::EpisodeView view = viz::ViewOfTrace(trace, o.world.u_limit);
-  if (title.empty()) {
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), "seed %lld  %d UAVs  %s", o.seed, o.world.agents,
-                  o.policy.c_str());
-    title = buf;
-  }
-  view.title = title;
+  view.title = title.empty() ? SettingsTitle(o) : title;
 
   std::printf("seed: %llu\nf: %.4f\nt_final: %d\ntau_final: %lld\nforest_digest: %s\n",
               static_cast<unsigned long long>(r.seed), r.f, r.t_final,

@@ -29,11 +29,12 @@ int RunRobotsEval(int argc, char** argv) {
   CommonOptions o;
   RobotsOptions robots;
   int episodes = 200;
+  bool quiet = false;
   po::options_description desc("robots-eval options");
   AddWorldOptions(desc, o);
   AddRobotsOptions(desc, robots);
   desc.add_options()("episodes,n", po::value(&episodes)->default_value(200),
-                     "episodes (seeds seed .. seed + N - 1)");
+                     "episodes (seeds seed .. seed + N - 1)")("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
                         "usage: firefleet robots-eval --arena FILE [options]\n"
@@ -60,7 +61,7 @@ int RunRobotsEval(int argc, char** argv) {
   long long reachable_timeouts = 0;
   std::vector<long long> by_sharing(o.world.agents + 1, 0);
   std::vector<long long> timeouts_by_sharing(o.world.agents + 1, 0);
-  Progress progress("robots-eval", episodes);
+  Progress progress("robots-eval", episodes, quiet);
   const double start = NowSeconds();
   for (int e = 0; e < episodes; ++e) {
     const auto seed = static_cast<std::uint64_t>(o.seed + e);

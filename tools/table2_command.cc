@@ -66,6 +66,7 @@ int RunTable2(int argc, char** argv) {
   std::string model;
   std::string json;
   bool skip_station = false;
+  bool quiet = false;
   po::options_description desc("table2 options");
   // clang-format off
   desc.add_options()
@@ -75,7 +76,8 @@ int RunTable2(int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(0), "first seed of every cell")
       ("threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")
       ("no-station-rows", po::bool_switch(&skip_station), "skip the extra refill: station rows")
-      ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)");
+      ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)")
+      ("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
   // clang-format on
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
@@ -110,7 +112,7 @@ int RunTable2(int argc, char** argv) {
   }
 
   const int total = static_cast<int>(rows.size() * policies.size()) * episodes;
-  Progress progress("table2", total);
+  Progress progress("table2", total, quiet);
   int finished = 0;
   nlohmann::json cells = nlohmann::json::array();
   std::printf("%-4s %6s %5s %4s %-8s %-9s | %-20s | %-20s\n", "exp", "agents", "fires", "cap",

@@ -13,6 +13,7 @@ add_library(firefleet_uav_agent
 )
 target_link_libraries(firefleet_uav_agent
   PUBLIC firefleet_uav_agent_parts firefleet_core firefleet_robots firefleet_dds firefleet_events
+    firefleet_cli
   PRIVATE firefleet_learning)
 
 add_executable(uav_agent

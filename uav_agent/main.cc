@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/log.h"
 #include "runtime/core/check.h"
 #include "runtime/core/robots/arena.h"
 #include "runtime/dds/dds_options.h"
@@ -13,6 +14,7 @@
 namespace {
 
 namespace po = boost::program_options;
+namespace cli = firefleet::cli;
 using firefleet::uav_agent::UavAgent;
 using firefleet::uav_agent::UavAgentOptions;
 
@@ -29,6 +31,7 @@ int Main(int argc, char** argv) {
           vm)) {
     return 0;
   }
+  cli::SetLogLevel(cli::ParseLogLevel(c.log_level));
   UavAgentOptions o;
   o.id = c.id;
   o.agents = c.agents;
@@ -69,7 +72,7 @@ int Main(int argc, char** argv) {
   firefleet::events::EventLog(o.events, "uav_agent_" + std::to_string(o.id))
       .Emit("rejects", {{"total", stats.rejected}, {"by_reason", agent.RejectSummary()}});
   if (o.verbose || stats.rejected > 0 || o.vehicle != "lattice") {
-    std::fprintf(stderr,
+    cli::Log(cli::LogLevel::kInfo,
                  "uav_agent %d: %lld steps, %lld stale beacons, %lld refills, %lld hover steps, "
                  "%lld control steps (%lld without every peer's last pose), rejected: %s\n",
                  o.id, static_cast<long long>(stats.steps),

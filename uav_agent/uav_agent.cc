@@ -1,4 +1,5 @@
 #include "uav_agent/uav_agent.h"
+#include "runtime/cli/log.h"
 
 #include <algorithm>
 #include <array>
@@ -198,7 +199,7 @@ struct UavAgent::Impl {
   }
 
   void NoteRebound(const char* node, const char* topic) {
-    std::fprintf(stderr, "uav_agent %d: %s is now another participant (the one before was "
+    cli::Log(cli::LogLevel::kInfo, "uav_agent %d: %s is now another participant (the one before was "
                  "silent; a restart)\n", options.id, node);
     events.Emit("source_rebound", {{"agent", options.id}, {"node", node}, {"topic", topic}});
   }
@@ -512,7 +513,7 @@ struct UavAgent::Impl {
       brain = snap.brain;
       refill.Restore(snap.refill);
       ++rewinds;
-      std::fprintf(stderr, "uav_agent %d: world restarted; replaying from tau %lld (was %lld)\n",
+      cli::Log(cli::LogLevel::kInfo, "uav_agent %d: world restarted; replaying from tau %lld (was %lld)\n",
                    options.id, static_cast<long long>(cam.tau()), static_cast<long long>(last_tau));
       events.Emit("replayed", {{"agent", options.id},
                                {"episode", episode},
@@ -526,7 +527,7 @@ struct UavAgent::Impl {
       refill.Reset();
       peers.StartEpisode(episode, now);
       snapshots.Clear();
-      if (options.verbose) std::fprintf(stderr, "uav_agent %d: episode %u\n", options.id, episode);
+      if (options.verbose) cli::Log(cli::LogLevel::kInfo, "uav_agent %d: episode %u\n", options.id, episode);
     }
   }
 
@@ -556,7 +557,7 @@ struct UavAgent::Impl {
     const Clock::time_point wait_start = Clock::now();
     WaitForBeacons(tau, wait_start + milliseconds(options.beacon_wait_ms), stop);
     if (trace) {
-      std::fprintf(stderr, "agenttrace %d tau %lld beacons %.1f ms frame %d missing %d\n",
+      cli::Log(cli::LogLevel::kInfo, "agenttrace %d tau %lld beacons %.1f ms frame %d missing %d\n",
                    options.id, static_cast<long long>(tau),
                    1e3 * std::chrono::duration<double>(Clock::now() - wait_start).count(),
                    HaveFrameFor(tau) ? 1 : 0, MissingBeacons(tau));
@@ -564,7 +565,7 @@ struct UavAgent::Impl {
     peers.Collect(tau, Clock::now(), &heard);
     stats.stale_beacons += heard.stale;
     for (const int j : heard.dropped) {
-      std::fprintf(stderr, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
+      cli::Log(cli::LogLevel::kWarn, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
                    options.id, j, options.peer_timeout_ms, static_cast<long long>(tau));
       events.Emit("peer_dropped", {{"agent", options.id},
                                    {"peer", j},
@@ -689,7 +690,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
       start + milliseconds(o.join_timeout_ms), stop);
   m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (o.verbose) {
-    std::fprintf(stderr, "uav_agent %d: ready after %.2f s (beacon peers %d/%d)\n", o.id,
+    cli::Log(cli::LogLevel::kInfo, "uav_agent %d: ready after %.2f s (beacon peers %d/%d)\n", o.id,
                  m.stats.discovery_s, m.radio_in->matched(), o.agents - 1);
   }
   m.PublishStatus(true, -1);
@@ -720,7 +721,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
     }
     const Clock::time_point now = Clock::now();
     if (o.idle_timeout_ms > 0 && now - m.last_camera > milliseconds(o.idle_timeout_ms)) {
-      std::fprintf(stderr, "uav_agent %d: no camera image for %d ms, exiting\n", o.id,
+      cli::Log(cli::LogLevel::kWarn, "uav_agent %d: no camera image for %d ms, exiting\n", o.id,
                    o.idle_timeout_ms);
       break;
     }

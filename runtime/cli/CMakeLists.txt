@@ -2,6 +2,7 @@
 # (every tool and node), and with DDS one command-line struct per node that its main binds to
 # and its launchers turn back into argv (ToArgs).
 add_library(firefleet_cli
+  log.cc
   world_options.cc
 )
 target_link_libraries(firefleet_cli

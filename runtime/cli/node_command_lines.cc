@@ -18,6 +18,17 @@ void AppendIfSet(std::vector<std::string>& a, const char* name, const std::strin
   if (!value.empty()) a.insert(a.end(), {name, value});
 }
 
+// --log-level, the same for every node (runtime/cli/log.h).
+void AddLogLevelOption(po::options_description& desc, std::string& level) {
+  desc.add_options()("log-level", po::value(&level)->default_value(level),
+                     "drop log lines below this level: debug, info, warn or error");
+}
+
+// "--log-level LEVEL" unless it is the default, info.
+void AppendLogLevel(std::vector<std::string>& a, const std::string& level) {
+  if (level != "info") a.insert(a.end(), {"--log-level", level});
+}
+
 }  // namespace
 
 // ---- fire_server ------------------------------------------------------------------------------
@@ -26,7 +37,8 @@ bool FireServerCommandLine::operator==(const FireServerCommandLine& o) const {
   const auto fields = [](const FireServerCommandLine& x) {
     return std::tie(x.world, x.episodes, x.radio, x.radio_wait_ms, x.tau_period_ms,
                     x.command_timeout_ms, x.agent_timeout_ms, x.join_timeout_ms, x.checkpoint,
-                    x.progress, x.poses, x.arena, x.arrival_timeout_s, x.events);
+                    x.progress, x.poses, x.arena, x.arrival_timeout_s, x.events,
+                    x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
 }
@@ -69,6 +81,7 @@ void AddOptions(po::options_description& desc, FireServerCommandLine& o) {
        "append structured event records (JSON Lines: given up, taken back, refilled, ...) to "
        "FILE");
   // clang-format on
+  AddLogLevelOption(desc, o.log_level);
 }
 
 std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
@@ -83,6 +96,7 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
   AppendIfSet(a, "--checkpoint", x.checkpoint);
   AppendIfSet(a, "--arena", x.arena);
   AppendIfSet(a, "--events", x.events);
+  AppendLogLevel(a, x.log_level);
   if (x.progress) a.push_back("--progress");
   return a;
 }
@@ -95,7 +109,8 @@ bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
                     x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.resend_ms,
                     x.join_timeout_ms, x.idle_timeout_ms, x.verbose, x.vehicle, x.arena,
                     x.forest, x.station_x, x.station_y, x.time_scale, x.pose_wait_ms,
-                    x.pose_noise, x.heading_noise, x.actuation_noise, x.noise_seed, x.events);
+                    x.pose_noise, x.heading_noise, x.actuation_noise, x.noise_seed, x.events,
+                    x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
 }
@@ -156,6 +171,7 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
        "append structured event records (JSON Lines: given up, taken back, refilled, ...) to "
        "FILE");
   // clang-format on
+  AddLogLevelOption(desc, o.log_level);
   dds::AddDdsOptions(desc, o.dds);
 }
 
@@ -187,6 +203,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
   AppendIfSet(a, "--model", x.model);
   AppendIfSet(a, "--arena", x.arena);
   AppendIfSet(a, "--events", x.events);
+  AppendLogLevel(a, x.log_level);
   if (x.verbose) a.push_back("--verbose");
   Append(a, dds::DdsArgs(x.dds));
   return a;
@@ -197,7 +214,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
 bool BaseStationCommandLine::operator==(const BaseStationCommandLine& o) const {
   const auto fields = [](const BaseStationCommandLine& x) {
     return std::tie(x.station_x, x.station_y, x.capacity, x.stock, x.idle_timeout_ms,
-                    x.events);
+                    x.events, x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
 }
@@ -216,6 +233,7 @@ void AddOptions(po::options_description& desc, BaseStationCommandLine& o) {
        "append structured event records (JSON Lines: given up, taken back, refilled, ...) to "
        "FILE");
   // clang-format on
+  AddLogLevelOption(desc, o.log_level);
   dds::AddDdsOptions(desc, o.dds);
 }
 
@@ -226,6 +244,7 @@ std::vector<std::string> ToArgs(const BaseStationCommandLine& x) {
                                 "--stock",        std::to_string(x.stock),
                                 "--idle-timeout", std::to_string(x.idle_timeout_ms)};
   AppendIfSet(a, "--events", x.events);
+  AppendLogLevel(a, x.log_level);
   Append(a, dds::DdsArgs(x.dds));
   return a;
 }

@@ -36,6 +36,7 @@ struct FireServerCommandLine {
   std::string arena;                // arena file ("" = none)
   double arrival_timeout_s = -1.0;  // tracked: simulated s a step waits (-1 = the arena's)
   std::string events;               // structured event records, JSON Lines ("" = none)
+  std::string log_level = "info";   // --log-level: debug | info | warn | error
 
   bool operator==(const FireServerCommandLine& other) const;
 };
@@ -69,6 +70,7 @@ struct UavAgentCommandLine {
   double actuation_noise = 0.0;  // m/s on v (10x as rad/s on omega)
   std::uint64_t noise_seed = 0;  // robot K uses noise_seed + K
   std::string events;            // structured event records, JSON Lines ("" = none)
+  std::string log_level = "info";  // --log-level: debug | info | warn | error
   dds::ParticipantOptions dds;
 
   bool operator==(const UavAgentCommandLine& other) const;
@@ -82,6 +84,7 @@ struct BaseStationCommandLine {
   int stock = -1;           // refills it can grant (-1 = unlimited)
   int idle_timeout_ms = 0;  // 0 = never
   std::string events;       // structured event records, JSON Lines ("" = none)
+  std::string log_level = "info";  // --log-level: debug | info | warn | error
   dds::ParticipantOptions dds;
 
   bool operator==(const BaseStationCommandLine& other) const;

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -141,6 +142,36 @@ std::string DumpConfig(const po::options_description& desc, const po::variables_
   return out.str();
 }
 
+std::string ConfigTextOfJson(const nlohmann::json& document) {
+  const nlohmann::json& j =
+      document.is_object() && document.contains("config") ? document["config"] : document;
+  FIREFLEET_THROW_UNLESS(j.is_object(), "a JSON configuration must be an object (or a JSON result "
+                         "with a 'config' object), got ", j.type_name());
+  std::ostringstream out;
+  auto scalar = [](const std::string& key, const nlohmann::json& v) -> std::string {
+    if (v.is_string()) return v.get<std::string>();
+    if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+    if (v.is_number_integer()) return std::to_string(v.get<long long>());
+    if (v.is_number_float()) return ExactText(v.get<double>());
+    FIREFLEET_THROW("config key '", key, "': expected a string, number or boolean, got ",
+                    v.type_name());
+  };
+  for (const auto& [key, value] : j.items()) {
+    std::string name = key;
+    std::replace(name.begin(), name.end(), '_', '-');
+    if (name == "station" && value.is_array()) {
+      FIREFLEET_THROW_UNLESS(value.size() == 2, "config key 'station': expected [x, y]");
+      out << "station-x = " << scalar("station", value[0]) << "\n";
+      out << "station-y = " << scalar("station", value[1]) << "\n";
+    } else if (value.is_array()) {
+      for (const nlohmann::json& v : value) out << name << " = " << scalar(key, v) << "\n";
+    } else {
+      out << name << " = " << scalar(key, value) << "\n";
+    }
+  }
+  return out.str();
+}
+
 bool ParseCommandLine(int argc, char** argv, const po::options_description& desc,
                       const std::string& usage, po::variables_map& vm) {
   po::options_description all(desc);
@@ -162,8 +193,22 @@ bool ParseCommandLine(int argc, char** argv, const po::options_description& desc
     const std::string file = vm["config"].as<std::string>();
     std::ifstream in(file);
     FIREFLEET_THROW_UNLESS(in.good(), "--config: cannot read '", file, "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string ini = text.str();
+    const std::size_t first = ini.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && ini[first] == '{') {
+      try {
+        ini = ConfigTextOfJson(nlohmann::json::parse(ini));
+      } catch (const nlohmann::json::exception& e) {
+        FIREFLEET_THROW("--config ", file, ": not valid JSON: ", e.what());
+      } catch (const Error& e) {
+        FIREFLEET_THROW("--config ", file, ": ", e.what());
+      }
+    }
+    std::istringstream ini_in(ini);
     try {
-      po::store(po::parse_config_file(in, desc, false), vm);
+      po::store(po::parse_config_file(ini_in, desc, false), vm);
     } catch (const po::error& e) {
       FIREFLEET_THROW("--config ", file, ": ", e.what());
     }
@@ -259,13 +304,15 @@ nlohmann::json ToJson(const core::EpisodeResult& r) {
 
 nlohmann::json WorldToJson(const CommonOptions& o) {
   const core::WorldConfig& w = o.world;
-  return {{"forest", w.forest.height}, {"fires", w.fires},
+  nlohmann::json j = {{"forest", w.forest.height}, {"fires", w.fires},
           {"agents", w.agents},        {"policy", o.policy},
           {"capacity", w.capacity},    {"refill", core::RefillModeName(w.refill)},
           {"p_spread", w.forest.p_spread}, {"beta", w.forest.beta},
           {"delta_beta", w.forest.delta_beta}, {"u_limit", w.u_limit},
           {"station", {w.station.x, w.station.y}}, {"t_limit", w.t_limit},
-          {"starts", o.starts}};
+          {"starts", o.starts}, {"seed", o.seed}};
+  if (!o.model.empty()) j["model"] = o.model;
+  return j;
 }
 
 double NowSeconds() {
@@ -273,10 +320,15 @@ double NowSeconds() {
       .count();
 }
 
-Progress::Progress(std::string label, int total)
-    : label_(std::move(label)), total_(total), tty_(isatty(STDERR_FILENO)), start_s_(NowSeconds()) {}
+Progress::Progress(std::string label, int total, bool quiet)
+    : label_(std::move(label)),
+      total_(total),
+      tty_(isatty(STDERR_FILENO)),
+      quiet_(quiet),
+      start_s_(NowSeconds()) {}
 
 void Progress::Update(int done, const std::string& detail) {
+  if (quiet_) return;
   const double elapsed = NowSeconds() - start_s_;
   const int decile = total_ > 0 ? done * 10 / total_ : 10;
   if (!tty_ && decile == last_decile_) return;
@@ -290,6 +342,7 @@ void Progress::Update(int done, const std::string& detail) {
 }
 
 void Progress::Finish(const std::string& detail) {
+  if (quiet_) return;
   std::fprintf(stderr, "%s[%s] done in %.2f s %s\n", tty_ ? "\r\033[K" : "", label_.c_str(),
                NowSeconds() - start_s_, detail.c_str());
 }

@@ -53,6 +53,9 @@ std::string ExactText(double v);
 //   --config FILE   reads options from an INI file whose keys are the long option names
 //                   (`forest = 10`, `[section]`-free; repeatable keys for repeatable options);
 //                   the command line wins over the file;
+//                   A file whose first character is '{' is JSON instead: a JSON result's
+//                   `config` block (or the whole result, or an object of the same keys), keys
+//                   with '_' for '-', `station: [x, y]` for --station-x/-y (ConfigTextOfJson);
 //   --dump-config   prints the effective configuration in that format and stops.
 // Returns false (the caller exits 0) when --help, --version or --dump-config was handled.
 bool ParseCommandLine(int argc, char** argv, const po::options_description& desc,
@@ -61,6 +64,11 @@ bool ParseCommandLine(int argc, char** argv, const po::options_description& desc
 // The effective configuration of `vm` for the options of `desc` as INI text (`key = value` per
 // line, doubles exactly, switches as true/false) that --config reads back.
 std::string DumpConfig(const po::options_description& desc, const po::variables_map& vm);
+
+// The INI text of a JSON configuration: `document["config"]` when it has one, else `document`;
+// keys with '_' become '-', arrays repeat the key, `station: [x, y]` gives station-x and
+// station-y, doubles are written exactly. Throws firefleet::Error for a value that is no scalar.
+std::string ConfigTextOfJson(const nlohmann::json& document);
 
 // "firefleet 0.1.0".
 const char* VersionText();
@@ -81,13 +89,16 @@ void ReserveStdoutForJson();
 void WriteJson(const nlohmann::json& j, const std::string& path);
 
 nlohmann::json ToJson(const core::EpisodeResult& r);
+// The world options as the `config` block of a JSON result; `--config RESULT.json` reads it back
+// (`model` only when --model was given).
 nlohmann::json WorldToJson(const CommonOptions& o);
 
 // A progress line on stderr for long work: rewritten in place on a terminal, one line per
 // ~10% otherwise.
 class Progress {
  public:
-  Progress(std::string label, int total);
+  // quiet: Update and Finish print nothing (--quiet).
+  Progress(std::string label, int total, bool quiet = false);
   void Update(int done, const std::string& detail = "");
   void Finish(const std::string& detail = "");
 
@@ -95,6 +106,7 @@ class Progress {
   std::string label_;
   int total_;
   bool tty_;
+  bool quiet_;
   int last_decile_ = -1;
   double start_s_;
 };

@@ -1,11 +1,13 @@
 // The nodes' command lines: every field survives ToArgs then Parse, every option of a node's
 // table is written by ToArgs, and the defaults are the ones the mains had.
+#include "runtime/cli/log.h"
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/core/check.h"
 
 #include <algorithm>
 #include <fstream>
 #include <functional>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,7 @@ std::vector<FieldCase<FireServerCommandLine>> FireServerCases() {
       {"arena", [](X& x) { x.arena = "/tmp/arena.ini"; }},
       {"arrival_timeout_s", [](X& x) { x.arrival_timeout_s = 2.0 / 3.0; }},
       {"events", [](X& x) { x.events = "/tmp/fire_server.events.jsonl"; }},
+      {"log_level", [](X& x) { x.log_level = "warn"; }},
   };
   for (auto& c : WorldCases<X>()) cases.push_back(c);
   for (auto& c : DdsCases<X>()) cases.push_back(c);
@@ -109,6 +112,7 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"actuation_noise", [](X& x) { x.actuation_noise = 1e-7 / 3.0; }},
       {"noise_seed", [](X& x) { x.noise_seed = 18446744073709551615ULL; }},
       {"events", [](X& x) { x.events = "/tmp/uav_agent_7.events.jsonl"; }},
+      {"log_level", [](X& x) { x.log_level = "warn"; }},
   };
   for (auto& c : DdsCases<X>()) cases.push_back(c);
   return cases;
@@ -123,6 +127,7 @@ std::vector<FieldCase<BaseStationCommandLine>> BaseStationCases() {
       {"stock", [](X& x) { x.stock = 3; }},
       {"idle_timeout_ms", [](X& x) { x.idle_timeout_ms = 500; }},
       {"events", [](X& x) { x.events = "/tmp/base_station.events.jsonl"; }},
+      {"log_level", [](X& x) { x.log_level = "warn"; }},
   };
   for (auto& c : DdsCases<X>()) cases.push_back(c);
   return cases;
@@ -277,6 +282,22 @@ struct Argv {
   std::vector<char*> ptrs_;
 };
 
+// `text` written to TempDir()/name, then read by `sim --config` into the world options.
+CommonOptions ReadBackConfig(const std::string& name, const std::string& text) {
+  const std::string file = ::testing::TempDir() + "/" + name;
+  {
+    std::ofstream out(file);
+    out << text;
+  }
+  CommonOptions b;
+  po::options_description db("sim options");
+  AddWorldOptions(db, b);
+  po::variables_map vb;
+  Argv back({"sim", "--config", file});
+  EXPECT_TRUE(ParseCommandLine(back.argc(), back.argv(), db, "usage", vb));
+  return b;
+}
+
 // `--dump-config` output fed back through `--config` gives the same options (CONTRACT: the
 // same forest_digest), doubles included to the last bit.
 TEST(ConfigFile, ADumpedConfigurationReadsBackToTheSameOptions) {
@@ -290,17 +311,7 @@ TEST(ConfigFile, ADumpedConfigurationReadsBackToTheSameOptions) {
   const std::string dumped = DumpConfig(da, va);
   EXPECT_NE(dumped.find("beta = 0.912345678901"), std::string::npos) << dumped;
 
-  const std::string file = ::testing::TempDir() + "/firefleet-config-test.ini";
-  {
-    std::ofstream out(file);
-    out << dumped;
-  }
-  CommonOptions b;
-  po::options_description db("sim options");
-  AddWorldOptions(db, b);
-  po::variables_map vb;
-  Argv back({"sim", "--config", file});
-  ASSERT_TRUE(ParseCommandLine(back.argc(), back.argv(), db, "usage", vb));
+  const CommonOptions b = ReadBackConfig("firefleet-config-test.ini", dumped);
   EXPECT_TRUE(a == b);
   EXPECT_EQ(b.world.agents, 7);
   EXPECT_EQ(b.world.forest.beta, 0.91234567890123);
@@ -331,6 +342,96 @@ TEST(ConfigFile, TheCommandLineWinsAndUnknownKeysAreErrors) {
   po::variables_map vp;
   Argv bad({"sim", "--config", file});
   EXPECT_THROW(ParseCommandLine(bad.argc(), bad.argv(), dp, "usage", vp), Error);
+}
+
+}  // namespace
+}  // namespace firefleet::cli
+
+namespace firefleet::cli {
+namespace {
+
+// The `config` block of a JSON result, fed back through `--config RESULT.json`, gives the same
+// options: every world option, doubles to the last bit, the seed and the station included.
+TEST(ConfigFile, AJsonResultsConfigBlockReadsBackToTheSameOptions) {
+  CommonOptions a;
+  po::options_description da("sim options");
+  AddWorldOptions(da, a);
+  po::variables_map va;
+  Argv args({"sim", "--agents", "6", "--p-spread", "0.31415926535897931", "--station-x", "9",
+             "--station-y", "2", "--seed", "77", "--forest", "30", "--fires", "2", "--capacity",
+             "5", "--refill", "never", "--t-limit", "40", "--policy", "madqn"});
+  ASSERT_TRUE(ParseCommandLine(args.argc(), args.argv(), da, "usage", va));
+  FinishWorldOptions(a);
+  // A result as the commands write it: the outcome fields, then the config block.
+  const nlohmann::json result = {{"f", 0.25}, {"forest_digest", "abc"}, {"config", WorldToJson(a)}};
+  CommonOptions b = ReadBackConfig("firefleet-config-result.json", result.dump(2));
+  FinishWorldOptions(b);
+  EXPECT_TRUE(a == b);
+  EXPECT_EQ(b.world.forest.p_spread, 0.31415926535897931);
+  EXPECT_EQ(b.station_x, 9);
+  EXPECT_EQ(b.station_y, 2);
+  EXPECT_EQ(b.seed, 77);
+  EXPECT_EQ(b.refill, "never");
+  EXPECT_EQ(WorldToJson(b), WorldToJson(a));
+}
+
+TEST(ConfigFile, BadJsonConfigurationsAreOneClearError) {
+  for (const std::string& text :
+       {std::string("{\"config\": {\"agents\": [1, {}]}}"), std::string("{\"agents\": "),
+        std::string("{\"config\": {\"agnets\": 3}}"), std::string("{\"config\": 5}")}) {
+    const std::string file = ::testing::TempDir() + "/firefleet-config-bad.json";
+    try {
+      ReadBackConfig("firefleet-config-bad.json", text);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--config " + file), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace firefleet::cli
+
+namespace firefleet::cli {
+namespace {
+
+// A node's log line: UTC time stamp to the millisecond, the level padded to 5, the message.
+TEST(NodeLog, LinesCarryATimeStampAndTheLevel) {
+  const std::string line = LogLine(LogLevel::kWarn, "fire_server: agent 3 silent");
+  EXPECT_TRUE(std::regex_match(
+      line, std::regex(R"(20\d\d-\d\d-\d\dT\d\d:\d\d:\d\d\.\d\d\dZ WARN  fire_server: agent 3 silent\n)")))
+      << line;
+  EXPECT_EQ(LogLine(LogLevel::kInfo, "x\n").substr(25), "INFO  x\n");
+  EXPECT_EQ(LogLine(LogLevel::kError, "y").substr(25), "ERROR y\n");
+}
+
+TEST(NodeLog, TheLevelDropsTheLinesBelowIt) {
+  SetLogLevel(ParseLogLevel("warn"));
+  EXPECT_FALSE(LogEnabled(LogLevel::kDebug));
+  EXPECT_FALSE(LogEnabled(LogLevel::kInfo));
+  EXPECT_TRUE(LogEnabled(LogLevel::kWarn));
+  EXPECT_TRUE(LogEnabled(LogLevel::kError));
+  SetLogLevel(ParseLogLevel("debug"));
+  EXPECT_TRUE(LogEnabled(LogLevel::kDebug));
+  SetLogLevel(LogLevel::kInfo);
+  EXPECT_THROW(ParseLogLevel("verbose"), Error);
+}
+
+// --log-level is a node option like the others: parsed, written back only when not the default.
+TEST(NodeLog, LogLevelRoundTripsThroughTheNodeCommandLines) {
+  UavAgentCommandLine a;
+  a.id = 2;
+  a.log_level = "debug";
+  const std::vector<std::string> args = ToArgs(a);
+  EXPECT_NE(std::find(args.begin(), args.end(), "--log-level"), args.end());
+  UavAgentCommandLine b;
+  po::options_description d("uav_agent options");
+  AddOptions(d, b);
+  ParseArgs(args, d);
+  EXPECT_EQ(b.log_level, "debug");
+  EXPECT_TRUE(a == b);
+  const std::vector<std::string> plain = ToArgs(BaseStationCommandLine{});
+  EXPECT_EQ(std::find(plain.begin(), plain.end(), "--log-level"), plain.end());
 }
 
 }  // namespace

@@ -39,3 +39,9 @@ firefleet_netns_test(mcap_record_launch mcap_record_test.sh 222 300 NPM SERIAL)
 firefleet_netns_test(topic_command topic_test.sh 223 120)
 # firefleet bridge --foxglove with Foxglove's client from npm.
 firefleet_netns_test(bridge_foxglove bridge_test.sh 224 120 NPM)
+
+# Clean output and configuration (issue 12): --json - is JSON alone, --version, --quiet, a JSON
+# result's config block and a --dump-config file read back, the nodes' --log-level. No DDS.
+add_test(NAME cli_output
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:firefleet>)
+set_tests_properties(cli_output PROPERTIES TIMEOUT 120)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -54,7 +55,17 @@ bool NearStation(const EpisodeView& v, int row, int col) {
   return std::abs(row - s.row) <= 1 && std::abs(col - s.col) <= 1;
 }
 
-TEST(RenderPng, SizeFollowsLatticeMarginAndHeader) {
+// `view` drawn with `o` (at `tau`, default the end) into TempPath(name), read back.
+std::unique_ptr<Png> Drawn(const EpisodeView& view, const RenderOptions& o, const std::string& name,
+                           std::int64_t tau = -1) {
+  const std::string path = TempPath(name);
+  WritePng(view, path, o, tau);
+  auto png = std::make_unique<Png>(path);
+  EXPECT_TRUE(png->ok()) << path;
+  return png;
+}
+
+TEST(RenderPng, SizeFollowsLatticeMarginHeaderAxesAndKey) {
   const EpisodeView view = NoAgentEpisode();
   RenderOptions o;
   o.cell_px = 10;
@@ -64,18 +75,24 @@ TEST(RenderPng, SizeFollowsLatticeMarginAndHeader) {
   WritePng(view, path, o);
   Png png(path);
   ASSERT_TRUE(png.ok());
-  EXPECT_EQ(png.width(), (50 + 2 * 2) * 10);
-  EXPECT_EQ(png.height(), 24 + (50 + 2 * 2) * 10);
+  // 34 px of y labels, the lattice and margins, 240 px of key; 20 px of x labels below.
+  EXPECT_EQ(png.width(), 34 + (50 + 2 * 2) * 10 + 240);
+  EXPECT_EQ(png.height(), 24 + (50 + 2 * 2) * 10 + 20);
+  // Without axes, key and header: the lattice and its margins alone.
+  o.axes = o.key = false;
+  o.header_px = 0;
+  WritePng(view, path, o);
+  Png bare(path);
+  EXPECT_EQ(bare.width(), (50 + 2 * 2) * 10);
+  EXPECT_EQ(bare.height(), (50 + 2 * 2) * 10);
 }
 
 TEST(RenderPng, EveryCellCentreHasTheColourOfItsState) {
   const EpisodeView view = NoAgentEpisode();
   RenderOptions o;
   const Layout layout(view, o);
-  const std::string path = TempPath("cells.png");
-  WritePng(view, path, o);
-  Png png(path);
-  ASSERT_TRUE(png.ok());
+  const auto drawn = Drawn(view, o, "cells.png");
+  const Png& png = *drawn;
   const ForestSnapshot& last = view.forests.back();
   int burnt = 0, checked = 0;
   for (int row = 0; row < view.height; ++row) {
@@ -183,6 +200,176 @@ TEST(RenderGif, FramesEverySoManyStepsPlusTheEnd) {
   const int frames = WriteGif(view, path, RenderOptions{}, g);
   EXPECT_EQ(frames, (end + 3) / 4 + 1);  // tau = 0, 4, 8, ... and the final step
   EXPECT_EQ(static_cast<int>(testing::DecodeGif(path).frames.size()), frames);
+}
+
+// Dark (text) pixels in the rectangle [x0, x1) x [y0, y1).
+int DarkPixels(const Png& png, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const Rgb c = png.At(x, y);
+      n += c.r + c.g + c.b < 300;
+    }
+  }
+  return n;
+}
+
+// The key right of the lattice: each entry's symbol has the colour it explains.
+TEST(RenderPng, TheKeyShowsEveryColourOfThePicture) {
+  const EpisodeView view = HeuristicEpisode(10, 3);
+  RenderOptions o;
+  const Layout layout(view, o);
+  const auto drawn = Drawn(view, o, "key.png");
+  const Png& png = *drawn;
+  const Rgb expected[] = {kHealthyColour, kFireColour, kBurntColour, kStationColour,
+                          kAgentColours[0]};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(png.At(layout.KeySymbolX(), layout.KeySymbolY(i)), expected[i]) << "entry " << i;
+  }
+  // Every entry has its label: text right of the symbol.
+  for (int i = 0; i < 6; ++i) {
+    const int y = static_cast<int>(layout.KeySymbolY(i));
+    EXPECT_GT(DarkPixels(png, static_cast<int>(layout.KeyLeft()) + 20, y - 6,
+                         png.width() - 4, y + 6),
+              20)
+        << "entry " << i;
+  }
+}
+
+// Cell coordinates: a tick below the lattice at x = 1, 10, 20, ... and left of it at y = 1, 10,
+// ... (agent frame), none in between.
+TEST(RenderPng, AxisTicksMarkTheCellCoordinates) {
+  const EpisodeView view = NoAgentEpisode();
+  RenderOptions o;
+  const Layout layout(view, o);
+  const auto drawn = Drawn(view, o, "axes.png");
+  const Png& png = *drawn;
+  const int below = static_cast<int>(layout.AreaBottom()) + 2;
+  const int left_of = static_cast<int>(layout.AreaLeft()) - 2;
+  for (int x : {1, 10, 20, 30, 40, 50}) {
+    EXPECT_EQ(png.At(std::floor(layout.CentreX(x - 1)), below), kTextColour) << "x " << x;
+  }
+  for (int x : {5, 15, 25}) {
+    EXPECT_EQ(png.At(std::floor(layout.CentreX(x - 1)), below), kHeaderColour) << "x " << x;
+  }
+  for (int y : {1, 10, 20, 30, 40, 50}) {
+    EXPECT_EQ(png.At(left_of, std::floor(layout.CentreY(view.height - y))), kTextColour)
+        << "y " << y;
+  }
+  // The labels: text in the strips below and left of the lattice.
+  EXPECT_GT(DarkPixels(png, static_cast<int>(layout.AreaLeft()), below + 3,
+                       static_cast<int>(layout.AreaRight()), png.height()),
+            100);
+  EXPECT_GT(DarkPixels(png, 0, static_cast<int>(layout.AreaTop()), left_of - 2,
+                       static_cast<int>(layout.AreaBottom())),
+            100);
+}
+
+// The header: the title's band holds its text (and differs for another title, is white for
+// none), the outcome line says what the end was.
+TEST(RenderPng, TheHeaderShowsTheTitleAndTheOutcome) {
+  EpisodeView view = NoAgentEpisode();
+  RenderOptions o;
+  const std::string path = TempPath("title.png");
+  auto title_band = [&](const std::string& title) {
+    view.title = title;
+    WritePng(view, path, o);
+    Png png(path);
+    std::vector<Rgb> band;
+    for (int y = 3; y < 20; ++y) {
+      for (int x = 0; x < png.width(); ++x) band.push_back(png.At(x, y));
+    }
+    return std::make_pair(band, DarkPixels(png, 0, 3, png.width(), 20));
+  };
+  const auto [none, none_dark] = title_band("");
+  const auto [a, a_dark] = title_band("heuristic, 10 UAVs, seed 3, forest 50x50, fire 4x4");
+  const auto [b, b_dark] = title_band("madqn, 10 UAVs, seed 1, forest 50x50, fire 4x4");
+  EXPECT_EQ(none_dark, 0);
+  EXPECT_GT(a_dark, 200);
+  EXPECT_NE(a, b);
+  // The uncontrolled fire is lost; the line gives f, t_final and tau_final.
+  const std::string outcome = OutcomeText(view);
+  const ForestSnapshot& last = view.forests.back();
+  EXPECT_EQ(outcome.rfind("outcome: loss (f 0.", 0), 0u) << outcome;
+  EXPECT_NE(outcome.find("t_final " + std::to_string(last.t)), std::string::npos) << outcome;
+  EXPECT_NE(outcome.find("tau_final " + std::to_string(view.final_tau())), std::string::npos);
+  Png png(path);
+  EXPECT_GT(DarkPixels(png, 0, o.header_px - 24, png.width(), o.header_px - 9), 200);
+}
+
+// The default trail is short: every pixel of an agent's exact colour in the lattice area lies
+// on its last kAutoTrailUpdates model updates of path (or its disc); with the whole path
+// (trail 0) some do not. Drawn without antialiasing, so that no blend of black text on white
+// matches the grey agent's colour.
+TEST(RenderPng, TheDefaultTrailShowsOnlyTheLastModelUpdates) {
+  const EpisodeView view = HeuristicEpisode(10, 3);
+  ASSERT_GT(view.final_tau(), 100);
+  auto stray_pixels = [&](const RenderOptions& o) {
+    const Layout layout(view, o);
+    const auto drawn = Drawn(view, o, "trail.png");
+    const Png& png = *drawn;
+    const std::int64_t end =
+        std::min<std::int64_t>(view.final_tau(), static_cast<std::int64_t>(view.poses.size()) - 1);
+    const std::int64_t first = end - TrailSteps(view, RenderOptions{});
+    int stray = 0;
+    for (int y = static_cast<int>(layout.AreaTop()); y < layout.AreaBottom(); ++y) {
+      for (int x = static_cast<int>(layout.AreaLeft()); x < layout.AreaRight(); ++x) {
+        const Rgb c = png.At(x, y);
+        for (int k = 0; k < 10; ++k) {
+          if (!(c == kAgentColours[k])) continue;
+          // Near a cell centre of one of agent k's last poses?
+          bool near = false;
+          for (std::int64_t i = first; i <= end && !near; ++i) {
+            const core::Cell cell = layout.CellOf(view.poses[static_cast<size_t>(i)][k]);
+            near = std::abs(x - layout.CentreX(cell.col)) <= 1.5 * o.cell_px &&
+                   std::abs(y - layout.CentreY(cell.row)) <= 1.5 * o.cell_px;
+          }
+          stray += !near;
+        }
+      }
+    }
+    return stray;
+  };
+  RenderOptions o;
+  o.antialias = false;
+  EXPECT_EQ(TrailSteps(view, o), kAutoTrailUpdates * 6);
+  EXPECT_EQ(stray_pixels(o), 0);
+  o.trail_steps = 0;
+  EXPECT_GT(stray_pixels(o), 100);
+}
+
+// The GIF's clock: the header's clock line changes from frame to frame, and the progress bar
+// grows with tau to the full width at the last frame.
+TEST(RenderGif, TheClockChangesBetweenFramesAndTheBarGrows) {
+  const EpisodeView view = HeuristicEpisode(10, 3);
+  RenderOptions o;
+  GifOptions g;
+  g.steps_per_frame = 6;
+  const std::string path = TempPath("clock.gif");
+  WriteGif(view, path, o, g);
+  const testing::DecodedGif gif = testing::DecodeGif(path);
+  RenderOptions go = o;
+  go.antialias = false;
+  const Layout layout(view, go);
+  ASSERT_GE(gif.frames.size(), 5u);
+  auto clock_line = [&](size_t i) {
+    std::vector<std::uint8_t> band;
+    for (int y = layout.header_px() - 24; y < layout.header_px() - 9; ++y) {
+      for (int x = 0; x < gif.width; ++x) band.push_back(gif.frames[i][y * gif.width + x]);
+    }
+    return band;
+  };
+  auto bar = [&](size_t i) {
+    const int y = static_cast<int>(layout.ClockTop()) + 2;
+    int n = 0;
+    for (int x = 0; x < gif.width; ++x) n += gif.palette[gif.frames[i][y * gif.width + x]] == kClockColour;
+    return n;
+  };
+  EXPECT_NE(clock_line(1), clock_line(2));
+  EXPECT_NE(clock_line(2), clock_line(3));
+  EXPECT_EQ(bar(0), 0);
+  for (size_t i = 1; i < gif.frames.size(); ++i) EXPECT_GT(bar(i), bar(i - 1)) << "frame " << i;
+  EXPECT_EQ(bar(gif.frames.size() - 1), static_cast<int>(layout.ClockWidth()));
 }
 
 TEST(Lzw, RoundTripsRunsNoiseAndTableResets) {

@@ -18,10 +18,8 @@ SyntheticRun WriteSyntheticRecording(const std::string& path, const core::WorldC
   core::EpisodeTrace trace;
   run.result = core::RunEpisode(config, seed, &policy, &trace);
   run.view = ViewOfTrace(trace, config.u_limit);
-  char title[160];
-  std::snprintf(title, sizeof(title), "seed %llu  %d UAVs  heuristic",
-                static_cast<unsigned long long>(seed), config.agents);
-  run.view.title = title;
+  run.view.title = SettingsTitle("heuristic", config.agents, "seed " + std::to_string(seed),
+                                 config.forest.height, config.forest.width, config.fires);
 
   RecordingWriter w(path, {{"source", "synthetic test recording"}}, /*overwrite=*/true);
   for (const TopicSpec& t : AllTopics()) w.AddTopic(t.name, t.type);

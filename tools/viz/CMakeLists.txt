@@ -11,6 +11,7 @@ add_library(firefleet_viz
   foxglove.cc
   gif_writer.cc
   plots.cc
+  picture_key.cc
   pose_decimator.cc
   projector.cc
   mcap_recording.cc

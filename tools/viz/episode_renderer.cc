@@ -8,6 +8,7 @@
 
 #include "runtime/core/check.h"
 #include "tools/viz/cairo_util.h"
+#include "tools/viz/picture_key.h"
 
 namespace firefleet::viz {
 
@@ -32,12 +33,116 @@ void CheckOptions(const RenderOptions& o) {
                          o.cell_px);
   FIREFLEET_THROW_UNLESS(o.margin_cells >= 0 && o.margin_cells <= 64,
                          "margin must be 0..64 cells, got ", o.margin_cells);
-  FIREFLEET_THROW_UNLESS(o.trail_steps >= 0, "--trail must be >= 0, got ", o.trail_steps);
+  FIREFLEET_THROW_UNLESS(o.trail_steps >= kAutoTrail, "--trail must be >= 0, got ", o.trail_steps);
   FIREFLEET_THROW_UNLESS(o.header_px >= 0 && o.header_px <= 200, "header must be 0..200 px, got ",
                          o.header_px);
 }
 
+constexpr int kAxisLeftPx = 34;    // y labels
+constexpr int kAxisBottomPx = 20;  // x labels
+constexpr int kKeyWidthPx = 240;
+constexpr int kMinWidthPx = 480;   // room for the title of a small forest
+constexpr int kKeyEntries = 6;
+
+// Cells between labelled ticks: 1, 2 or 5 times a power of ten, at least ~60 px apart.
+int TickStep(int cell_px) {
+  for (int p = 1;; p *= 10) {
+    for (int m : {1, 2, 5}) {
+      if (m * p * cell_px >= 60) return m * p;
+    }
+  }
+}
+
+// The colour key: what every colour and shape of the picture means.
+std::vector<KeyEntry> KeyEntries(const EpisodeView& view, const RenderOptions& o) {
+  const int trail = TrailSteps(view, o);
+  std::string trail_text = "path: whole episode";
+  if (!o.trajectories) {
+    trail_text = "paths not drawn";
+  } else if (trail > 0) {
+    const int spu = view.steps_per_update();
+    trail_text = trail % spu == 0 && trail / spu > 1
+                     ? Format("path: last %d steps (%d updates)", trail, trail / spu)
+                     : Format("path: last %d steps", trail);
+  }
+  return {{KeyEntry::kSquare, kHealthyColour, "healthy tree"},
+          {KeyEntry::kSquare, kFireColour, "on fire"},
+          {KeyEntry::kSquare, kBurntColour, "burnt"},
+          {KeyEntry::kSquare, kStationColour,
+           Format("base station (x %d, y %d)", view.station.x, view.station.y)},
+          {KeyEntry::kDisc, kAgentColours[0], "UAV, with its id"},
+          {KeyEntry::kLine, kAgentColours[0], trail_text}};
+}
+
+// Cell coordinates in the agent frame: x = col + 1 along the bottom, y = height - row up the
+// left, a tick at 1 and every TickStep cells.
+void DrawAxes(cairo_t* cr, const EpisodeView& view, const Layout& l) {
+  const int step = TickStep(l.cell_px());
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 10);
+  cairo_set_line_width(cr, 1.0);
+  auto ticks = [&](int n) {
+    std::vector<int> v = {1};
+    for (int k = step; k <= n; k += step) {
+      if ((k - 1) * l.cell_px() >= 24) v.push_back(k);
+    }
+    return v;
+  };
+  SetColour(cr, kTextColour);
+  const double bottom = l.AreaBottom();
+  for (int x : ticks(view.width)) {
+    const double px = std::floor(l.CentreX(x - 1)) + 0.5;
+    cairo_move_to(cr, px, bottom);
+    cairo_line_to(cr, px, bottom + 4);
+    cairo_stroke(cr);
+    const std::string t = std::to_string(x);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, t.c_str(), &e);
+    cairo_move_to(cr, px - e.x_advance / 2, bottom + 15);
+    cairo_show_text(cr, t.c_str());
+  }
+  const double left = l.AreaLeft();
+  for (int y : ticks(view.height)) {
+    const double py = std::floor(l.CentreY(view.height - y)) + 0.5;
+    cairo_move_to(cr, left - 4, py);
+    cairo_line_to(cr, left, py);
+    cairo_stroke(cr);
+    const std::string t = std::to_string(y);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, t.c_str(), &e);
+    cairo_move_to(cr, left - 6 - e.x_advance, py + 3.5);
+    cairo_show_text(cr, t.c_str());
+  }
+  cairo_set_font_size(cr, 11);
+  cairo_move_to(cr, left - 14, bottom + 15);
+  cairo_show_text(cr, "x");
+  cairo_move_to(cr, 6, l.AreaTop() + 10);
+  cairo_show_text(cr, "y");
+}
+
 }  // namespace
+
+int TrailSteps(const EpisodeView& view, const RenderOptions& o) {
+  return o.trail_steps == kAutoTrail ? kAutoTrailUpdates * view.steps_per_update() : o.trail_steps;
+}
+
+std::string OutcomeText(const EpisodeView& view) {
+  const ForestSnapshot& last = view.forests.back();
+  int counts[3] = {0, 0, 0};
+  for (core::Tree t : last.cells) ++counts[static_cast<int>(t)];
+  const double f = static_cast<double>(counts[0]) / (static_cast<double>(view.height) * view.width);
+  std::string outcome;
+  switch (core::Classify(f)) {
+    case core::Outcome::kLoss: outcome = Format("loss (f %.3f <= 0.2)", f); break;
+    case core::Outcome::kLimited: outcome = Format("limited (0.2 < f %.3f <= 0.8)", f); break;
+    case core::Outcome::kWin: outcome = Format("win (f %.3f > 0.8)", f); break;
+  }
+  std::string text = "outcome: " + outcome +
+                     Format("   t_final %d   tau_final %lld   burnt %d", last.t,
+                            static_cast<long long>(view.final_tau()), counts[2]);
+  if (counts[1] > 0) text += Format("   still on fire %d", counts[1]);
+  return text;
+}
 
 Layout::Layout(const EpisodeView& view, const RenderOptions& o)
     : height_(view.height), cell_px_(o.cell_px), header_px_(o.header_px) {
@@ -60,11 +165,23 @@ Layout::Layout(const EpisodeView& view, const RenderOptions& o)
   row_hi_ = std::min(r_hi, view.height - 1 + out) + o.margin_cells;
   col_lo_ = std::max(c_lo, -out) - o.margin_cells;
   col_hi_ = std::min(c_hi, view.width - 1 + out) + o.margin_cells;
-  width_px_ = (col_hi_ - col_lo_ + 1) * cell_px_;
-  height_px_ = header_px_ + (row_hi_ - row_lo_ + 1) * cell_px_;
+  if (o.axes) {
+    left_px_ = kAxisLeftPx;
+    bottom_px_ = kAxisBottomPx;
+  }
+  if (o.key) key_px_ = kKeyWidthPx;
+  const int area_w = (col_hi_ - col_lo_ + 1) * cell_px_;
+  const int area_h = (row_hi_ - row_lo_ + 1) * cell_px_;
+  width_px_ = left_px_ + area_w + key_px_;
+  if (o.key || o.header_px > 0) width_px_ = std::max(width_px_, kMinWidthPx);
+  const int key_h = o.key ? static_cast<int>(6 + kKeyEntries * kKeyRowPx + 6) : 0;
+  height_px_ = header_px_ + std::max(area_h + bottom_px_, key_h);
   FIREFLEET_THROW_UNLESS(width_px_ <= 16384 && height_px_ <= 16384, "picture of ", width_px_,
                          " x ", height_px_, " pixels is too large; lower --cell-px");
 }
+
+double Layout::KeySymbolX() const { return KeyLeft() + 0.35 * kKeyRowPx; }
+double Layout::KeySymbolY(int i) const { return KeyTop() + (i + 0.5) * kKeyRowPx; }
 
 core::Cell Layout::CellOf(core::Vec2i p) const {
   const core::Cell c = core::AgentFrameToCell(height_, p);
@@ -77,8 +194,12 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
 
   const double s = layout.cell_px();
-  SetColour(cr, kOutsideColour);
+  SetColour(cr, kHeaderColour);
   cairo_paint(cr);
+  cairo_rectangle(cr, layout.AreaLeft(), layout.AreaTop(), layout.AreaRight() - layout.AreaLeft(),
+                  layout.AreaBottom() - layout.AreaTop());
+  SetColour(cr, kOutsideColour);
+  cairo_fill(cr);
 
   // Forest: one rectangle per cell, pixel-aligned so that cell centres have exact colours.
   const ForestSnapshot& forest = view.ForestAt(tau);
@@ -106,10 +227,12 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
     cairo_stroke(cr);
   }
 
-  // Trajectories: one polyline per agent from step 0 to tau, broken where the agent jumped
-  // (to the station for a refill), since it did not fly over the cells in between.
+  // Trajectories: one polyline per agent over its last TrailSteps() steps up to tau, broken
+  // where the agent jumped (to the station for a refill), since it did not fly over the cells
+  // in between.
   const int agents = view.agents();
   const std::int64_t last = std::min<std::int64_t>(tau, static_cast<std::int64_t>(view.poses.size()) - 1);
+  const int trail = TrailSteps(view, o);
   if (o.trajectories && agents > 0) {
     cairo_set_line_width(cr, std::max(1.0, s / 5));
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -117,7 +240,7 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
     for (int k = 0; k < agents; ++k) {
       SetColour(cr, kAgentColours[k % kNumAgentColours]);
       core::Vec2i prev{};
-      const std::int64_t first = o.trail_steps > 0 ? std::max<std::int64_t>(0, last - o.trail_steps) : 0;
+      const std::int64_t first = trail > 0 ? std::max<std::int64_t>(0, last - trail) : 0;
       for (std::int64_t i = first; i <= last; ++i) {
         const core::Vec2i p = view.poses[static_cast<size_t>(i)][k];
         const core::Cell c = layout.CellOf(p);
@@ -153,28 +276,48 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
     CentredText(cr, id, x, y);
   }
 
-  // Header: title, clock and tree counts.
-  if (layout.header_px() > 0) {
-    cairo_rectangle(cr, 0, 0, layout.width_px(), layout.header_px());
-    SetColour(cr, kHeaderColour);
-    cairo_fill(cr);
-    char stats[160];
-    const double f = static_cast<double>(counts[0]) / (view.height * view.width);
-    std::snprintf(stats, sizeof(stats), "t %d  tau %lld  f %.3f  fire %d  burnt %d", forest.t,
-                  static_cast<long long>(tau), f, counts[1], counts[2]);
-    std::string text = view.title.empty() ? stats : view.title + "   " + stats;
+  if (o.axes) DrawAxes(cr, view, layout);
+  if (o.key) {
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    double size = std::min(14.0, layout.header_px() * 0.6);
-    cairo_set_font_size(cr, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, text.c_str(), &e);
-    if (e.x_advance > layout.width_px() - 8 && e.x_advance > 0) {
-      size *= (layout.width_px() - 8) / e.x_advance;
-      cairo_set_font_size(cr, size);
-    }
+    DrawKeyEntries(cr, KeyEntries(view, o), layout.KeyLeft(), layout.width_px() - 4,
+                   layout.KeyTop(), /*columns=*/true);
+  }
+
+  // Header: the title (settings), then the clock or, at the end, the outcome, then a progress
+  // bar of tau over the episode.
+  if (layout.header_px() > 0) {
+    const double w = layout.width_px() - 8;
+    const std::int64_t end = view.final_tau();
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
     SetColour(cr, kTextColour);
-    cairo_move_to(cr, 4, layout.header_px() * 0.5 + size * 0.35);
-    cairo_show_text(cr, text.c_str());
+    const double h = layout.header_px();
+    if (!view.title.empty()) {
+      const double size = FitText(cr, view.title, std::min(14.0, h * 0.3), w);
+      cairo_move_to(cr, 4, 4 + size);
+      cairo_show_text(cr, view.title.c_str());
+    }
+    const double f = static_cast<double>(counts[0]) / (view.height * view.width);
+    const std::string line =
+        tau >= end ? OutcomeText(view)
+                   : Format("t %d / %d   tau %lld / %lld   f %.3f   on fire %d   burnt %d",
+                            forest.t, view.forests.back().t, static_cast<long long>(tau),
+                            static_cast<long long>(end), f, counts[1], counts[2]);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    FitText(cr, line, std::min(12.0, h * 0.26), w);
+    cairo_move_to(cr, 4, h - 12);
+    cairo_show_text(cr, line.c_str());
+    // Progress bar, whole pixels so that the GIF's palette holds its colours exactly.
+    const double share = end > 0 ? std::clamp(static_cast<double>(tau) / end, 0.0, 1.0) : 1.0;
+    const double filled = std::round(share * layout.ClockWidth());
+    cairo_rectangle(cr, layout.ClockLeft(), layout.ClockTop(), layout.ClockWidth(),
+                    layout.ClockHeight());
+    SetColour(cr, kClockTrackColour);
+    cairo_fill(cr);
+    if (filled > 0) {
+      cairo_rectangle(cr, layout.ClockLeft(), layout.ClockTop(), filled, layout.ClockHeight());
+      SetColour(cr, kClockColour);
+      cairo_fill(cr);
+    }
   }
 }
 
@@ -189,7 +332,8 @@ void WritePng(const EpisodeView& view, const std::string& path, const RenderOpti
 
 std::vector<Rgb> GifPalette() {
   std::vector<Rgb> p = {kHealthyColour, kFireColour,   kBurntColour, kOutsideColour,
-                        kStationColour, kHeaderColour, kTextColour};
+                        kStationColour, kHeaderColour, kTextColour,  kClockColour,
+                        kClockTrackColour};
   for (const Rgb& c : kAgentColours) p.push_back(c);
   FillWithColourCube(&p);
   return p;

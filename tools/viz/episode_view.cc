@@ -1,6 +1,7 @@
 #include "tools/viz/episode_view.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "runtime/core/check.h"
 
@@ -28,6 +29,26 @@ void EpisodeView::Validate() const {
                            " list ", poses[tau].size(), " agents, expected ",
                            poses.front().size());
   }
+}
+
+std::string SettingsTitle(const std::string& policy, int agents, const std::string& run,
+                          int height, int width, int fires) {
+  std::string t = agents > 0 && policy != "none"
+                      ? policy + ", " + std::to_string(agents) + " UAVs, " + run
+                      : "no UAVs, " + run;
+  t += ", forest " + std::to_string(height) + "x" + std::to_string(width);
+  if (fires > 0) t += ", fire " + std::to_string(fires) + "x" + std::to_string(fires);
+  return t;
+}
+
+int InitialFireSide(const ForestSnapshot& forest) {
+  const auto burning = std::count(forest.cells.begin(), forest.cells.end(), core::Tree::kOnFire);
+  return static_cast<int>(std::lround(std::sqrt(static_cast<double>(burning))));
+}
+
+int EpisodeView::steps_per_update() const {
+  if (forests.size() < 2) return 1;
+  return static_cast<int>(std::max<std::int64_t>(1, forests[1].tau - forests[0].tau));
 }
 
 std::int64_t EpisodeView::final_tau() const {

@@ -33,6 +33,8 @@ struct EpisodeView {
   void Validate() const;
   // The last agent step the view knows of (the larger of the last pose and the last snapshot).
   std::int64_t final_tau() const;
+  // Agent steps per model update: the tau between the first two snapshots (1 with fewer).
+  int steps_per_update() const;
   // Agents in the view (the size of the first pose vector; 0 without poses).
   int agents() const { return poses.empty() ? 0 : static_cast<int>(poses.front().size()); }
   // The snapshot current at step `tau`: the last one with snapshot.tau <= tau.
@@ -40,6 +42,15 @@ struct EpisodeView {
   // The agents' poses at step `tau` (the last known poses past the end); empty without poses.
   const std::vector<core::Vec2i>& PosesAt(std::int64_t tau) const;
 };
+
+// The header's title of an episode, the same for an in-process run and its recording:
+// "madqn, 10 UAVs, seed 3, forest 50x50, fire 4x4" (`run` is "seed 3" or "episode 0"; policy
+// "none" or no agents: "no UAVs, ..."; fires <= 0: no fire part).
+std::string SettingsTitle(const std::string& policy, int agents, const std::string& run,
+                          int height, int width, int fires);
+// The side F of the centred F x F initial fire of `forest`: the rounded root of its burning
+// cells.
+int InitialFireSide(const ForestSnapshot& forest);
 
 // The view of an in-process episode: the trace's frame t is current from step t * u_limit.
 EpisodeView ViewOfTrace(const core::EpisodeTrace& trace, int u_limit);

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "runtime/core/check.h"
+#include "runtime/core/simulator.h"
 
 namespace firefleet::viz {
 namespace {
@@ -81,7 +82,50 @@ std::optional<double> PaperField(const nlohmann::json& cell, const char* name, s
   return FractionField(cell, name, i);
 }
 
+// A horizontal error bar from x0 to x1 at y with end caps `cap` high.
+void HWhisker(cairo_t* cr, double x0, double x1, double y, double cap) {
+  cairo_move_to(cr, x0, y);
+  cairo_line_to(cr, x1, y);
+  cairo_move_to(cr, x0, y - cap / 2);
+  cairo_line_to(cr, x0, y + cap / 2);
+  cairo_move_to(cr, x1, y - cap / 2);
+  cairo_line_to(cr, x1, y + cap / 2);
+  cairo_stroke(cr);
+}
+
 }  // namespace
+
+OutcomeCounts CountOutcomes(const std::vector<double>& f) {
+  OutcomeCounts c;
+  for (double v : f) {
+    switch (core::Classify(v)) {
+      case core::Outcome::kLoss: ++c.loss; break;
+      case core::Outcome::kLimited: ++c.limited; break;
+      case core::Outcome::kWin: ++c.win; break;
+    }
+  }
+  return c;
+}
+
+Interval WilsonInterval(int k, int n, double z) {
+  FIREFLEET_THROW_UNLESS(n >= 0 && k >= 0 && k <= n, "Wilson interval of ", k, " / ", n);
+  if (n == 0) return {0.0, 1.0};
+  const double p = static_cast<double>(k) / n;
+  const double z2 = z * z;
+  const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+  const double half = z / (1.0 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
+  // At k = 0 or k = n one end is exactly 0 or 1; rounding must not put it past the estimate.
+  return {k == 0 ? 0.0 : std::max(0.0, std::min(p, centre - half)),
+          k == n ? 1.0 : std::min(1.0, std::max(p, centre + half))};
+}
+
+std::string ShareWithInterval(const char* name, int k, int n) {
+  const Interval ci = WilsonInterval(k, n);
+  char b[96];
+  std::snprintf(b, sizeof(b), "%s %.1f%% [%.1f, %.1f]", name, n > 0 ? 100.0 * k / n : 0.0,
+                100.0 * ci.lo, 100.0 * ci.hi);
+  return b;
+}
 
 FSeries FSeriesFromEvalJson(const nlohmann::json& j, const std::string& label) {
   FIREFLEET_THROW_UNLESS(j.is_object() && j.contains("f") && j["f"].is_array(),
@@ -106,17 +150,23 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
   FIREFLEET_THROW_UNLESS(o.bins >= 2 && o.bins <= 1000, "bins must be 2..1000, got ", o.bins);
   Canvas c(o.width_px, o.height_px);
   cairo_t* cr = c.cr;
-  const double left = 70, right = o.width_px - 20, top = 50, bottom = o.height_px - 60;
+  const double left = 70, right = o.width_px - 20, bottom = o.height_px - 60;
+  // Room for the title and one legend line per series above the plot.
+  const double top = 46 + 18 * static_cast<double>(series.size());
+  FIREFLEET_THROW_UNLESS(bottom - top >= 60, "plot height ", o.height_px, " px leaves no room for ",
+                         series.size(), " series; raise --height");
 
-  // Bin shares per series; the y range covers the tallest bin.
-  std::vector<std::vector<double>> shares;
+  // Bin counts per series; the y range covers the tallest bin.
+  // The y range covers the tallest bin's interval.
+  std::vector<std::vector<int>> counts;
   double ymax = 0.0;
   for (const FSeries& s : series) {
     FIREFLEET_THROW_UNLESS(!s.f.empty(), "series '", s.label, "' has no values");
-    std::vector<double> h(o.bins, 0.0);
-    for (double f : s.f) h[std::min(o.bins - 1, static_cast<int>(f * o.bins))] += 1.0 / s.f.size();
-    ymax = std::max(ymax, *std::max_element(h.begin(), h.end()));
-    shares.push_back(std::move(h));
+    std::vector<int> h(o.bins, 0);
+    for (double f : s.f) ++h[std::min(o.bins - 1, static_cast<int>(f * o.bins))];
+    const int n = static_cast<int>(s.f.size());
+    for (int k : h) ymax = std::max(ymax, WilsonInterval(k, n).hi);
+    counts.push_back(std::move(h));
   }
   const double ystep = NiceStep(ymax, 5);
   const double ytop = std::ceil(ymax / ystep + 1e-9) * ystep;
@@ -168,9 +218,11 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
   const double bw = (right - left) / o.bins;
   for (size_t k = 0; k < series.size(); ++k) {
     const unsigned colour = kSeriesColours[k % std::size(kSeriesColours)];
+    const double n = static_cast<double>(series[k].f.size());
     for (int b = 0; b < o.bins; ++b) {
-      if (shares[k][b] <= 0) continue;
-      cairo_rectangle(cr, left + b * bw, Y(shares[k][b]), bw, bottom - Y(shares[k][b]));
+      if (counts[k][b] <= 0) continue;
+      const double share = counts[k][b] / n;
+      cairo_rectangle(cr, left + b * bw, Y(share), bw, bottom - Y(share));
       Hex(cr, colour);
       cairo_save(cr);
       cairo_clip_preserve(cr);
@@ -178,6 +230,30 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
       cairo_restore(cr);
       Hex(cr, colour);
       cairo_set_line_width(cr, 1.2);
+      cairo_stroke(cr);
+    }
+  }
+  // Error bars: each bin's 95 % Wilson interval (bins with no episode included: their upper
+  // end says how rare the bin may still be), side by side when series overlay.
+  cairo_set_line_width(cr, 1.0);
+  for (size_t k = 0; k < series.size(); ++k) {
+    const int n = static_cast<int>(series[k].f.size());
+    const double dx = bw * (static_cast<double>(k + 1) / (series.size() + 1) - 0.5);
+    const double cap = std::max(2.0, std::min(6.0, 0.5 * bw));
+    for (int b = 0; b < o.bins; ++b) {
+      if (counts[k][b] == 0 && n >= 30) continue;  // a bar to 3.7 / n: clutter, no news
+      const Interval ci = WilsonInterval(counts[k][b], n);
+      const double x = left + (b + 0.5) * bw + dx;
+      // The series' colour at 55 % brightness: dark enough to read on its own bar.
+      const unsigned c = kSeriesColours[k % std::size(kSeriesColours)];
+      Hex(cr, ((((c >> 16) & 0xFF) * 55 / 100) << 16) | ((((c >> 8) & 0xFF) * 55 / 100) << 8) |
+                  ((c & 0xFF) * 55 / 100));
+      cairo_move_to(cr, x, Y(ci.lo));
+      cairo_line_to(cr, x, Y(ci.hi));
+      cairo_move_to(cr, x - cap / 2, Y(ci.hi));
+      cairo_line_to(cr, x + cap / 2, Y(ci.hi));
+      cairo_move_to(cr, x - cap / 2, Y(ci.lo));
+      cairo_line_to(cr, x + cap / 2, Y(ci.lo));
       cairo_stroke(cr);
     }
   }
@@ -198,30 +274,31 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
   Text(cr, "limited", X(0.5), top + 16, 0.5);
   Text(cr, "win", X(0.9), top + 16, 0.5);
 
-  // Title and legend: label, episodes and outcome shares per series.
+  // Title and legend: label, episodes and outcome shares (counted, with their 95 % Wilson
+  // intervals) per series, above the plot.
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_font_size(cr, 16);
-  Text(cr, o.title.empty() ? "Distribution of f" : o.title, left, 24);
+  size_t total = 0;
+  for (const FSeries& s : series) total += s.f.size();
+  char head[160];
+  std::snprintf(head, sizeof(head), "%s (%zu episodes; error bars and [ ]: 95%% Wilson intervals)",
+                o.title.empty() ? "Distribution of f" : o.title.c_str(), total);
+  Text(cr, head, 10, 24);
   cairo_set_font_size(cr, 12);
   for (size_t k = 0; k < series.size(); ++k) {
     const FSeries& s = series[k];
-    double loss = 0, win = 0;
-    for (double f : s.f) {
-      loss += f <= 0.2;
-      win += f > 0.8;
-    }
-    loss /= s.f.size();
-    win /= s.f.size();
-    char b[200];
-    std::snprintf(b, sizeof(b), "%s (%zu episodes): loss %s, limited %s, win %s",
-                  s.label.c_str(), s.f.size(), Percent(loss).c_str(),
-                  Percent(1 - loss - win).c_str(), Percent(win).c_str());
-    const double y = top + 36 + 18 * k;
+    const OutcomeCounts c = CountOutcomes(s.f);
+    const int n = c.episodes();
+    const std::string b = s.label + ", " + std::to_string(n) + " episodes: " +
+                          ShareWithInterval("loss", c.loss, n) + ", " +
+                          ShareWithInterval("limited", c.limited, n) + ", " +
+                          ShareWithInterval("win", c.win, n);
+    const double y = 46 + 18 * static_cast<double>(k);
     Hex(cr, kSeriesColours[k % std::size(kSeriesColours)]);
-    cairo_rectangle(cr, X(0.22), y - 10, 12, 12);
+    cairo_rectangle(cr, 10, y - 10, 12, 12);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    Text(cr, b, X(0.22) + 18, y);
+    Text(cr, b, 28, y);
   }
   c.Save(path);
 }
@@ -252,6 +329,12 @@ std::vector<Table2Bar> Table2BarsFromJson(const nlohmann::json& j) {
     b.loss = FractionField(c, "loss", i);
     b.limited = FractionField(c, "limited", i);
     b.win = FractionField(c, "win", i);
+    if (c.contains("episodes")) {
+      FIREFLEET_THROW_UNLESS(c["episodes"].is_number_integer() && c["episodes"].get<int>() >= 1,
+                             "table2 cell ", i, ": episodes must be a positive integer");
+      b.episodes = c["episodes"].get<int>();
+      b.label += "  n " + std::to_string(b.episodes);
+    }
     b.paper_loss = PaperField(c, "paper_loss", i);
     b.paper_limited = PaperField(c, "paper_limited", i);
     b.paper_win = PaperField(c, "paper_win", i);
@@ -264,7 +347,7 @@ std::vector<Table2Bar> Table2BarsFromJson(const nlohmann::json& j) {
 void WriteTable2Chart(const std::vector<Table2Bar>& bars, const std::string& path,
                       const PlotOptions& o) {
   FIREFLEET_THROW_UNLESS(!bars.empty(), "nothing to plot");
-  const double row_h = 34, bar_h = 13, top = 70, label_w = 330;
+  const double row_h = 34, bar_h = 13, top = 86, label_w = 380;
   const int height = static_cast<int>(top + row_h * bars.size() + 40);
   Canvas c(o.width_px, height);
   cairo_t* cr = c.cr;
@@ -275,6 +358,11 @@ void WriteTable2Chart(const std::vector<Table2Bar>& bars, const std::string& pat
   cairo_set_font_size(cr, 16);
   Text(cr, o.title.empty() ? "Table II: ours (upper bar) and the paper's (lower bar)" : o.title, 10,
        24);
+  cairo_set_font_size(cr, 12);
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  Text(cr, "whiskers: 95% Wilson intervals of our loss share (red) and win share (blue), from n "
+           "episodes per cell",
+       10, 66);
   // Legend.
   cairo_set_font_size(cr, 12);
   double lx = 10;
@@ -315,7 +403,7 @@ void WriteTable2Chart(const std::vector<Table2Bar>& bars, const std::string& pat
     cairo_set_font_size(cr, 10);
     if (win >= 0.12) {
       cairo_set_source_rgb(cr, 1, 1, 1);
-      Text(cr, Percent(win), X(1 - win) + 3, y + bar_h - 3);
+      Text(cr, Percent(win), X(1) - 3, y + bar_h - 3, 1.0);  // clear of the whisker
     }
     if (loss >= 0.12) {
       cairo_set_source_rgb(cr, 1, 1, 1);
@@ -335,6 +423,18 @@ void WriteTable2Chart(const std::vector<Table2Bar>& bars, const std::string& pat
     cairo_set_font_size(cr, 12);
     Text(cr, b.label, 10, y + bar_h + 5);
     stacked(y, b.loss, b.limited, b.win);
+    if (b.episodes > 0) {
+      // Whiskers at the loss / limited and limited / win boundaries of our bar.
+      const int n = b.episodes;
+      const Interval loss = WilsonInterval(static_cast<int>(std::lround(b.loss * n)), n);
+      const Interval win = WilsonInterval(static_cast<int>(std::lround(b.win * n)), n);
+      cairo_set_line_width(cr, 1.5);
+      cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+      HWhisker(cr, X(loss.lo), X(loss.hi), y + bar_h / 2, bar_h - 3);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.75);
+      HWhisker(cr, X(1 - win.hi), X(1 - win.lo), y + bar_h / 2, bar_h - 3);
+      cairo_set_line_width(cr, 1);
+    }
     if (b.paper_loss && b.paper_limited && b.paper_win) {
       stacked(y + bar_h + 2, *b.paper_loss, *b.paper_limited, *b.paper_win);
     } else {

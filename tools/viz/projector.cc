@@ -9,6 +9,7 @@
 #include "runtime/core/check.h"
 #include "tools/viz/cairo_util.h"
 #include "tools/viz/episode_renderer.h"
+#include "tools/viz/picture_key.h"
 
 namespace firefleet::viz {
 namespace {
@@ -41,24 +42,6 @@ void CheckOptions(const ProjectorOptions& o) {
                          o.trail_s);
 }
 
-std::string Format(const char* fmt, auto... args) {
-  char b[256];
-  std::snprintf(b, sizeof(b), fmt, args...);
-  return b;
-}
-
-// Fits `text` into `width` pixels at most `size` high; returns the font size used.
-double FitText(cairo_t* cr, const std::string& text, double size, double width) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, text.c_str(), &e);
-  if (e.x_advance > width && e.x_advance > 0) {
-    size *= width / e.x_advance;
-    cairo_set_font_size(cr, size);
-  }
-  return size;
-}
-
 // The scale bar's length: the largest of 1, 0.5, 0.2, 0.1 m that is at most 40% of the width.
 double ScaleBarMetres(double arena_width_m) {
   for (double m : {1.0, 0.5, 0.2, 0.1}) {
@@ -66,15 +49,6 @@ double ScaleBarMetres(double arena_width_m) {
   }
   return 0.05;
 }
-
-// One entry of the colour key: its symbol and label.
-struct KeyEntry {
-  enum Kind { kSquare, kOutline, kDisc, kDashedCircle, kLine, kScaleBar } kind;
-  Rgb colour;
-  std::string label;
-};
-
-constexpr double kKeyRowPx = 22.0;
 
 // The colour key below the arena: entries left to right, wrapping into rows of kKeyRowPx.
 void DrawKey(cairo_t* cr, const ProjectorView& v, const ProjectorLayout& l,
@@ -84,7 +58,7 @@ void DrawKey(cairo_t* cr, const ProjectorView& v, const ProjectorLayout& l,
   const double bar_m = ScaleBarMetres(a.x_max - a.x_min);
   std::vector<KeyEntry> keys = {
       {KeyEntry::kScaleBar, kBoundaryColour,
-       bar_m >= 1 ? Format("%g m", bar_m) : Format("%g cm", 100 * bar_m)},
+       bar_m >= 1 ? Format("%g m", bar_m) : Format("%g cm", 100 * bar_m), bar_m * ppm},
       {KeyEntry::kSquare, kHealthyColour, "healthy"},
       {KeyEntry::kSquare, kFireColour, "on fire"},
       {KeyEntry::kSquare, kBurntColour, "burnt"},
@@ -101,68 +75,7 @@ void DrawKey(cairo_t* cr, const ProjectorView& v, const ProjectorLayout& l,
   if (o.trail_s > 0)
     keys.push_back({KeyEntry::kLine, kAgentColours[0], Format("last %g s", o.trail_s)});
 
-  const double size = std::min(12.0, 0.55 * kKeyRowPx);
-  const double sym = 0.7 * kKeyRowPx;  // symbol box
-  cairo_set_font_size(cr, size);
-  cairo_set_line_width(cr, 1.0);
-  double x = 8, mid = l.legend_top() + 0.5 * kKeyRowPx + 4;
-  for (const KeyEntry& k : keys) {
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, k.label.c_str(), &e);
-    const double symbol_w = k.kind == KeyEntry::kScaleBar ? bar_m * ppm : sym;
-    const double w = symbol_w + 4 + e.x_advance;
-    if (x > 8 && x + w > l.width_px() - 8) {  // next row
-      x = 8;
-      mid += kKeyRowPx;
-    }
-    cairo_new_path(cr);
-    SetColour(cr, k.colour);
-    switch (k.kind) {
-      case KeyEntry::kScaleBar:
-        cairo_rectangle(cr, x, mid - 2, symbol_w, 4);
-        cairo_rectangle(cr, x, mid - 6, 2, 12);
-        cairo_rectangle(cr, x + symbol_w - 2, mid - 6, 2, 12);
-        cairo_fill(cr);
-        break;
-      case KeyEntry::kSquare:
-        cairo_rectangle(cr, x, mid - sym / 2, sym, sym);
-        cairo_fill_preserve(cr);
-        SetColour(cr, kTextColour);
-        cairo_stroke(cr);
-        break;
-      case KeyEntry::kOutline:
-        cairo_set_line_width(cr, 2.0);
-        cairo_rectangle(cr, x + 1, mid - sym / 2 + 1, sym - 2, sym - 2);
-        cairo_stroke(cr);
-        cairo_set_line_width(cr, 1.0);
-        break;
-      case KeyEntry::kDisc:
-        cairo_arc(cr, x + sym / 2, mid, 0.45 * sym, 0, 2 * M_PI);
-        cairo_fill_preserve(cr);
-        SetColour(cr, kTextColour);
-        cairo_stroke(cr);
-        break;
-      case KeyEntry::kDashedCircle: {
-        const double dash[2] = {3, 2};
-        cairo_set_dash(cr, dash, 2, 0);
-        cairo_arc(cr, x + sym / 2, mid, 0.45 * sym, 0, 2 * M_PI);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0);
-        break;
-      }
-      case KeyEntry::kLine:
-        cairo_set_line_width(cr, 2.0);
-        cairo_move_to(cr, x, mid + sym / 3);
-        cairo_line_to(cr, x + sym, mid - sym / 3);
-        cairo_stroke(cr);
-        cairo_set_line_width(cr, 1.0);
-        break;
-    }
-    SetColour(cr, kTextColour);
-    cairo_move_to(cr, x + symbol_w + 4, mid + size * 0.35);
-    cairo_show_text(cr, k.label.c_str());
-    x += w + 16;
-  }
+  DrawKeyEntries(cr, keys, 8, l.width_px() - 8, l.legend_top() + 4, false);
 }
 
 }  // namespace

@@ -140,15 +140,10 @@ EpisodeView ViewOfRecording(const RecordingReader& recording, std::int64_t episo
     }
   }
   if (agents == 0) policy = "none";
-  char title[160];
-  if (seed) {
-    std::snprintf(title, sizeof(title), "seed %llu  %d UAVs  %s", *seed, agents,
-                  policy.empty() ? "?" : policy.c_str());
-  } else {
-    std::snprintf(title, sizeof(title), "episode %lld  %d UAVs  %s",
-                  static_cast<long long>(episode), agents, policy.empty() ? "?" : policy.c_str());
-  }
-  v.title = title;
+  const std::string run = seed ? "seed " + std::to_string(*seed)
+                              : "episode " + std::to_string(static_cast<long long>(episode));
+  v.title = SettingsTitle(policy.empty() ? "?" : policy, agents, run, v.height, v.width,
+                          v.forests.empty() ? 0 : InitialFireSide(v.forests.front()));
   v.Validate();
   return v;
 }
