@@ -213,11 +213,13 @@ bool ParseCommandLine(int argc, char** argv, const po::options_description& desc
       FIREFLEET_THROW("--config ", file, ": ", e.what());
     }
   }
-  po::notify(vm);
+  // Before notify: a configuration is printed even when it still lacks a required option
+  // (train's --out, uav_agent's --id), so that it can be completed and read back.
   if (vm.count("dump-config")) {
     std::cout << DumpConfig(desc, vm) << std::flush;
     return false;
   }
+  po::notify(vm);
   return true;
 }
 
