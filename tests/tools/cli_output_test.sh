@@ -57,6 +57,11 @@ assert d["forest_digest"] != a["forest_digest"], "the options made no difference
 assert e["f"] == [a["f"]] and e["config"] == a["config"], (e["f"], a["f"])
 EOF
 
+# --dump-config prints even before a required option is given (train's --out, uav_agent's --id).
+"$F" train --dump-config > train.ini || fail "train --dump-config without --out"
+grep -q '^episodes = ' train.ini || fail "train --dump-config has no episodes"
+"$BIN/uav_agent" --dump-config > agent.ini || fail "uav_agent --dump-config without --id"
+
 # The nodes: --log-level is an option (dumped like the others); a bad level is one error line.
 "$BIN/uav_agent" --id 0 --log-level warn --dump-config > node.ini || fail "uav_agent --dump-config"
 grep -qx 'log-level = warn' node.ini || fail "uav_agent --dump-config has no log-level = warn"
