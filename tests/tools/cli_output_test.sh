@@ -59,7 +59,7 @@ EOF
 
 # --dump-config prints even before a required option is given (train's --out, uav_agent's --id).
 "$F" train --dump-config > train.ini || fail "train --dump-config without --out"
-grep -q '^episodes = ' train.ini || fail "train --dump-config has no episodes"
+grep -q '^algo = madqn-plus$' train.ini || fail "train --dump-config lacks algo = madqn-plus"
 "$BIN/uav_agent" --dump-config > agent.ini || fail "uav_agent --dump-config without --id"
 
 # The nodes: --log-level is an option (dumped like the others); a bad level is one error line.
