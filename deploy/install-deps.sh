@@ -21,6 +21,9 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   # network namespaces, fault injection, terminal tests
   iproute2 nftables util-linux procps tmux
+  # Debian packages (cpack: file finds the ELF files for dpkg-shlibdeps); man pages from --help
+  # (help2man); the packaging test traces the installed binaries' file accesses (strace)
+  file help2man strace
 )
 # Node.js and npm run Foxglove's npm readers that check recordings in the tests
 # (deploy/npm-checks.sh). A machine that has them already (e.g. from another Node.js

@@ -44,6 +44,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/core/check.h"
+#include "runtime/core/data_paths.h"
 #include "runtime/process/child_process.h"
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/policy.h"
@@ -162,12 +163,8 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-std::string SelfDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  FIREFLEET_THROW_UNLESS(!ec, "cannot find the firefleet executable's directory");
-  return exe.parent_path().string();
-}
+// deploy/faultlab/lab.sh, installed or in the source tree (runtime/core/data_paths.h).
+std::string LabScript() { return core::FindSharedFile("faultlab/lab.sh", "deploy/faultlab/lab.sh"); }
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
@@ -250,7 +247,7 @@ class Lab {
   // Bytes host `name`'s link has sent and received so far.
   std::pair<long long, long long> Bytes(const std::string& name) const {
     const std::string cmd =
-        std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/lab.sh bytes " + name;
+        LabScript() + " bytes " + name;
     long long tx = -1, rx = -1;
     if (FILE* p = popen(cmd.c_str(), "r")) {
       if (std::fscanf(p, "%lld %lld", &tx, &rx) != 2) tx = rx = -1;
@@ -260,8 +257,7 @@ class Lab {
   }
   // Runs `lab.sh ARGS`; throws when it fails.
   void Run(const std::string& args) const {
-    const std::string cmd = std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/lab.sh " +
-                            args + " >> " + log_ + " 2>&1";
+    const std::string cmd = LabScript() + " " + args + " >> " + log_ + " 2>&1";
     FIREFLEET_THROW_UNLESS(std::system(cmd.c_str()) == 0, "campaign: lab.sh ", args,
                            " failed (see ", log_, ")");
   }
@@ -284,9 +280,9 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
   r.f_ref = ref.f;
   r.tau_ref = ref.tau_final;
 
-  const std::string bin = SelfDir();
+  const std::string bin = core::ExecutableDir();
   std::string profile =
-      std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/firefleet_faults.xml";
+      core::FindSharedFile("faultlab/firefleet_faults.xml", "deploy/faultlab/firefleet_faults.xml");
   std::unique_ptr<Lab> lab;
   std::string link_note;
   const bool with_ds = (o.lab || cell.NeedsLab()) && (o.discovery_server || cell.discovery_server);

@@ -22,6 +22,7 @@
 
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/core/check.h"
+#include "runtime/core/data_paths.h"
 #include "runtime/core/checkpoint.h"
 #include "runtime/events/event_log.h"
 #include "runtime/process/supervisor.h"
@@ -65,10 +66,9 @@ struct LaunchOptions {
 };
 
 std::string SelfDir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  FIREFLEET_THROW_UNLESS(!ec, "cannot find the firefleet executable: ", ec.message());
-  return exe.parent_path().string();
+  const std::string dir = core::ExecutableDir();
+  FIREFLEET_THROW_UNLESS(!dir.empty(), "cannot find the firefleet executable's directory");
+  return dir;
 }
 
 sigset_t LaunchSignals() {

@@ -90,6 +90,12 @@ std::vector<std::string> ToArgs(const CommonOptions& o) {
 
 const char* VersionText() { return "firefleet " FIREFLEET_VERSION; }
 
+std::string VersionText(const std::string& program) {
+  const std::string name = program.substr(program.find_last_of('/') + 1);
+  if (name.empty() || name == "firefleet" || name.rfind("firefleet ", 0) == 0) return VersionText();
+  return name + " (firefleet) " FIREFLEET_VERSION;
+}
+
 namespace {
 // One option value as INI text; false when the type is not one the commands use.
 bool ValueText(const boost::any& v, std::vector<std::string>* out) {
@@ -155,7 +161,7 @@ bool ParseCommandLine(int argc, char** argv, const po::options_description& desc
     return false;
   }
   if (vm.count("version")) {
-    std::cout << VersionText() << "\n";
+    std::cout << VersionText(argc > 0 ? argv[0] : "") << "\n";
     return false;
   }
   if (vm.count("config")) {

@@ -49,7 +49,7 @@ std::string ExactText(double v);
 
 // Parses argv into `vm` (unknown options are errors). Every command and node also gets:
 //   --help          prints `usage` and the option descriptions;
-//   --version       prints "firefleet VERSION";
+//   --version       prints "firefleet VERSION" (a node: "NODE (firefleet) VERSION");
 //   --config FILE   reads options from an INI file whose keys are the long option names
 //                   (`forest = 10`, `[section]`-free; repeatable keys for repeatable options);
 //                   the command line wins over the file;
@@ -64,6 +64,10 @@ std::string DumpConfig(const po::options_description& desc, const po::variables_
 
 // "firefleet 0.1.0".
 const char* VersionText();
+// What `program --version` prints: VersionText() for firefleet and its commands ("firefleet
+// sim"), "uav_agent (firefleet) 0.1.0" for a node (argv[0] with its directory dropped), the
+// GNU form from which help2man takes the man page's name and version.
+std::string VersionText(const std::string& program);
 
 // Parses `args` (argv without argv[0]) against `desc` and stores them into the variables
 // `desc` binds. Throws po::error for an unknown option or a bad value.

@@ -2,6 +2,7 @@
 add_library(firefleet_core
   agent.cc
   checkpoint.cc
+  data_paths.cc
   evaluator.cc
   forest.cc
   simulator.cc

@@ -29,6 +29,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "runtime/core/check.h"
+#include "runtime/core/data_paths.h"
 #include "runtime/dds/fault_transport.h"
 #include "runtime/dds/security.h"
 
@@ -41,7 +42,12 @@ std::string DefaultProfileFile() {
   if (const char* env = std::getenv("FIREFLEET_DDS_PROFILE"); env != nullptr && *env != '\0') {
     return env;
   }
-  return std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/profiles/firefleet_local.xml";
+  // The operator's copy in /etc/firefleet (a Debian conffile), the shipped one, the source tree.
+  const std::string etc = core::InstalledConfigDir();
+  const std::string share = core::InstalledDataDir();
+  return core::FindDataFile({etc.empty() ? "" : etc + "/firefleet_local.xml",
+                             share.empty() ? "" : share + "/profiles/firefleet_local.xml"},
+                            "deploy/profiles/firefleet_local.xml");
 }
 
 using Guid16 = std::array<std::uint8_t, 16>;
@@ -217,7 +223,8 @@ Participant::Participant(const ParticipantOptions& options)
       options.profile_file.empty() ? DefaultProfileFile() : options.profile_file;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   FIREFLEET_THROW_UNLESS(factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK,
-                         "cannot load Fast DDS profile file '", file, "'");
+                         "cannot load Fast DDS profile file '", file,
+                         "' (pass --profile FILE or set FIREFLEET_DDS_PROFILE)");
   const std::string security_dir = SecurityDirFromFlagOrEnv(options.security_dir);
   FIREFLEET_THROW_UNLESS(!options.secure || !security_dir.empty(),
                          "--secure needs --security-dir DIR (or $FIREFLEET_SECURITY_DIR); make "

@@ -23,7 +23,10 @@ class TopicDataType;
 
 namespace firefleet::dds {
 
-// The profile file shipped in deploy/profiles (local traffic only: shared memory + 127.0.0.1).
+// The default profile file (local traffic only: UDP on 127.0.0.1): $FIREFLEET_DDS_PROFILE, else
+// for an installed binary /etc/firefleet/firefleet_local.xml, else the shipped
+// /usr/share/firefleet/profiles/firefleet_local.xml, else (run from a build) the source tree's
+// deploy/profiles/firefleet_local.xml (runtime/core/data_paths.h).
 std::string DefaultProfileFile();
 // Name of the participant profile every node uses unless told otherwise.
 inline constexpr const char* kDefaultProfileName = "firefleet_local";

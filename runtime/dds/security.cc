@@ -6,6 +6,7 @@
 #include <string>
 
 #include "runtime/core/check.h"
+#include "runtime/core/data_paths.h"
 
 namespace firefleet::dds {
 
@@ -86,7 +87,7 @@ std::vector<std::string> MissingSecurityFiles(const std::string& dir, const std:
 }
 
 std::string MakeSecurityScript() {
-  return std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/security/make-security.sh";
+  return core::FindSharedFile("security/make-security.sh", "deploy/security/make-security.sh");
 }
 
 std::vector<std::pair<std::string, std::string>> SecurityProperties(const std::string& dir,

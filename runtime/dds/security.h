@@ -43,7 +43,7 @@ std::string SecurityDirFromFlagOrEnv(const std::string& flag);
 // The files SecurityProperties needs for `identity` that are missing from `dir` (names).
 std::vector<std::string> MissingSecurityFiles(const std::string& dir, const std::string& identity);
 
-// deploy/security/make-security.sh of this source tree.
+// make-security.sh: <share>/security/ when installed, else deploy/security/ of the source tree.
 std::string MakeSecurityScript();
 
 // The Fast DDS participant properties (dds.sec.*) that turn on authentication, access control

@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "runtime/core/check.h"
+#include "runtime/core/data_paths.h"
 
 namespace firefleet::learning {
 
@@ -88,7 +89,9 @@ ActionRule ParseActionRule(const std::string& name) {
                   "' (expected argmax, tank-economy, beacon-economy or fire-first)");
 }
 
-std::string DefaultModelPath() { return std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_default.ffm"; }
+std::string DefaultModelPath() {
+  return core::FindSharedFile("models/madqn_default.ffm", "models/madqn_default.ffm");
+}
 
 std::vector<std::uint8_t> SerializeModel(const QModel& model) {
   const std::vector<int>& sizes = model.net.sizes();
