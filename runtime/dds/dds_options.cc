@@ -14,10 +14,11 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
   desc.add_options()
       ("domain", po::value(&out.domain_id)->default_value(0), "DDS domain id (0..232)")
       ("profile", po::value(&out.profile_file),
-       "Fast DDS XML profile file (default: $FIREFLEET_DDS_PROFILE or "
-       "deploy/profiles/firefleet_local.xml)")
+       "Fast DDS XML profile file (default: $FIREFLEET_DDS_PROFILE; else, installed, "
+       "/etc/firefleet/firefleet_local.xml; else the source tree's)")
       ("profile-name", po::value(&out.profile_name)->default_value(kDefaultProfileName),
-       "participant profile in that file (firefleet_local | firefleet_ds_client)")
+       "participant profile in that file (firefleet_local | firefleet_shm | firefleet_ds_client "
+       "| firefleet_multihost of the multi-host template)")
       ("faults", po::value(&out.faults)->default_value(""),
        "inject faults on every RTPS message sent: delay=MS,jitter=MS,loss=PCT,dup=PCT,seed=N "
        "(default: $FIREFLEET_FAULTS)")
