@@ -25,8 +25,8 @@
 include(GNUInstallDirs)
 
 # `cpack` and `make install` install what is built instead of building every target first
-# (tests, benchmarks and the Python module are not packaged): build the packaged targets
-# (FIREFLEET_PACKAGED_TARGETS below), then run cpack.
+# (tests, benchmarks and the Python module are not packaged): build uav_agent, fire_server,
+# base_station, firefleet and manpages (the default build does), then run cpack.
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 # Configuration directory. Absolute on purpose (Debian puts configuration in /etc whatever the
@@ -113,8 +113,6 @@ firefleet_manpage(firefleet tools "simulate, train, launch, record and inspect f
 if(_ff_manpages)
   add_custom_target(manpages ALL DEPENDS ${_ff_manpages})
 endif()
-# What cpack installs: build these first (the default build does).
-set(FIREFLEET_PACKAGED_TARGETS uav_agent fire_server base_station firefleet)
 
 # ---- every package: its copyright file ----------------------------------------------------------
 foreach(component ${_ff_components})

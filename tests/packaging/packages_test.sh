@@ -82,7 +82,7 @@ grep -q '^Files: \*$' <<<"$c" && grep -q '^License: BSD-3-Clause$' <<<"$c" || fa
 
 mkdir -p "$root/var/lib/dpkg/info" "$root/var/lib/dpkg/updates"
 touch "$root/var/lib/dpkg/status" "$root/var/lib/dpkg/available"
-dpkg --root="$root" --force-depends --log=/dev/null -i "${deb[@]}" > "$out/dpkg.log" 2>&1 ||
+dpkg --root="$root" --force-depends --force-not-root --log=/dev/null -i "${deb[@]}" > "$out/dpkg.log" 2>&1 ||
   { cat "$out/dpkg.log" >&2; fail "dpkg -i of the five packages into the scratch root"; }
 for p in "${!deb[@]}"; do
   [ "$(dpkg-query --root="$root" -W -f='${db:Status-Abbrev}' "$p")" = "ii " ] || fail "$p is not installed"
