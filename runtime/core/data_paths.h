@@ -7,6 +7,8 @@
 // and a binary run from its build tree, where neither exists, uses the source tree compiled in
 // (FIREFLEET_SOURCE_ROOT). Setting FIREFLEET_NO_SOURCE_TREE=1 turns that fallback off, so a test
 // can prove that an installed binary needs nothing of the tree it was built from.
+// In the Python module the executable is the interpreter (/usr/bin/python3): there the installed
+// files of firefleet-common are used when that package is installed, else the source tree.
 #pragma once
 
 #include <string>
