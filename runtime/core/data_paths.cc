@@ -46,14 +46,20 @@ std::string InstalledDataDir() {
   return IsDirectory(dir) ? dir.string() : "";
 }
 
+std::string ConfigDirOfPrefix(const std::string& prefix) {
+  const fs::path p = fs::path(prefix).lexically_normal();
+  const fs::path trimmed = p.has_filename() ? p : p.parent_path();  // "/usr/" as "/usr"
+  // Debian (and the FHS) keep the configuration of /usr in /etc, i.e. ../etc of the prefix;
+  // that also holds for a package tree unpacked under a scratch root.
+  if (trimmed.filename() == "usr") return (trimmed.parent_path() / "etc" / "firefleet").string();
+  return (trimmed / "etc" / "firefleet").string();
+}
+
 std::string InstalledConfigDir() {
   const fs::path prefix = InstallPrefix();
   if (prefix.empty()) return "";
-  // Debian (and the FHS) keep the configuration of /usr in /etc, i.e. ../etc of the prefix;
-  // that also holds for a package tree unpacked under a scratch root.
-  const fs::path dir = prefix.filename() == "usr" ? prefix.parent_path() / "etc" / "firefleet"
-                                                  : prefix / "etc" / "firefleet";
-  return IsDirectory(dir) ? dir.string() : "";
+  const std::string dir = ConfigDirOfPrefix(prefix.string());
+  return IsDirectory(dir) ? dir : "";
 }
 
 bool SourceTreeFallbackAllowed() {

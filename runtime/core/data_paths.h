@@ -24,6 +24,9 @@ std::string ExecutableDir();
 // the executable's directory is not named bin (a build tree has neither).
 std::string InstalledDataDir();
 std::string InstalledConfigDir();
+// The configuration directory of an installation prefix, whether or not it exists:
+// /usr -> /etc/firefleet, <root>/usr -> <root>/etc/firefleet, else <prefix>/etc/firefleet.
+std::string ConfigDirOfPrefix(const std::string& prefix);
 
 // False when $FIREFLEET_NO_SOURCE_TREE is set to anything but "" or "0".
 bool SourceTreeFallbackAllowed();

@@ -1,6 +1,7 @@
 add_executable(core_tests
   agent_test.cc
   checkpoint_test.cc
+  data_paths_test.cc
   evaluator_test.cc
   forest_model_test.cc
   heuristic_test.cc
