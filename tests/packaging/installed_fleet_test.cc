@@ -68,7 +68,8 @@ std::vector<std::string> Traced(const std::string& trace, const std::vector<std:
 std::vector<std::string> SourceTreeLines(const std::string& trace) {
   std::vector<std::string> hits;
   std::map<std::string, bool> installed;  // pid -> its last execve was an installed binary
-  const std::regex exec("^([0-9]+) execve\\(\"([^\"]*)\".* = 0$");
+  // strace pads the pid to 5 columns: "6020  execve(" with a 4-digit pid.
+  const std::regex exec("^([0-9]+) +execve\\(\"([^\"]*)\".* = 0$");
   std::istringstream in(ReadFile(trace));
   for (std::string line; std::getline(in, line);) {
     std::smatch m;

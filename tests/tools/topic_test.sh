@@ -17,8 +17,9 @@ P="--profile-name firefleet_shm"
 "$F" topic list --domain "$D" $P --wait 0.5 > empty.txt 2> empty.log || fail "list on an empty domain"
 [ ! -s empty.txt ] || fail "topics listed on an empty domain"
 
-# 4 agents, one step every 40 ms: about 10 s of ticks.
-"$F" launch --domain "$D" $P --forest 20 --fires 2 --agents 4 --seed 3 --tau-period 40 \
+# 4 agents, one step every 40 ms: two episodes, about 20 s of ticks (one, about 10 s, sometimes
+# ended before the last echo on a loaded machine).
+"$F" launch --domain "$D" $P --forest 20 --fires 2 --agents 4 --seed 3 --tau-period 40 --episodes 2 \
   --json launch.json > launch.log 2>&1 &
 L=$!
 KILL_ON_EXIT="$L"
