@@ -105,7 +105,9 @@ int RunTrain(int argc, char** argv) {
        "episodes per cell of the final re-evaluation (0 = trust the screening)")
       ("selection-margin-cap", po::value<double>(),
        "largest margin above its target one validation cell adds to the selection score")
-      ("threads", po::value<int>(), "threads for validation episodes")
+      ("threads", po::value<int>(),
+       "worker threads (default 0 = one per core): the runs train in parallel and the "
+       "validation episodes use the threads left; the model does not depend on it")
       ("checkpoint", po::value(&checkpoint), "checkpoint file (default: OUT.ckpt)")
       ("checkpoint-every", po::value(&checkpoint_every)->default_value(10),
        "episodes between checkpoints (0 = none)")

@@ -59,13 +59,11 @@ std::optional<Beacon> NearestAgent(int self_id, Vec2i p, std::span<const Beacon>
   return best;
 }
 
-void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
-                   std::vector<std::optional<Beacon>>& out) {
+void BeaconGrid::Build(std::span<const Beacon> beacons, long long side) {
+  beacons_ = beacons;
   const int n = static_cast<int>(beacons.size());
-  out.assign(n, std::nullopt);
-  if (n < 2) return;
-  if (n <= 32) {  // small fleets: the plain search is cheaper than building a grid
-    for (int i = 0; i < n; ++i) out[i] = NearestAgent(beacons[i].id, beacons[i].p, beacons);
+  if (n == 0) {
+    bw_ = bh_ = 0;
     return;
   }
   int x0 = beacons[0].p.x, x1 = x0, y0 = beacons[0].p.y, y1 = y0;
@@ -75,31 +73,46 @@ void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
     y0 = std::min(y0, b.p.y);
     y1 = std::max(y1, b.p.y);
   }
+  x0_ = x0;
+  y0_ = y0;
   const long long w = static_cast<long long>(x1) - x0 + 1;
   const long long h = static_cast<long long>(y1) - y0 + 1;
-  // Bucket side g (lattice units): about one beacon per bucket, at most ~4n buckets.
-  long long g = 1;
+  long long g = std::max(1LL, side);
   while ((w + g - 1) / g * ((h + g - 1) / g) > 4LL * n) g *= 2;
-  const int bw = static_cast<int>((w + g - 1) / g);
-  const int bh = static_cast<int>((h + g - 1) / g);
-  const auto bucket_x = [&](int x) { return static_cast<int>((static_cast<long long>(x) - x0) / g); };
-  const auto bucket_y = [&](int y) { return static_cast<int>((static_cast<long long>(y) - y0) / g); };
+  side_ = g;
+  bw_ = static_cast<int>((w + g - 1) / g);
+  bh_ = static_cast<int>((h + g - 1) / g);
   // Counting sort of the beacon indices by bucket: bucket k holds order[start[k] .. start[k+1]).
-  std::vector<int>& start = scratch.start;
-  std::vector<int>& order = scratch.order;
-  const int buckets = bw * bh;
-  start.assign(static_cast<std::size_t>(buckets) + 1, 0);
-  const auto bucket_of = [&](const Beacon& b) { return bucket_y(b.p.y) * bw + bucket_x(b.p.x); };
-  for (const Beacon& b : beacons) ++start[bucket_of(b) + 1];
-  for (int k = 0; k < buckets; ++k) start[k + 1] += start[k];
-  order.resize(n);
-  for (int i = 0; i < n; ++i) order[start[bucket_of(beacons[i])]++] = i;  // start[k] -> its end
-  for (int k = buckets; k >= 1; --k) start[k] = start[k - 1];             // back to the firsts
-  start[0] = 0;
+  const int buckets = bw_ * bh_;
+  start_.assign(static_cast<std::size_t>(buckets) + 1, 0);
+  const auto bucket_of = [&](const Beacon& b) { return BucketY(b.p.y) * bw_ + BucketX(b.p.x); };
+  for (const Beacon& b : beacons) ++start_[bucket_of(b) + 1];
+  for (int k = 0; k < buckets; ++k) start_[k + 1] += start_[k];
+  order_.resize(n);
+  for (int i = 0; i < n; ++i) order_[start_[bucket_of(beacons[i])]++] = i;  // start[k] -> its end
+  for (int k = buckets; k >= 1; --k) start_[k] = start_[k - 1];              // back to the firsts
+  start_[0] = 0;
+}
+
+void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
+                   std::vector<std::optional<Beacon>>& out) {
+  const int n = static_cast<int>(beacons.size());
+  out.assign(n, std::nullopt);
+  if (n < 2) return;
+  if (n <= 32) {  // small fleets: the plain search is cheaper than building a grid
+    for (int i = 0; i < n; ++i) out[i] = NearestAgent(beacons[i].id, beacons[i].p, beacons);
+    return;
+  }
+  // About one beacon per bucket (at most ~4n buckets).
+  BeaconGrid& grid = scratch.grid;
+  grid.Build(beacons, 1);
+  const long long g = grid.side();
+  const int bw = grid.width();
+  const int bh = grid.height();
   for (int i = 0; i < n; ++i) {
     const Beacon& self = beacons[i];
-    const int bx = bucket_x(self.p.x);
-    const int by = bucket_y(self.p.y);
+    const int bx = grid.BucketX(self.p.x);
+    const int by = grid.BucketY(self.p.y);
     const Beacon* best = nullptr;
     long long best_d2 = 0;
     for (int r = 0;; ++r) {
@@ -109,10 +122,9 @@ void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
         const bool edge_row = yy == by - r || yy == by + r;
         for (int xx = bx - r; xx <= bx + r; xx += edge_row ? 1 : std::max(1, 2 * r)) {
           if (xx < 0 || xx >= bw) continue;
-          const int k = yy * bw + xx;
-          for (int j = start[k]; j < start[k + 1]; ++j) {
-            const Beacon& b = beacons[order[j]];
-            if (order[j] == i) continue;
+          for (const int j : grid.Bucket(xx, yy)) {
+            if (j == i) continue;
+            const Beacon& b = beacons[j];
             const long long d2 = DistanceSquared(self.p, b.p);
             if (best == nullptr || d2 < best_d2 || (d2 == best_d2 && b.id < best->id)) {
               best = &b;
@@ -326,17 +338,27 @@ AgentBrain::AgentBrain(int id, int capacity, RefillMode mode, int u_limit)
 }
 
 Observation AgentBrain::Sense(Observation obs, std::span<const Beacon> heard) {
-  obs = Sense(obs);
-  if (obs.tau < 0) return obs;
+  SenseInPlace(obs, heard);
+  return obs;
+}
+
+Observation AgentBrain::Sense(Observation obs) {
+  SenseInPlace(obs);
+  return obs;
+}
+
+void AgentBrain::SenseInPlace(Observation& obs, std::span<const Beacon> heard) {
+  SenseInPlace(obs);
+  if (obs.tau < 0) return;
   if (obs.tau % u_limit_ == 0) {
     // A model update came after the previous step (or the episode starts): no tree is treated.
-    treated_.clear();
+    treated_.Clear();
   } else {
     // The positions after the previous step, which was in this interval: whoever stands on a
     // burning tree dumped on it then. Only cells this agent can still reach in the interval.
     const auto remember = [&](Vec2i c) {
       if (std::max(std::abs(c.x - obs.p.x), std::abs(c.y - obs.p.y)) > u_limit_ + 1) return;
-      if (std::find(treated_.begin(), treated_.end(), c) == treated_.end()) treated_.push_back(c);
+      treated_.Insert(c);
     };
     remember(obs.p);
     for (const Beacon& b : heard) {
@@ -345,20 +367,49 @@ Observation AgentBrain::Sense(Observation obs, std::span<const Beacon> heard) {
   }
   obs.treated = 0;
   for (int m = 0; m < kNumMoves; ++m) {
-    const Vec2i target = obs.p + Delta(static_cast<Move>(m));
-    if (std::find(treated_.begin(), treated_.end(), target) != treated_.end()) {
+    if (treated_.Contains(obs.p + Delta(static_cast<Move>(m)))) {
       obs.treated |= static_cast<std::uint16_t>(1u << m);
     }
   }
-  return obs;
 }
 
-Observation AgentBrain::Sense(Observation obs) {
+void AgentBrain::SenseInPlace(Observation& obs) {
   if (!parked_ && !needs_refill_ && obs.image.Centre() != Tree::kHealthy) memory_ = true;
   obs.memory = memory_;
   obs.tank = unlimited() ? -1 : tank_;
   obs.capacity = capacity_;
-  return obs;
+}
+
+bool CellSet::Contains(Vec2i c) const {
+  if (slots_.empty()) return false;
+  for (std::size_t i = Home(c);; i = (i + 1) & (slots_.size() - 1)) {
+    const Slot& s = slots_[i];
+    if (s.generation != generation_) return false;
+    if (cells_[s.index] == c) return true;
+  }
+}
+
+bool CellSet::Insert(Vec2i c) {
+  if (2 * (cells_.size() + 1) > slots_.size()) Grow();
+  for (std::size_t i = Home(c);; i = (i + 1) & (slots_.size() - 1)) {
+    Slot& s = slots_[i];
+    if (s.generation != generation_) {
+      s = {generation_, static_cast<std::uint32_t>(cells_.size())};
+      cells_.push_back(c);
+      return true;
+    }
+    if (cells_[s.index] == c) return false;
+  }
+}
+
+void CellSet::Grow() {
+  slots_.assign(std::max<std::size_t>(64, 2 * slots_.size()), Slot{});
+  generation_ = 1;
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    std::size_t i = Home(cells_[k]);
+    while (slots_[i].generation == generation_) i = (i + 1) & (slots_.size() - 1);
+    slots_[i] = {generation_, static_cast<std::uint32_t>(k)};
+  }
 }
 
 Decision AgentBrain::Commit(const Observation& obs, Move move) {

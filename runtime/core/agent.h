@@ -4,8 +4,10 @@
 // (true poses, forest) lives in world.h.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <span>
 #include <vector>
@@ -71,10 +73,58 @@ struct Observation {
 // The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.
 std::optional<Beacon> NearestAgent(int self_id, Vec2i p, std::span<const Beacon> beacons);
 
+// Beacons bucketed on a square grid over their bounding box (counting sort; the vectors are
+// reused across Build calls, so no allocation once grown). Bucket (bx, by) covers agent-frame
+// x in [x0 + bx * side, x0 + (bx + 1) * side) and likewise y.
+class BeaconGrid {
+ public:
+  // Buckets `beacons` with a side of at least `side` (doubled until there are at most about 4
+  // buckets per beacon). `beacons` must outlive the queries.
+  void Build(std::span<const Beacon> beacons, long long side);
+  long long side() const { return side_; }
+  int width() const { return bw_; }
+  int height() const { return bh_; }
+  // The bucket column / row of an agent-frame coordinate (may lie outside [0, width/height)).
+  int BucketX(int x) const { return static_cast<int>(FloorDiv(static_cast<long long>(x) - x0_)); }
+  int BucketY(int y) const { return static_cast<int>(FloorDiv(static_cast<long long>(y) - y0_)); }
+  // Indices (into the beacons of Build) of the beacons in bucket (bx, by), both in range.
+  std::span<const int> Bucket(int bx, int by) const {
+    const int k = by * bw_ + bx;
+    return std::span<const int>(order_).subspan(start_[k], start_[k + 1] - start_[k]);
+  }
+  // Calls visit(index) for every beacon within Chebyshev distance `reach` of p, bucket by
+  // bucket (not in index order).
+  template <class Visit>
+  void ForEachNear(Vec2i p, int reach, Visit visit) const {
+    if (beacons_.empty()) return;
+    const int bx0 = std::max(0, BucketX(p.x - reach)), bx1 = std::min(bw_ - 1, BucketX(p.x + reach));
+    const int by0 = std::max(0, BucketY(p.y - reach)), by1 = std::min(bh_ - 1, BucketY(p.y + reach));
+    for (int by = by0; by <= by1; ++by) {
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        for (const int i : Bucket(bx, by)) {
+          const Vec2i q = beacons_[i].p;
+          if (std::abs(q.x - p.x) <= reach && std::abs(q.y - p.y) <= reach) visit(i);
+        }
+      }
+    }
+  }
+
+ private:
+  long long FloorDiv(long long d) const { return d >= 0 ? d / side_ : -((-d + side_ - 1) / side_); }
+
+  std::span<const Beacon> beacons_;
+  long long side_ = 1;
+  int x0_ = 0;
+  int y0_ = 0;
+  int bw_ = 0;
+  int bh_ = 0;
+  std::vector<int> order_;  // beacon indices sorted by bucket
+  std::vector<int> start_;  // first index in order_ of each bucket (buckets + 1 entries)
+};
+
 // Scratch space of NearestAgents, reused across calls (no allocation once grown).
 struct NearestScratch {
-  std::vector<int> order;   // beacon indices sorted by grid bucket
-  std::vector<int> start;   // first index in `order` of each bucket (buckets + 1 entries)
+  BeaconGrid grid;
 };
 
 // NearestAgent for every beacon at once (beacon i's own id is beacons[i].id; ids distinct):
@@ -127,6 +177,43 @@ struct Decision {
   bool to_station = false;  // after moving (and dropping), fly to the base station
 };
 
+// A set of cells with O(1) insert, lookup and clear (open addressing; the slots of earlier
+// generations read empty, so Clear does not touch them). Allocates only while it grows past its
+// largest size so far.
+class CellSet {
+ public:
+  // Removes every cell.
+  void Clear() {
+    cells_.clear();
+    if (++generation_ == 0) {  // the stamps wrapped: forget them for real
+      std::fill(slots_.begin(), slots_.end(), Slot{});
+      generation_ = 1;
+    }
+  }
+  // Adds `c`; false if it was there already.
+  bool Insert(Vec2i c);
+  bool Contains(Vec2i c) const;
+  // The cells in insertion order.
+  std::span<const Vec2i> cells() const { return cells_; }
+
+ private:
+  struct Slot {
+    std::uint32_t generation = 0;  // the slot is used when this is the set's generation
+    std::uint32_t index = 0;       // into cells_
+  };
+  std::size_t Home(Vec2i c) const {
+    std::uint64_t h = static_cast<std::uint32_t>(c.x) * 0x9E3779B97F4A7C15ULL ^
+                      static_cast<std::uint32_t>(c.y) * 0xC2B2AE3D27D4EB4FULL;
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h) & (slots_.size() - 1);
+  }
+  void Grow();
+
+  std::vector<Vec2i> cells_;
+  std::vector<Slot> slots_;  // a power of two, at least twice cells_.size()
+  std::uint32_t generation_ = 1;
+};
+
 // The model-update interval an agent assumes when it is not told (SPEC §2's default u_limit).
 inline constexpr int kDefaultULimit = 6;
 
@@ -153,11 +240,15 @@ class AgentBrain {
   // start of a model-update interval (tau % u_limit == 0), else remembers obs.p and every heard
   // beacon position within u_limit + 1 cells (Chebyshev) of obs.p (the positions after the
   // previous step, which belongs to the same interval). Then sets obs.treated from the memory.
-  // `heard` may contain this agent's own id (skipped; obs.p is used). Allocates only while the
-  // memory grows past its largest size so far.
+  // `heard` may contain this agent's own id (skipped; obs.p is used) and beacons out of reach
+  // (ignored), in any order. O(1) per heard beacon; allocates only while the memory grows past
+  // its largest size so far.
   Observation Sense(Observation obs, std::span<const Beacon> heard);
+  // The same two, on `obs` in place (what the in-process simulation calls: no copies).
+  void SenseInPlace(Observation& obs);
+  void SenseInPlace(Observation& obs, std::span<const Beacon> heard);
   // Cells remembered as treated in the current interval (agent frame), for tests.
-  std::span<const Vec2i> treated_cells() const { return treated_; }
+  std::span<const Vec2i> treated_cells() const { return treated_.cells(); }
 
   // Turns the policy's move into the step's decision: retardant, tank accounting and refill.
   // `obs` is the one returned by Sense() this step.
@@ -171,7 +262,7 @@ class AgentBrain {
   int capacity_;
   RefillMode mode_;
   int u_limit_;
-  std::vector<Vec2i> treated_;  // cells stood on since the interval began, no duplicates
+  CellSet treated_;  // cells stood on since the interval began
   int tank_;
   bool memory_ = false;
   bool parked_ = false;        // never mode: empty for good

@@ -33,15 +33,31 @@ const std::vector<Observation>& Simulation::Sense(bool interval_memory) {
   const int n = world_.num_agents();
   for (int k = 0; k < n; ++k) beacons_[k] = {k, world_.pose(k)};
   NearestAgents(beacons_, nearest_scratch_, nearest_);
+  // The interval memory keeps only beacons within u_limit + 1 cells (Chebyshev) of the agent, so
+  // large fleets hand each brain just those, found on a grid: O(agents nearby) per agent instead
+  // of O(agents). At the start of an interval the brain forgets and reads no beacon.
+  const int reach = world_.config().u_limit + 1;
+  const bool memory_step = interval_memory && world_.tau() % world_.config().u_limit != 0;
+  const bool use_grid = memory_step && n > 32;
+  if (use_grid) memory_grid_.Build(beacons_, reach + 1);
   for (int k = 0; k < n; ++k) {
-    Observation o;
+    Observation& o = obs_[k];
     o.id = k;
     o.p = world_.pose(k);
     o.image = world_.Camera(k);
     o.q_fire = world_.q_fire();
     o.nearest = nearest_[k];
     o.tau = world_.tau();
-    obs_[k] = interval_memory ? brains_[k].Sense(o, beacons_) : brains_[k].Sense(o);
+    o.treated = 0;
+    if (!interval_memory) {
+      brains_[k].SenseInPlace(o);
+    } else if (use_grid) {
+      near_.clear();
+      memory_grid_.ForEachNear(o.p, reach, [&](int i) { near_.push_back(beacons_[i]); });
+      brains_[k].SenseInPlace(o, near_);
+    } else {
+      brains_[k].SenseInPlace(o, beacons_);
+    }
   }
   return obs_;
 }

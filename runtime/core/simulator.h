@@ -56,8 +56,9 @@ class Simulation {
   // memory c updated from its image and the treated cells from all agents' beacons
   // (AgentBrain::Sense(obs, heard), as uav_agent does with the beacons it heard).
   // `interval_memory` false skips that memory (obs.treated stays 0): for policies that do not
-  // read it (Policy::needs_interval_memory), the same moves at O(1) instead of O(agents) per
-  // agent.
+  // read it (Policy::needs_interval_memory), the same moves without that cost. With it, each
+  // brain is handed only the beacons it can remember (within u_limit + 1 cells), found on a grid
+  // for fleets over 32: linear in the fleet size for a fleet of bounded density.
   const std::vector<Observation>& Sense(bool interval_memory = true);
   // Phase 2: the chosen move of every agent (moves.size() == agents); applies retardant, tank
   // and refill rules, then moves the world one step. Returns true on a model update.
@@ -80,6 +81,8 @@ class Simulation {
   std::vector<Beacon> beacons_;
   std::vector<std::optional<Beacon>> nearest_;
   NearestScratch nearest_scratch_;
+  BeaconGrid memory_grid_;    // beacons by cell, for the interval memory of large fleets
+  std::vector<Beacon> near_;  // the beacons within reach of one agent
   std::vector<Decision> decisions_;
 };
 

@@ -1,6 +1,10 @@
 // Sensors, radio, memory, features, the approach rule and the tank / refill rules (SPEC §2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "runtime/core/agent.h"
@@ -320,6 +324,58 @@ TEST(NearestAgents, EqualsTheOneByOneSearchIncludingTies) {
     }
   }
   EXPECT_GT(compared, 10000);
+}
+
+TEST(CellSet, AgreesWithAnOrderedSetThroughGrowthAndClears) {
+  Rng rng(11);
+  CellSet set;
+  std::set<std::pair<int, int>> want;
+  for (int round = 0; round < 300; ++round) {
+    if (round % 7 == 0) {  // forget everything now and then, at every size
+      set.Clear();
+      want.clear();
+    }
+    const int inserts = static_cast<int>(rng.UniformInt(round % 50 == 49 ? 2000 : 40));
+    for (int k = 0; k < inserts; ++k) {
+      const Vec2i c{static_cast<int>(rng.UniformInt(60)) - 30, static_cast<int>(rng.UniformInt(60)) - 30};
+      ASSERT_EQ(set.Insert(c), want.insert({c.x, c.y}).second) << "round " << round;
+    }
+    ASSERT_EQ(set.cells().size(), want.size());
+    for (int k = 0; k < 50; ++k) {
+      const Vec2i c{static_cast<int>(rng.UniformInt(64)) - 32, static_cast<int>(rng.UniformInt(64)) - 32};
+      ASSERT_EQ(set.Contains(c), want.count({c.x, c.y}) == 1) << "round " << round;
+    }
+  }
+}
+
+TEST(BeaconGrid, NearQueriesFindExactlyTheBeaconsInReach) {
+  Rng rng(5);
+  BeaconGrid grid;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + static_cast<int>(rng.UniformInt(120));
+    const int box = 1 + static_cast<int>(rng.UniformInt(trial % 3 == 0 ? 3000 : 60));
+    std::vector<Beacon> beacons(n);
+    for (int i = 0; i < n; ++i) {
+      beacons[i] = {i, {static_cast<int>(rng.UniformInt(box)) - box / 3,
+                        static_cast<int>(rng.UniformInt(box)) - box / 3}};
+    }
+    const int reach = static_cast<int>(rng.UniformInt(12));
+    grid.Build(beacons, reach + 1);
+    for (int q = 0; q < 20; ++q) {
+      const Vec2i p{static_cast<int>(rng.UniformInt(box + 20)) - box / 3 - 10,
+                    static_cast<int>(rng.UniformInt(box + 20)) - box / 3 - 10};
+      std::vector<int> found;
+      grid.ForEachNear(p, reach, [&](int i) { found.push_back(i); });
+      std::sort(found.begin(), found.end());
+      std::vector<int> want;
+      for (int i = 0; i < n; ++i) {
+        if (std::abs(beacons[i].p.x - p.x) <= reach && std::abs(beacons[i].p.y - p.y) <= reach) {
+          want.push_back(i);
+        }
+      }
+      ASSERT_EQ(found, want) << "trial " << trial;
+    }
+  }
 }
 
 }  // namespace

@@ -233,5 +233,39 @@ TEST(IntervalMemory, TheHeuristicPlaysTheSameEpisodeWithoutIt) {
   }
 }
 
+// Simulation::Sense hands each brain of a large fleet only the beacons in reach (a grid); the
+// treated cells are those of brains that heard every beacon of the step.
+TEST(IntervalMemory, LargeFleetsRememberWhatEveryBeaconWouldGive) {
+  HeuristicPolicy heuristic;
+  for (const int agents : {40, 120}) {
+    WorldConfig c;
+    c.agents = agents;
+    c.capacity = 8;
+    c.refill = RefillMode::kLegacy;
+    Simulation sim(c, 3);
+    std::vector<AgentBrain> brains;
+    for (int k = 0; k < agents; ++k) brains.emplace_back(k, c.capacity, c.refill, c.u_limit);
+    MoveChooser chooser;
+    std::vector<Move> moves;
+    int marked = 0;
+    while (!sim.Done()) {
+      const std::vector<Observation>& obs = sim.Sense(true);
+      std::vector<Beacon> all;
+      for (int k = 0; k < agents; ++k) all.push_back({k, obs[k].p});
+      for (int k = 0; k < agents; ++k) {
+        // The reference brains follow the simulated ones' tanks through the same observations.
+        Observation o = obs[k];
+        const Observation want = brains[k].Sense(o, all);
+        ASSERT_EQ(obs[k].treated, want.treated) << agents << " agents, agent " << k;
+        marked += obs[k].treated != 0;
+      }
+      chooser.Choose(obs, heuristic, moves);
+      for (int k = 0; k < agents; ++k) brains[k].Commit(obs[k], moves[k]);
+      sim.Act(moves);
+    }
+    EXPECT_GT(marked, 100);
+  }
+}
+
 }  // namespace
 }  // namespace firefleet::core

@@ -1,13 +1,16 @@
 #include "runtime/core/learning/dqn_trainer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "runtime/core/check.h"
 #include "runtime/core/evaluator.h"
@@ -47,7 +50,6 @@ TrainConfig TrainConfig::Plus() {
   c.final_candidates = 6;
   c.final_validation_episodes = 400;
   c.selection_margin_cap = 0.05;
-  c.threads = 2;
   // Validation cells: Table II cells the selection can move (the paper's MADQN win as target).
   using core::RefillMode;
   c.validation_cells = {
@@ -146,6 +148,7 @@ void TrainConfig::Validate() const {
   for (const int d : capacities) FIREFLEET_THROW_UNLESS(d >= 0, "capacity must be >= 0, got ", d);
   FIREFLEET_THROW_UNLESS(validation_episodes >= 1, "validation episodes must be >= 1, got ",
                          validation_episodes);
+  FIREFLEET_THROW_UNLESS(threads >= 0, "--threads must be >= 0 (0 = one per core), got ", threads);
 }
 
 namespace {
@@ -213,8 +216,7 @@ std::string Describe(const TrainConfig& c) {
   }
   o << "final_candidates = " << c.final_candidates << "\n"
     << "final_validation_episodes = " << c.final_validation_episodes << "\n"
-    << "selection_margin_cap = " << c.selection_margin_cap << "\n"
-    << "threads = " << c.threads << "\n";
+    << "selection_margin_cap = " << c.selection_margin_cap << "\n";
   return o.str();
 }
 
@@ -223,7 +225,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Checkpoint files: everything needed to continue a training bit for bit.
 
-constexpr char kCheckpointMagic[8] = {'F', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr char kCheckpointMagic[8] = {'F', 'F', 'C', 'K', 'P', 'T', '0', '2'};
 
 class Bytes {
  public:
@@ -412,8 +414,11 @@ class Run {
     const std::int64_t updates_before = learner_.updates();
 
     auto feature_span = [&](int k) { return std::span<float>(feats.col(k).data(), f); };
+    // The features, the reward and the heuristic never read the interval memory; only some
+    // greedy rules do, so the episode keeps it only for those (the same moves either way).
+    const bool memory = ReadsIntervalMemory(config_.train_action_rule);
     while (!sim.Done()) {
-      const std::vector<core::Observation>& obs = sim.Sense();
+      const std::vector<core::Observation>& obs = sim.Sense(memory);
       for (int k = 0; k < agents; ++k) WriteFeatures(config_.layout, obs[k], feature_span(k));
       // Complete the pending transitions of last step with s' = this step's features.
       for (int k = 0; k < agents; ++k) {
@@ -480,7 +485,7 @@ class Run {
     }
     // Episode end: a burnt-out fire is terminal; a t_limit cut bootstraps from the last state.
     const bool truncated = sim.world().Truncated();
-    const std::vector<core::Observation>& last = sim.Sense();
+    const std::vector<core::Observation>& last = sim.Sense(memory);
     for (int k = 0; k < agents; ++k) {
       WriteFeatures(config_.layout, last[k], feature_span(k));
       while (chains[k].size() > 0) {
@@ -591,6 +596,54 @@ struct Candidate {
   std::vector<float> params;
 };
 
+// Offers `cand` to a pool of at most `keep` candidates sorted best first. A candidate is kept when
+// it beats the worst kept one; equal scores keep the earlier (lower run, then episode). So the
+// pool ends as the `keep` best by (score, earlier first) whatever the order of the offers: per-run
+// pools merged give the pool of the runs trained one after the other.
+void Offer(std::vector<Candidate>& pool, Candidate cand, int keep) {
+  const auto better = [](const Candidate& a, const Candidate& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return a.run != b.run ? a.run < b.run : a.episode < b.episode;
+  };
+  if (static_cast<int>(pool.size()) >= keep && !better(cand, pool.back())) return;
+  pool.insert(std::upper_bound(pool.begin(), pool.end(), cand, better), std::move(cand));
+  if (static_cast<int>(pool.size()) > keep) pool.pop_back();
+}
+
+// What one run contributes, as the checkpoint stores it.
+struct RunRecord {
+  enum State : std::int32_t { kPending = 0, kRunning = 1, kFinished = 2 };
+  State state = kPending;
+  std::vector<Candidate> pool;         // this run's best validated networks (Offer)
+  std::int64_t updates = 0;            // finished: the run's gradient updates
+  std::vector<float> final_params;     // finished last run: its final online network
+  // Running: the run (Run::Save) and its pool at its last checkpoint.
+  std::vector<std::uint8_t> snapshot;
+  std::vector<Candidate> snapshot_pool;
+};
+
+void PutPool(Bytes& b, const std::vector<Candidate>& pool) {
+  b.Put<std::uint32_t>(static_cast<std::uint32_t>(pool.size()));
+  for (const Candidate& cand : pool) {
+    b.Put<double>(cand.score);
+    b.Put<std::int32_t>(cand.run);
+    b.Put<std::int32_t>(cand.episode);
+    b.PutFloats(cand.params);
+  }
+}
+
+std::vector<Candidate> GetPool(Cursor& c) {
+  std::vector<Candidate> pool(c.Get<std::uint32_t>());
+  for (Candidate& cand : pool) {
+    cand.score = c.Get<double>();
+    cand.run = c.Get<std::int32_t>();
+    cand.episode = c.Get<std::int32_t>();
+    cand.params.resize(c.Get<std::uint64_t>());
+    c.GetRaw(cand.params.data(), cand.params.size() * sizeof(float));
+  }
+  return pool;
+}
+
 }  // namespace
 
 // Selection score of per-cell win fractions: the mean margin over the targets (each capped at
@@ -615,20 +668,20 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
     const std::string d = Describe(config);
     return Fnv1a64({reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
   }();
+  const int threads = config.threads > 0
+                          ? config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int keep = std::max(1, config.final_candidates);
 
-  TrainResult result;
-  std::vector<Candidate> pool;  // best screening scores, at most final_candidates, best first
-  int first_run = 0;
+  std::vector<RunRecord> records(config.runs);
   double wall_before = 0.0;
-  std::int64_t updates_done = 0;  // updates of finished runs
-  std::unique_ptr<Run> run;
 
   // ---- resume ----
-  std::vector<std::uint8_t> blob;
   if (hooks.resume && !hooks.checkpoint_path.empty()) {
     std::ifstream in(hooks.checkpoint_path, std::ios::binary);
     if (in.good()) {
-      blob.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      std::vector<std::uint8_t> blob{std::istreambuf_iterator<char>(in),
+                                     std::istreambuf_iterator<char>()};
       FIREFLEET_THROW_UNLESS(blob.size() >= 16, "checkpoint ", hooks.checkpoint_path, ": truncated");
       std::uint64_t stored = 0;
       std::memcpy(&stored, blob.data() + blob.size() - 8, 8);
@@ -639,46 +692,71 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       char magic[8];
       c.GetRaw(magic, 8);
       FIREFLEET_THROW_UNLESS(std::memcmp(magic, kCheckpointMagic, 8) == 0, "checkpoint ",
-                             hooks.checkpoint_path, ": not a firefleet training checkpoint");
+                             hooks.checkpoint_path,
+                             ": not a firefleet training checkpoint of this version");
       FIREFLEET_THROW_UNLESS(c.Get<std::uint64_t>() == config_hash, "checkpoint ",
                              hooks.checkpoint_path,
                              ": written by a training with other hyper-parameters");
-      first_run = c.Get<std::int32_t>();
       wall_before = c.Get<double>();
-      updates_done = c.Get<std::int64_t>();
-      result.episodes = c.Get<std::int32_t>();
-      const auto n = c.Get<std::uint32_t>();
-      for (std::uint32_t k = 0; k < n; ++k) {
-        Candidate cand;
-        cand.score = c.Get<double>();
-        cand.run = c.Get<std::int32_t>();
-        cand.episode = c.Get<std::int32_t>();
-        cand.params.resize(c.Get<std::uint64_t>());
-        c.GetRaw(cand.params.data(), cand.params.size() * sizeof(float));
-        pool.push_back(std::move(cand));
+      FIREFLEET_THROW_UNLESS(c.Get<std::int32_t>() == config.runs, "checkpoint ",
+                             hooks.checkpoint_path, ": another number of runs");
+      for (RunRecord& rec : records) {
+        const auto state = c.Get<std::int32_t>();
+        FIREFLEET_THROW_UNLESS(state >= RunRecord::kPending && state <= RunRecord::kFinished,
+                               "checkpoint ", hooks.checkpoint_path, ": bad run state ", state);
+        rec.state = static_cast<RunRecord::State>(state);
+        rec.pool = GetPool(c);
+        if (rec.state == RunRecord::kFinished) {
+          rec.updates = c.Get<std::int64_t>();
+          rec.final_params.resize(c.Get<std::uint64_t>());
+          c.GetRaw(rec.final_params.data(), rec.final_params.size() * sizeof(float));
+        } else if (rec.state == RunRecord::kRunning) {
+          rec.snapshot.resize(c.Get<std::uint64_t>());
+          c.GetRaw(rec.snapshot.data(), rec.snapshot.size());
+        }
       }
-      run = std::make_unique<Run>(config, first_run);
-      run->Load(c);
     }
   }
 
-  auto save_checkpoint = [&](int run_index) {
+  // Shared between the run workers, guarded by `mutex`: the records, the hooks, the checkpoint
+  // file, the best screening score so far (progress only) and the first failure.
+  std::mutex mutex;
+  double best_seen = 0.0;
+  bool any_seen = false;
+  for (const RunRecord& rec : records) {
+    for (const Candidate& cand : rec.pool) {
+      if (!any_seen || cand.score > best_seen) best_seen = cand.score;
+      any_seen = true;
+    }
+  }
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
+
+  // Writes the checkpoint from every record (mutex held). A running run is stored as of its last
+  // snapshot; one without a snapshot yet starts over on resume.
+  auto save_checkpoint = [&] {
     Bytes b;
     b.PutRaw(kCheckpointMagic, 8);
     b.Put<std::uint64_t>(config_hash);
-    b.Put<std::int32_t>(run_index);
     b.Put<double>(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    b.Put<std::int64_t>(updates_done);
-    b.Put<std::int32_t>(result.episodes);
-    b.Put<std::uint32_t>(static_cast<std::uint32_t>(pool.size()));
-    for (const Candidate& cand : pool) {
-      b.Put<double>(cand.score);
-      b.Put<std::int32_t>(cand.run);
-      b.Put<std::int32_t>(cand.episode);
-      b.Put<std::uint64_t>(cand.params.size());
-      b.PutRaw(cand.params.data(), cand.params.size() * sizeof(float));
+    b.Put<std::int32_t>(config.runs);
+    for (const RunRecord& rec : records) {
+      const RunRecord::State state = rec.state == RunRecord::kRunning && rec.snapshot.empty()
+                                         ? RunRecord::kPending
+                                         : rec.state;
+      b.Put<std::int32_t>(state);
+      if (state == RunRecord::kFinished) {
+        PutPool(b, rec.pool);
+        b.Put<std::int64_t>(rec.updates);
+        b.PutFloats(rec.final_params);
+      } else if (state == RunRecord::kRunning) {
+        PutPool(b, rec.snapshot_pool);
+        b.Put<std::uint64_t>(rec.snapshot.size());
+        b.PutRaw(rec.snapshot.data(), rec.snapshot.size());
+      } else {
+        PutPool(b, {});
+      }
     }
-    run->Save(b);
     b.Put<std::uint64_t>(Fnv1a64(b.data));
     const std::string tmp = hooks.checkpoint_path + ".tmp";
     {
@@ -691,68 +769,126 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
                            "cannot rename ", tmp, " to ", hooks.checkpoint_path);
   };
 
-  // Greedy evaluation of `net` on every validation cell (held-out seeds from `seed`).
-  auto validate = [&](const Mlp& net, std::uint64_t seed, int episodes) {
+  // Greedy evaluation of `net` on every validation cell (held-out seeds from `seed`). Evaluate's
+  // results do not depend on its thread count.
+  auto validate = [&](const Mlp& net, std::uint64_t seed, int episodes, int eval_threads) {
     auto model = std::make_shared<const QModel>(MakeModel(config, net, ""));
     const core::PolicyFactory factory = [model] { return std::make_unique<MadqnPolicy>(model); };
     std::vector<double> wins;
     for (size_t i = 0; i < config.validation_cells.size(); ++i) {
       const core::EvalSummary e =
           core::Evaluate(ValidationWorld(config, config.validation_cells[i]), factory,
-                         seed + 1'000'000 * i, episodes, config.threads);
+                         seed + 1'000'000 * i, episodes, eval_threads);
       wins.push_back(e.win);
     }
     return wins;
   };
 
-  Mlp last_net(std::vector<int>{1, 1});
-  for (int r = first_run; r < config.runs; ++r) {
-    if (!run) {
-      run = std::make_unique<Run>(config, r);
-      run->Prefill();
+  // ---- the runs: independent (own seed, own learner), so they train in parallel ----
+  std::vector<int> todo;
+  for (int r = 0; r < config.runs; ++r) {
+    if (records[r].state != RunRecord::kFinished) todo.push_back(r);
+  }
+  const int workers = std::max(1, std::min(threads, static_cast<int>(todo.size())));
+  const int eval_threads = std::max(1, threads / workers);
+  std::atomic<size_t> next{0};
+
+  auto train_run = [&](int r) {
+    RunRecord& rec = records[r];
+    auto run = std::make_unique<Run>(config, r);
+    std::vector<Candidate> pool;  // this worker's copy of rec.pool
+    {
+      std::lock_guard lock(mutex);
+      if (rec.state == RunRecord::kRunning) {
+        Cursor c(rec.snapshot, hooks.checkpoint_path);
+        run->Load(c);
+        pool = rec.pool;
+        rec.snapshot_pool = rec.pool;
+      } else {
+        rec.pool.clear();
+        rec.state = RunRecord::kRunning;
+      }
     }
+    if (run->episode() == 0) run->Prefill();
     while (run->episode() < config.episodes) {
       EpisodeStats s = run->Episode();
       s.run = r;
-      ++result.episodes;
       if (config.validate_every > 0 && s.episode >= config.validate_after &&
           (s.episode % config.validate_every == 0 || s.episode == config.episodes)) {
-        s.validation_wins =
-            validate(run->learner().online(), config.validation_seed, config.validation_episodes);
+        s.validation_wins = validate(run->learner().online(), config.validation_seed,
+                                     config.validation_episodes, eval_threads);
         s.validated = true;
         s.validation_score = SelectionScore(config, s.validation_wins);
-        s.new_best = pool.empty() || s.validation_score > pool.front().score;
-        const int keep = std::max(1, config.final_candidates);
-        if (static_cast<int>(pool.size()) < keep || s.validation_score > pool.back().score) {
-          const std::span<const float> p = run->learner().online().params();
-          pool.push_back({s.validation_score, r, s.episode, {p.begin(), p.end()}});
-          std::stable_sort(pool.begin(), pool.end(),
-                           [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-          if (static_cast<int>(pool.size()) > keep) pool.pop_back();
-        }
+        const std::span<const float> p = run->learner().online().params();
+        Offer(pool, {s.validation_score, r, s.episode, {p.begin(), p.end()}}, keep);
+      }
+      const bool checkpoint = !hooks.checkpoint_path.empty() && hooks.checkpoint_every > 0 &&
+                              s.episode % hooks.checkpoint_every == 0;
+      Bytes snapshot;
+      if (checkpoint) run->Save(snapshot);  // outside the lock: the replay buffer is large
+      std::lock_guard lock(mutex);
+      if (stop) return;
+      rec.pool = pool;
+      if (s.validated) {
+        s.new_best = !any_seen || s.validation_score > best_seen;
+        if (s.new_best) best_seen = s.validation_score;
+        any_seen = true;
       }
       if (hooks.on_episode) hooks.on_episode(s);
-      if (!hooks.checkpoint_path.empty() && hooks.checkpoint_every > 0 &&
-          s.episode % hooks.checkpoint_every == 0) {
-        save_checkpoint(r);
+      if (checkpoint) {
+        rec.snapshot = std::move(snapshot.data);
+        rec.snapshot_pool = pool;
+        save_checkpoint();
       }
     }
-    updates_done += run->learner().updates();
-    last_net = run->learner().online();
-    run.reset();
-  }
+    std::lock_guard lock(mutex);
+    rec.state = RunRecord::kFinished;
+    rec.updates = run->learner().updates();
+    if (r == config.runs - 1) {
+      const std::span<const float> p = run->learner().online().params();
+      rec.final_params.assign(p.begin(), p.end());
+    }
+    rec.snapshot.clear();
+    rec.snapshot.shrink_to_fit();
+    rec.snapshot_pool.clear();
+  };
+  auto worker = [&] {
+    try {
+      ScopedFlushDenormals worker_ftz;  // per-thread flags: the same arithmetic on every thread
+      for (size_t i = next.fetch_add(1); i < todo.size() && !stop; i = next.fetch_add(1)) {
+        train_run(todo[i]);
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    }
+  };
+  std::vector<std::thread> pool_threads;
+  for (int i = 1; i < workers; ++i) pool_threads.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool_threads) t.join();
+  if (failure) std::rethrow_exception(failure);
 
   // ---- final selection: re-evaluate the pool on fresh validation seeds, keep the best ----
+  TrainResult result;
+  std::vector<Candidate> pool;
+  for (RunRecord& rec : records) {
+    for (Candidate& cand : rec.pool) Offer(pool, std::move(cand), keep);
+    result.updates += rec.updates;
+  }
+  result.episodes = config.runs * config.episodes;
+  Mlp net(Run::MakeOptions(config, FeatureSize(config.layout, 3, 3)).sizes);
   std::ostringstream extra;
   if (!pool.empty()) {
-    Mlp net = last_net;
     double best = 0.0;
     int best_k = -1;
     for (size_t k = 0; k < pool.size(); ++k) {
       std::copy(pool[k].params.begin(), pool[k].params.end(), net.params().begin());
       const std::vector<double> final_wins =
           config.final_validation_episodes > 0
-              ? validate(net, config.validation_seed + 500'000, config.final_validation_episodes)
+              ? validate(net, config.validation_seed + 500'000, config.final_validation_episodes,
+                         threads)
               : std::vector<double>{};
       const double score = final_wins.empty() ? pool[k].score : SelectionScore(config, final_wins);
       extra << "candidate = run " << pool[k].run << " episode " << pool[k].episode
@@ -774,9 +910,10 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
           << " score " << best << "\n";
     result.model = MakeModel(config, net, extra.str());
   } else {
-    result.model = MakeModel(config, last_net, "selected = final network of the last run\n");
+    const std::vector<float>& last = records.back().final_params;
+    std::copy(last.begin(), last.end(), net.params().begin());
+    result.model = MakeModel(config, net, "selected = final network of the last run\n");
   }
-  result.updates = updates_done;
   result.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

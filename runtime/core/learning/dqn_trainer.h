@@ -102,7 +102,10 @@ struct TrainConfig {
   // A cell's margin above its target counts at most this much in SelectionScore, so cells far
   // above their targets do not outvote a cell that is close to its own (1 = no cap in effect).
   double selection_margin_cap = 1.0;
-  int threads = 1;                     // worker threads for validation episodes
+  // Worker threads (0 = one per hardware core): the independent runs train in parallel, each
+  // validating on its share of the threads, and the final re-evaluation uses them all. Not a
+  // hyper-parameter: the model (and Describe) is the same byte for byte whatever the count.
+  int threads = 0;
 
   // The faithful SPEC §3 configuration ("madqn-paper").
   static TrainConfig Paper();
@@ -160,7 +163,8 @@ struct TrainHooks {
 // The selection score of per-validation-cell win fractions (wins[i] for validation_cells[i]).
 double SelectionScore(const TrainConfig& config, const std::vector<double>& wins);
 
-// Runs config.runs independent trainings and returns the selected (or the last final) network.
+// Runs config.runs independent trainings (in parallel on config.threads threads) and returns the
+// selected (or the last run's final) network, the same for any thread count.
 // With validation on, every validate_every episodes the greedy network plays
 // validation_episodes held-out episodes per validation cell; the final_candidates best by
 // SelectionScore are re-evaluated on final_validation_episodes fresh seeds per cell and the best

@@ -138,9 +138,10 @@ void MadqnPolicy::Act(std::span<const core::Observation> obs, std::span<core::Mo
   last_batch_ = n;
 }
 
-bool MadqnPolicy::needs_interval_memory() const {
-  return model_->action_rule == ActionRule::kBeaconEconomy ||
-         model_->action_rule == ActionRule::kFireFirst;
+bool ReadsIntervalMemory(ActionRule rule) {
+  return rule == ActionRule::kBeaconEconomy || rule == ActionRule::kFireFirst;
 }
+
+bool MadqnPolicy::needs_interval_memory() const { return ReadsIntervalMemory(model_->action_rule); }
 
 }  // namespace firefleet::learning

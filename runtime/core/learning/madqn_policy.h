@@ -37,6 +37,10 @@ class MadqnPolicy final : public core::Policy {
   int last_batch_ = 0;
 };
 
+// True for the rules that read the interval memory (Observation::treated): beacon-economy and
+// fire-first.
+bool ReadsIntervalMemory(ActionRule rule);
+
 // The index of the largest of `q` (9 values), ties to the lower index.
 int ArgMax(const float* q, int n);
 

@@ -38,6 +38,21 @@ std::vector<std::uint8_t> Params(const TrainResult& r) {
   return SerializeModel(r.model);
 }
 
+// Checkpoints after every episode to `path`; resumes from it when `resume`, else throws from the
+// progress hook at the `interrupt_at`-th episode reported.
+TrainHooks CheckpointHooks(const std::string& path, bool resume, int interrupt_at, int& seen) {
+  TrainHooks hooks;
+  hooks.checkpoint_path = path;
+  hooks.checkpoint_every = 1;
+  hooks.resume = resume;
+  if (!resume) {
+    hooks.on_episode = [&seen, interrupt_at](const EpisodeStats&) {
+      if (++seen == interrupt_at) throw std::runtime_error("interrupted");
+    };
+  }
+  return hooks;
+}
+
 TEST(Train, FixedSeedReplaysExactly) {
   const TrainResult a = Train(Tiny());
   const TrainResult b = Train(Tiny());
@@ -60,18 +75,9 @@ TEST(Train, ResumeFromACheckpointEqualsAnUninterruptedRun) {
 
   // Stop after the first checkpoint by training a shorter schedule that writes the same state:
   // run the same configuration with a hook that aborts after episode 3 of run 1.
-  TrainHooks hooks;
-  hooks.checkpoint_path = ckpt;
-  hooks.checkpoint_every = 1;
   int seen = 0;
-  hooks.on_episode = [&](const EpisodeStats&) {
-    if (++seen == 3) throw std::runtime_error("interrupted");
-  };
-  EXPECT_THROW(Train(Tiny(), hooks), std::runtime_error);
-  TrainHooks resume;
-  resume.checkpoint_path = ckpt;
-  resume.checkpoint_every = 1;
-  resume.resume = true;
+  EXPECT_THROW(Train(Tiny(), CheckpointHooks(ckpt, false, 3, seen)), std::runtime_error);
+  const TrainHooks resume = CheckpointHooks(ckpt, true, 0, seen);
   const TrainResult resumed = Train(Tiny(), resume);
   EXPECT_EQ(Params(resumed), Params(full));
   EXPECT_EQ(resumed.updates, full.updates);
@@ -81,6 +87,38 @@ TEST(Train, ResumeFromACheckpointEqualsAnUninterruptedRun) {
   TrainConfig other = Tiny();
   other.learning_rate = 1e-3f;
   EXPECT_THROW(Train(other, resume), Error);
+  std::remove(ckpt.c_str());
+}
+
+TEST(Train, ModelBytesDoNotDependOnTheThreadCount) {
+  // Three runs on one, two and three threads: the runs train in parallel and validate on the
+  // threads left, and the model written is the same byte for byte (thread counts are not
+  // hyper-parameters: the notes do not record them).
+  TrainConfig c = Tiny();
+  c.runs = 3;
+  const std::vector<std::uint8_t> one = Params(Train(c));
+  c.threads = 2;
+  const TrainResult two = Train(c);
+  EXPECT_EQ(Params(two), one);
+  EXPECT_EQ(two.episodes, 12);
+  c.threads = 3;
+  EXPECT_EQ(Params(Train(c)), one);
+  EXPECT_EQ(two.model.notes.find("threads"), std::string::npos);
+}
+
+TEST(Train, ParallelRunsResumeFromACheckpoint) {
+  // Interrupted while two runs train in parallel, resumed with another thread count: the same
+  // model as the uninterrupted training.
+  const std::string ckpt = ::testing::TempDir() + "/train_resume_parallel.ckpt";
+  std::remove(ckpt.c_str());
+  TrainConfig c = Tiny();
+  c.runs = 3;
+  const std::vector<std::uint8_t> full = Params(Train(c));
+  c.threads = 2;
+  int seen = 0;
+  EXPECT_THROW(Train(c, CheckpointHooks(ckpt, false, 5, seen)), std::runtime_error);
+  c.threads = 1;
+  EXPECT_EQ(Params(Train(c, CheckpointHooks(ckpt, true, 0, seen))), full);
   std::remove(ckpt.c_str());
 }
 
@@ -229,7 +267,8 @@ namespace {
 TEST(TrainConfig, ShippedDefaultModelNotesAreTheUnchangedPlusPreset) {
   // The world options added for the hardware configuration (u_limit, starts) and the training
   // terms added with them print only when set, so madqn-plus still describes itself exactly as
-  // in the notes of the model it produced: the preset replays the shipped training byte for byte.
+  // in the notes of the model it produced (whose last line, "threads = 2", is no longer written:
+  // the thread count does not change the model).
   const QModel shipped = LoadModel(DefaultModelPath());
   const std::string expected = "firefleet train\n" + Describe(TrainConfig::Plus());
   EXPECT_EQ(shipped.notes.substr(0, expected.size()), expected);
