@@ -99,8 +99,27 @@ void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
   const int n = static_cast<int>(beacons.size());
   out.assign(n, std::nullopt);
   if (n < 2) return;
-  if (n <= 32) {  // small fleets: the plain search is cheaper than building a grid
-    for (int i = 0; i < n; ++i) out[i] = NearestAgent(beacons[i].id, beacons[i].p, beacons);
+  if (n <= kNearestPairsUpTo) {
+    // Small fleets: every pair once (the nearest is the least (distance, id), whatever the order
+    // the candidates come in), cheaper than building a grid.
+    std::vector<long long>& best_d2 = scratch.best_d2;
+    std::vector<int>& best = scratch.best;
+    best_d2.resize(n);
+    best.assign(n, -1);
+    const auto offer = [&](int i, int j, long long d2) {
+      if (best[i] < 0 || d2 < best_d2[i] || (d2 == best_d2[i] && beacons[j].id < beacons[best[i]].id)) {
+        best[i] = j;
+        best_d2[i] = d2;
+      }
+    };
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const long long d2 = DistanceSquared(beacons[i].p, beacons[j].p);
+        offer(i, j, d2);
+        offer(j, i, d2);
+      }
+    }
+    for (int i = 0; i < n; ++i) out[i] = beacons[best[i]];
     return;
   }
   // About one beacon per bucket (at most ~4n buckets).
@@ -230,8 +249,25 @@ Move RightMove(Move proposal) {
 }
 
 Move HeuristicMove(const Observation& obs) {
+  return HeuristicMove(obs, ClockwiseProposal(obs.p, obs.q_fire));
+}
+
+Move ProposalCache::Get(Vec2i p, Vec2d q_fire) {
+  if (!has_q_ || !(q_fire == q_fire_)) {
+    has_q_ = true;
+    q_fire_ = q_fire;
+    if (++generation_ == 0) {  // the stamps wrapped: forget them for real
+      entries_.fill(Entry{});
+      generation_ = 1;
+    }
+  }
+  Entry& e = entries_[static_cast<std::size_t>((p.x & (kSide - 1)) * kSide + (p.y & (kSide - 1)))];
+  if (e.generation != generation_ || !(e.p == p)) e = {p, generation_, ClockwiseProposal(p, q_fire)};
+  return e.move;
+}
+
+Move HeuristicMove(const Observation& obs, Move proposal) {
   const Image& img = obs.image;
-  const Move proposal = ClockwiseProposal(obs.p, obs.q_fire);
   Move chosen = proposal;
 
   // Step 3: a burning tree to the left, else a burnt one.

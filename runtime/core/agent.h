@@ -125,14 +125,21 @@ class BeaconGrid {
 // Scratch space of NearestAgents, reused across calls (no allocation once grown).
 struct NearestScratch {
   BeaconGrid grid;
+  std::vector<long long> best_d2;
+  std::vector<int> best;
 };
+
+// NearestAgents tries every pair up to this many beacons and uses the grid above it (at 50
+// agents the pairs took 5.7 ms a heuristic episode against 6.9 with the grid; at 100 the two
+// were within noise, 12.3-13.4 ms).
+inline constexpr int kNearestPairsUpTo = 64;
 
 // NearestAgent for every beacon at once (beacon i's own id is beacons[i].id; ids distinct):
 // out[i] = NearestAgent(beacons[i].id, beacons[i].p, beacons), ties included. The beacons go
 // into a grid of about one beacon per bucket over their bounding box; each query searches
 // rings of buckets outwards and stops once no unvisited bucket can hold a point as near as the
-// best. O(C) per step for a fleet spread over its box, instead of O(C^2); fleets of up to 32
-// use the plain search.
+// best. O(C) per step for a fleet spread over its box, instead of O(C^2); fleets of up to
+// kNearestPairsUpTo compare every pair once instead.
 void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
                    std::vector<std::optional<Beacon>>& out);
 
@@ -154,6 +161,27 @@ Move ApproachMove(Vec2i p, Vec2d q_fire);
 
 // The paper's hand-tuned heuristic for c = true (SPEC §3 steps 1-5).
 Move HeuristicMove(const Observation& obs);
+// The same, given step 2's proposal ClockwiseProposal(obs.p, obs.q_fire).
+Move HeuristicMove(const Observation& obs, Move proposal);
+
+// ClockwiseProposal memoised by position for the current fire alert (a team plays over the same
+// few hundred cells, and the alert changes only with the episode's fire): the same answers.
+class ProposalCache {
+ public:
+  Move Get(Vec2i p, Vec2d q_fire);
+
+ private:
+  static constexpr int kSide = 64;  // direct-mapped by (x mod 64, y mod 64)
+  struct Entry {
+    Vec2i p;
+    std::uint32_t generation = 0;  // valid when equal to the cache's generation
+    Move move = Move::kStay;
+  };
+  std::array<Entry, kSide * kSide> entries_{};
+  Vec2d q_fire_;
+  bool has_q_ = false;
+  std::uint32_t generation_ = 0;
+};
 
 // The heuristic's parts, exposed for tests.
 Move ClockwiseProposal(Vec2i p, Vec2d q_fire);

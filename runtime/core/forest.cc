@@ -39,6 +39,13 @@ Forest::Forest(const ForestParams& params, std::span<const Cell> initial_fire) :
   cells_.assign(size(), Tree::kHealthy);
   retardant_.assign(size(), 0);
   stamp_.assign(size(), 0);
+  neighbours_.resize(size());
+  for (int r = 0; r < height(); ++r) {
+    for (int c = 0; c < width(); ++c) {
+      neighbours_[Index(r, c)] = static_cast<std::uint8_t>((r > 0 ? 1 : 0) | (r + 1 < height() ? 2 : 0) |
+                                                           (c > 0 ? 4 : 0) | (c + 1 < width() ? 8 : 0));
+    }
+  }
   for (const Cell& c : initial_fire) {
     FIREFLEET_THROW_UNLESS(Inside(c.row, c.col), "initial fire cell (", c.row, ", ", c.col,
                            ") is outside the ", height(), " x ", width(), " forest");
@@ -62,7 +69,6 @@ bool Forest::DropRetardant(int row, int col) {
 
 void Forest::Update(Rng& rng) {
   const int w = params_.width;
-  const int h = params_.height;
   const double stay = params_.beta;
   const double stay_treated = params_.beta - params_.delta_beta;
 
@@ -84,10 +90,9 @@ void Forest::Update(Rng& rng) {
       newly_burnt_.push_back(i);
     }
     retardant_[i] = 0;
-    const int r = i / w;
-    const int c = i % w;
-    const int nbrs[4] = {r > 0 ? i - w : -1, r + 1 < h ? i + w : -1, c > 0 ? i - 1 : -1,
-                         c + 1 < w ? i + 1 : -1};
+    const unsigned m = neighbours_[i];
+    const int nbrs[4] = {m & 1 ? i - w : -1, m & 2 ? i + w : -1, m & 4 ? i - 1 : -1,
+                         m & 8 ? i + 1 : -1};
     for (const int j : nbrs) {
       if (j >= 0 && cells_[j] == Tree::kHealthy && stamp_[j] != stamp_value_) {
         stamp_[j] = stamp_value_;
@@ -99,13 +104,12 @@ void Forest::Update(Rng& rng) {
   // Healthy candidates ignite from the current (pre-update) state.
   const size_t still_burning = next_burning_.size();
   for (const int j : candidates_) {
-    const int r = j / w;
-    const int c = j % w;
+    const unsigned m = neighbours_[j];
     int n = 0;
-    n += r > 0 && cells_[j - w] == Tree::kOnFire;
-    n += r + 1 < h && cells_[j + w] == Tree::kOnFire;
-    n += c > 0 && cells_[j - 1] == Tree::kOnFire;
-    n += c + 1 < w && cells_[j + 1] == Tree::kOnFire;
+    n += (m & 1) && cells_[j - w] == Tree::kOnFire;
+    n += (m & 2) && cells_[j + w] == Tree::kOnFire;
+    n += (m & 4) && cells_[j - 1] == Tree::kOnFire;
+    n += (m & 8) && cells_[j + 1] == Tree::kOnFire;
     if (rng.UniformDouble() < ignite_[n]) next_burning_.push_back(j);
   }
 

@@ -102,6 +102,9 @@ class Forest {
   // Scratch buffers reused by Update() so a model update does not allocate.
   std::vector<int> next_burning_, newly_burnt_, candidates_, merged_;
   std::vector<std::uint32_t> stamp_;
+  // Bit k set when neighbour k of the cell is inside: 1 above (i - W), 2 below (i + W), 4 left,
+  // 8 right (no divisions in Update).
+  std::vector<std::uint8_t> neighbours_;
   std::uint32_t stamp_value_ = 0;
 };
 

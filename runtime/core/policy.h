@@ -30,8 +30,13 @@ class HeuristicPolicy final : public Policy {
   std::string name() const override { return "heuristic"; }
   bool needs_interval_memory() const override { return false; }
   void Act(std::span<const Observation> obs, std::span<Move> out) override {
-    for (size_t i = 0; i < obs.size(); ++i) out[i] = HeuristicMove(obs[i]);
+    for (size_t i = 0; i < obs.size(); ++i) {
+      out[i] = HeuristicMove(obs[i], proposals_.Get(obs[i].p, obs[i].q_fire));
+    }
   }
+
+ private:
+  ProposalCache proposals_;
 };
 
 // Makes one policy per worker thread (policies keep scratch buffers and are not shared).

@@ -378,5 +378,21 @@ TEST(BeaconGrid, NearQueriesFindExactlyTheBeaconsInReach) {
   }
 }
 
+TEST(ProposalCache, GivesClockwiseProposalsAnswersAcrossAlertsAndCollisions) {
+  Rng rng(9);
+  ProposalCache cache;
+  const Vec2d alerts[3] = {{25.5, 25.5}, {10.0, 40.0}, {25.5, 25.5}};
+  int checked = 0;
+  for (const Vec2d q : alerts) {
+    for (int k = 0; k < 3000; ++k) {
+      // Positions 64 apart share a slot; a wide range makes them collide.
+      const Vec2i p{static_cast<int>(rng.UniformInt(200)) - 70, static_cast<int>(rng.UniformInt(200)) - 70};
+      ASSERT_EQ(cache.Get(p, q), ClockwiseProposal(p, q)) << p.x << " " << p.y;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 9000);
+}
+
 }  // namespace
 }  // namespace firefleet::core
