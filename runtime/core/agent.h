@@ -39,6 +39,8 @@ struct Image {
 
 // The camera image an agent at `p` (agent frame) takes of `forest`; off-forest cells read Healthy.
 Image TakeImage(const Forest& forest, Vec2i p, int h, int w);
+// The same into `out` (sets h, w and the first h * w pixels; the others are left alone).
+void TakeImageInto(const Forest& forest, Vec2i p, int h, int w, Image& out);
 
 // Another agent heard on the radio.
 struct Beacon {

@@ -44,7 +44,7 @@ const std::vector<Observation>& Simulation::Sense(bool interval_memory) {
     Observation& o = obs_[k];
     o.id = k;
     o.p = world_.pose(k);
-    o.image = world_.Camera(k);
+    world_.CameraInto(k, o.image);
     o.q_fire = world_.q_fire();
     o.nearest = nearest_[k];
     o.tau = world_.tau();

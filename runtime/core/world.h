@@ -65,6 +65,9 @@ class World {
   Vec2i pose(int k) const { return poses_[k]; }
   // The camera image of agent k at its current pose.
   Image Camera(int k) const;
+  void CameraInto(int k, Image& out) const {
+    TakeImageInto(forest_, poses_[k], config_.camera_h, config_.camera_w, out);
+  }
 
   int t() const { return forest_.t(); }         // model updates so far
   std::int64_t tau() const { return tau_; }     // agent steps so far

@@ -1,5 +1,15 @@
-# Google Benchmark programs (built, not run by ctest).
+# Google Benchmark programs (built; ctest runs only the speed guard below).
 add_executable(core_bench core_bench.cc)
 target_link_libraries(core_bench PRIVATE firefleet_core firefleet_learning benchmark::benchmark)
 add_executable(learning_bench learning_bench.cc)
 target_link_libraries(learning_bench PRIVATE firefleet_learning benchmark::benchmark)
+
+# The speed guard: ratios of median CPU times measured in one core_bench run against those
+# recorded in docs/perf.md, with a 2.5x tolerance (tests/bench/core_speed_guard.py). ~5 s.
+# Only the standard library is needed, so any python3 will do.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME CoreSpeed.RatiosWithinTolerance
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/core_speed_guard.py
+            $<TARGET_FILE:core_bench>)
+endif()

@@ -2,12 +2,26 @@
 // Run: build/bin/core_bench [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
 #include "runtime/core/evaluator.h"
 #include "runtime/core/learning/policy_factory.h"
 #include "runtime/core/simulator.h"
 
 namespace firefleet::core {
 namespace {
+
+// Fixed work that no simulation change touches: 2^20 uniform draws summed. The speed guard
+// (core_speed_guard.py) divides the uncontrolled episode by it, so a slower forest is seen too.
+void BM_RngReference(benchmark::State& state) {
+  Rng rng(1);
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (int i = 0; i < (1 << 20); ++i) sum += rng.UniformDouble();
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_RngReference)->Unit(benchmark::kMicrosecond);
 
 // One uncontrolled 50 x 50 episode (about 140 model updates); reports lattice cells advanced/s.
 void BM_UncontrolledEpisode(benchmark::State& state) {
@@ -41,6 +55,24 @@ void BM_HeuristicEpisode(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_HeuristicEpisode)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+// One episode of the shipped MADQN model (beacon-economy: the interval memory of heard beacons is
+// on) with C agents on one thread; reports agent steps/s.
+void BM_MadqnEpisode(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = static_cast<int>(state.range(0));
+  const std::unique_ptr<Policy> policy = MakePolicyFactory("madqn")();
+  std::uint64_t seed = 0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = RunEpisode(config, seed++, policy.get());
+    steps += r.tau_final * config.agents;
+    benchmark::DoNotOptimize(r.f);
+  }
+  state.counters["agent_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MadqnEpisode)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
 // The issue-2 target: 1,000 heuristic episodes, 10 agents, 50 x 50, on both cores.
 void BM_Eval1000Heuristic10Agents(benchmark::State& state) {
