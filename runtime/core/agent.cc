@@ -107,6 +107,8 @@ void BeaconGrid::Build(std::span<const Beacon> beacons, long long side) {
   for (int i = 0; i < n; ++i) order_[start_[bucket_of(beacons[i])]++] = i;  // start[k] -> its end
   for (int k = buckets; k >= 1; --k) start_[k] = start_[k - 1];              // back to the firsts
   start_[0] = 0;
+  sorted_.resize(n);
+  for (int j = 0; j < n; ++j) sorted_[j] = beacons[order_[j]];
 }
 
 void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
@@ -156,9 +158,8 @@ void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
         const bool edge_row = yy == by - r || yy == by + r;
         for (int xx = bx - r; xx <= bx + r; xx += edge_row ? 1 : std::max(1, 2 * r)) {
           if (xx < 0 || xx >= bw) continue;
-          for (const int j : grid.Bucket(xx, yy)) {
-            if (j == i) continue;
-            const Beacon& b = beacons[j];
+          for (const Beacon& b : grid.BucketBeacons(xx, yy)) {
+            if (b.id == self.id) continue;  // ids are distinct
             const long long d2 = DistanceSquared(self.p, b.p);
             if (best == nullptr || d2 < best_d2 || (d2 == best_d2 && b.id < best->id)) {
               best = &b;

@@ -94,6 +94,12 @@ class BeaconGrid {
     const int k = by * bw_ + bx;
     return std::span<const int>(order_).subspan(start_[k], start_[k + 1] - start_[k]);
   }
+  // The same beacons themselves (copies, contiguous in bucket order): BucketBeacons(bx, by)[j]
+  // is the beacon at index Bucket(bx, by)[j].
+  std::span<const Beacon> BucketBeacons(int bx, int by) const {
+    const int k = by * bw_ + bx;
+    return std::span<const Beacon>(sorted_).subspan(start_[k], start_[k + 1] - start_[k]);
+  }
   // Calls visit(index) for every beacon within Chebyshev distance `reach` of p, bucket by
   // bucket (not in index order).
   template <class Visit>
@@ -103,9 +109,11 @@ class BeaconGrid {
     const int by0 = std::max(0, BucketY(p.y - reach)), by1 = std::min(bh_ - 1, BucketY(p.y + reach));
     for (int by = by0; by <= by1; ++by) {
       for (int bx = bx0; bx <= bx1; ++bx) {
-        for (const int i : Bucket(bx, by)) {
-          const Vec2i q = beacons_[i].p;
-          if (std::abs(q.x - p.x) <= reach && std::abs(q.y - p.y) <= reach) visit(i);
+        const std::span<const int> index = Bucket(bx, by);
+        const std::span<const Beacon> bucket = BucketBeacons(bx, by);
+        for (std::size_t j = 0; j < bucket.size(); ++j) {
+          const Vec2i q = bucket[j].p;
+          if (std::abs(q.x - p.x) <= reach && std::abs(q.y - p.y) <= reach) visit(index[j]);
         }
       }
     }
@@ -121,6 +129,7 @@ class BeaconGrid {
   int bw_ = 0;
   int bh_ = 0;
   std::vector<int> order_;  // beacon indices sorted by bucket
+  std::vector<Beacon> sorted_;  // beacons[order_[j]]
   std::vector<int> start_;  // first index in order_ of each bucket (buckets + 1 entries)
 };
 
