@@ -4,8 +4,10 @@
 // (true poses, forest) lives in world.h.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <span>
 #include <vector>
@@ -37,6 +39,8 @@ struct Image {
 
 // The camera image an agent at `p` (agent frame) takes of `forest`; off-forest cells read Healthy.
 Image TakeImage(const Forest& forest, Vec2i p, int h, int w);
+// The same into `out` (sets h, w and the first h * w pixels; the others are left alone).
+void TakeImageInto(const Forest& forest, Vec2i p, int h, int w, Image& out);
 
 // Another agent heard on the radio.
 struct Beacon {
@@ -71,18 +75,82 @@ struct Observation {
 // The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.
 std::optional<Beacon> NearestAgent(int self_id, Vec2i p, std::span<const Beacon> beacons);
 
+// Beacons bucketed on a square grid over their bounding box (counting sort; the vectors are
+// reused across Build calls, so no allocation once grown). Bucket (bx, by) covers agent-frame
+// x in [x0 + bx * side, x0 + (bx + 1) * side) and likewise y.
+class BeaconGrid {
+ public:
+  // Buckets `beacons` with a side of at least `side` (doubled until there are at most about 4
+  // buckets per beacon). `beacons` must outlive the queries.
+  void Build(std::span<const Beacon> beacons, long long side);
+  long long side() const { return side_; }
+  int width() const { return bw_; }
+  int height() const { return bh_; }
+  // The bucket column / row of an agent-frame coordinate (may lie outside [0, width/height)).
+  int BucketX(int x) const { return static_cast<int>(FloorDiv(static_cast<long long>(x) - x0_)); }
+  int BucketY(int y) const { return static_cast<int>(FloorDiv(static_cast<long long>(y) - y0_)); }
+  // Indices (into the beacons of Build) of the beacons in bucket (bx, by), both in range.
+  std::span<const int> Bucket(int bx, int by) const {
+    const int k = by * bw_ + bx;
+    return std::span<const int>(order_).subspan(start_[k], start_[k + 1] - start_[k]);
+  }
+  // The same beacons themselves (copies, contiguous in bucket order): BucketBeacons(bx, by)[j]
+  // is the beacon at index Bucket(bx, by)[j].
+  std::span<const Beacon> BucketBeacons(int bx, int by) const {
+    const int k = by * bw_ + bx;
+    return std::span<const Beacon>(sorted_).subspan(start_[k], start_[k + 1] - start_[k]);
+  }
+  // Calls visit(index) for every beacon within Chebyshev distance `reach` of p, bucket by
+  // bucket (not in index order).
+  template <class Visit>
+  void ForEachNear(Vec2i p, int reach, Visit visit) const {
+    if (beacons_.empty()) return;
+    const int bx0 = std::max(0, BucketX(p.x - reach)), bx1 = std::min(bw_ - 1, BucketX(p.x + reach));
+    const int by0 = std::max(0, BucketY(p.y - reach)), by1 = std::min(bh_ - 1, BucketY(p.y + reach));
+    for (int by = by0; by <= by1; ++by) {
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        const std::span<const int> index = Bucket(bx, by);
+        const std::span<const Beacon> bucket = BucketBeacons(bx, by);
+        for (std::size_t j = 0; j < bucket.size(); ++j) {
+          const Vec2i q = bucket[j].p;
+          if (std::abs(q.x - p.x) <= reach && std::abs(q.y - p.y) <= reach) visit(index[j]);
+        }
+      }
+    }
+  }
+
+ private:
+  long long FloorDiv(long long d) const { return d >= 0 ? d / side_ : -((-d + side_ - 1) / side_); }
+
+  std::span<const Beacon> beacons_;
+  long long side_ = 1;
+  int x0_ = 0;
+  int y0_ = 0;
+  int bw_ = 0;
+  int bh_ = 0;
+  std::vector<int> order_;  // beacon indices sorted by bucket
+  std::vector<Beacon> sorted_;  // beacons[order_[j]]
+  std::vector<int> start_;  // first index in order_ of each bucket (buckets + 1 entries)
+};
+
 // Scratch space of NearestAgents, reused across calls (no allocation once grown).
 struct NearestScratch {
-  std::vector<int> order;   // beacon indices sorted by grid bucket
-  std::vector<int> start;   // first index in `order` of each bucket (buckets + 1 entries)
+  BeaconGrid grid;
+  std::vector<long long> best_d2;
+  std::vector<int> best;
 };
+
+// NearestAgents tries every pair up to this many beacons and uses the grid above it (at 50
+// agents the pairs took 5.7 ms a heuristic episode against 6.9 with the grid; at 100 the two
+// were within noise, 12.3-13.4 ms).
+inline constexpr int kNearestPairsUpTo = 64;
 
 // NearestAgent for every beacon at once (beacon i's own id is beacons[i].id; ids distinct):
 // out[i] = NearestAgent(beacons[i].id, beacons[i].p, beacons), ties included. The beacons go
 // into a grid of about one beacon per bucket over their bounding box; each query searches
 // rings of buckets outwards and stops once no unvisited bucket can hold a point as near as the
-// best. O(C) per step for a fleet spread over its box, instead of O(C^2); fleets of up to 32
-// use the plain search.
+// best. O(C) per step for a fleet spread over its box, instead of O(C^2); fleets of up to
+// kNearestPairsUpTo compare every pair once instead.
 void NearestAgents(std::span<const Beacon> beacons, NearestScratch& scratch,
                    std::vector<std::optional<Beacon>>& out);
 
@@ -104,6 +172,27 @@ Move ApproachMove(Vec2i p, Vec2d q_fire);
 
 // The paper's hand-tuned heuristic for c = true (SPEC §3 steps 1-5).
 Move HeuristicMove(const Observation& obs);
+// The same, given step 2's proposal ClockwiseProposal(obs.p, obs.q_fire).
+Move HeuristicMove(const Observation& obs, Move proposal);
+
+// ClockwiseProposal memoised by position for the current fire alert (a team plays over the same
+// few hundred cells, and the alert changes only with the episode's fire): the same answers.
+class ProposalCache {
+ public:
+  Move Get(Vec2i p, Vec2d q_fire);
+
+ private:
+  static constexpr int kSide = 64;  // direct-mapped by (x mod 64, y mod 64)
+  struct Entry {
+    Vec2i p;
+    std::uint32_t generation = 0;  // valid when equal to the cache's generation
+    Move move = Move::kStay;
+  };
+  std::array<Entry, kSide * kSide> entries_{};
+  Vec2d q_fire_;
+  bool has_q_ = false;
+  std::uint32_t generation_ = 0;
+};
 
 // The heuristic's parts, exposed for tests.
 Move ClockwiseProposal(Vec2i p, Vec2d q_fire);
@@ -125,6 +214,43 @@ struct Decision {
   Move move = Move::kStay;
   bool drop = false;        // dump retardant on the target cell (it is burning)
   bool to_station = false;  // after moving (and dropping), fly to the base station
+};
+
+// A set of cells with O(1) insert, lookup and clear (open addressing; the slots of earlier
+// generations read empty, so Clear does not touch them). Allocates only while it grows past its
+// largest size so far.
+class CellSet {
+ public:
+  // Removes every cell.
+  void Clear() {
+    cells_.clear();
+    if (++generation_ == 0) {  // the stamps wrapped: forget them for real
+      std::fill(slots_.begin(), slots_.end(), Slot{});
+      generation_ = 1;
+    }
+  }
+  // Adds `c`; false if it was there already.
+  bool Insert(Vec2i c);
+  bool Contains(Vec2i c) const;
+  // The cells in insertion order.
+  std::span<const Vec2i> cells() const { return cells_; }
+
+ private:
+  struct Slot {
+    std::uint32_t generation = 0;  // the slot is used when this is the set's generation
+    std::uint32_t index = 0;       // into cells_
+  };
+  std::size_t Home(Vec2i c) const {
+    std::uint64_t h = static_cast<std::uint32_t>(c.x) * 0x9E3779B97F4A7C15ULL ^
+                      static_cast<std::uint32_t>(c.y) * 0xC2B2AE3D27D4EB4FULL;
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h) & (slots_.size() - 1);
+  }
+  void Grow();
+
+  std::vector<Vec2i> cells_;
+  std::vector<Slot> slots_;  // a power of two, at least twice cells_.size()
+  std::uint32_t generation_ = 1;
 };
 
 // The model-update interval an agent assumes when it is not told (SPEC §2's default u_limit).
@@ -153,11 +279,15 @@ class AgentBrain {
   // start of a model-update interval (tau % u_limit == 0), else remembers obs.p and every heard
   // beacon position within u_limit + 1 cells (Chebyshev) of obs.p (the positions after the
   // previous step, which belongs to the same interval). Then sets obs.treated from the memory.
-  // `heard` may contain this agent's own id (skipped; obs.p is used). Allocates only while the
-  // memory grows past its largest size so far.
+  // `heard` may contain this agent's own id (skipped; obs.p is used) and beacons out of reach
+  // (ignored), in any order. O(1) per heard beacon; allocates only while the memory grows past
+  // its largest size so far.
   Observation Sense(Observation obs, std::span<const Beacon> heard);
+  // The same two, on `obs` in place (what the in-process simulation calls: no copies).
+  void SenseInPlace(Observation& obs);
+  void SenseInPlace(Observation& obs, std::span<const Beacon> heard);
   // Cells remembered as treated in the current interval (agent frame), for tests.
-  std::span<const Vec2i> treated_cells() const { return treated_; }
+  std::span<const Vec2i> treated_cells() const { return treated_.cells(); }
 
   // Turns the policy's move into the step's decision: retardant, tank accounting and refill.
   // `obs` is the one returned by Sense() this step.
@@ -171,7 +301,7 @@ class AgentBrain {
   int capacity_;
   RefillMode mode_;
   int u_limit_;
-  std::vector<Vec2i> treated_;  // cells stood on since the interval began, no duplicates
+  CellSet treated_;  // cells stood on since the interval began
   int tank_;
   bool memory_ = false;
   bool parked_ = false;        // never mode: empty for good
