@@ -134,7 +134,7 @@ int RunDdsBench(int argc, char** argv) {
   std::string radio = "relay";
   std::string json;
   po::options_description desc("bench-dds options");
-  dds::AddDdsOptions(desc, dds_options);
+  dds::AddDdsOptions(desc, dds_options, /*with_discovery_server=*/false);
   // clang-format off
   desc.add_options()
       ("agents", po::value(&agents_list)->default_value("10,50"), "fleet sizes, e.g. 10,50,100")

@@ -39,6 +39,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// From this many agents `--discovery auto` uses a Discovery Server (docs/perf.md, "Discovery").
+constexpr int kDiscoveryServerFrom = 30;
+
 struct LaunchOptions {
   dds::ParticipantOptions dds;
   int episodes = 1;
@@ -49,8 +52,9 @@ struct LaunchOptions {
   int stock = -1;
   std::string bin_dir;
   std::string log_dir;
-  bool discovery_server = false;
-  int discovery_port = 11811;
+  std::string discovery = "auto";  // simple | server | auto
+  bool discovery_server = false;     // --discovery-server: the same as --discovery server
+  int discovery_port = 0;            // 0 = 11811 + domain id
   bool quiet = false;
   std::string radio = "relay";
   std::vector<std::string> on_exit;  // ROLE=POLICY
@@ -129,7 +133,12 @@ int RunLaunch(int argc, char** argv) {
   LaunchOptions l;
   po::options_description desc("launch options");
   AddWorldOptions(desc, o);
-  dds::AddDdsOptions(desc, l.dds);
+  dds::AddDdsOptions(desc, l.dds, /*with_discovery_server=*/false);
+  const std::string discovery_help =
+      "simple: every participant finds the others itself (SIMPLE discovery of the profile); "
+      "server: launch starts a Fast DDS Discovery Server on 127.0.0.1 and every child is its "
+      "client; auto: server from " + std::to_string(kDiscoveryServerFrom) + " agents on "
+      "(docs/perf.md)";
   // clang-format off
   desc.add_options()
       ("episodes", po::value(&l.episodes)->default_value(1), "episodes; episode i uses seed + i")
@@ -140,7 +149,7 @@ int RunLaunch(int argc, char** argv) {
        "step (C deliveries); direct: every agent hears every other (C x C deliveries)")
       ("beacon-wait", po::value(&l.beacon_wait_ms)->default_value(0),
        "agents' longest wait (ms) for beacons per step (0 = 650 relayed; 650 + 12 per agent "
-       "direct)")
+       "direct; both + 10 per agent over 50)")
       ("command-timeout", po::value(&l.command_timeout_ms)->default_value(0),
        "server's longest wait (ms) for a step's commands (0 = derived from --beacon-wait)")
       ("join-timeout", po::value(&l.join_timeout_ms)->default_value(120000),
@@ -149,10 +158,12 @@ int RunLaunch(int argc, char** argv) {
       ("bin-dir", po::value(&l.bin_dir), "where fire_server, uav_agent, base_station are "
        "(default: next to firefleet)")
       ("logs", po::value(&l.log_dir), "directory for the children's logs (default: a temp dir)")
-      ("discovery-server", po::bool_switch(&l.discovery_server),
-       "start `fastdds discovery` on 127.0.0.1 and use the firefleet_ds_client profile")
-      ("discovery-port", po::value(&l.discovery_port)->default_value(11811),
-       "port of that discovery server")
+      ("discovery", po::value(&l.discovery)->default_value("auto"),
+       discovery_help.c_str())
+      ("discovery-server", po::bool_switch(&l.discovery_server), "the same as --discovery server")
+      ("discovery-port", po::value(&l.discovery_port)->default_value(0),
+       "UDP port of that server on 127.0.0.1 (0 = 11811 + the domain id, so that runs on other "
+       "domains do not share it)")
       ("quiet", po::bool_switch(&l.quiet), "no progress lines")
       ("on-exit", po::value(&l.on_exit)->composing(),
        "ROLE=respawn|continue|stop, what to do when a child fails (ROLE: agent, station, server; "
@@ -227,16 +238,25 @@ int RunLaunch(int argc, char** argv) {
       throw Error("--on-exit: unknown role '" + role + "' (expected agent, station or server)");
     }
   }
-  if (l.discovery_server && l.dds.profile_name == dds::kDefaultProfileName) {
-    l.dds.profile_name = "firefleet_ds_client";
-  }
   const int agents = o.world.agents;
+  if (l.discovery_server) l.discovery = "server";
+  FIREFLEET_THROW_UNLESS(l.discovery == "simple" || l.discovery == "server" || l.discovery == "auto",
+                         "--discovery must be simple, server or auto, got '", l.discovery, "'");
+  const bool use_server =
+      l.discovery == "server" || (l.discovery == "auto" && agents >= kDiscoveryServerFrom);
+  FIREFLEET_THROW_UNLESS(l.discovery_port >= 0 && l.discovery_port <= 65535,
+                         "--discovery-port must be in [0, 65535], got ", l.discovery_port);
+  const int discovery_port = l.discovery_port > 0 ? l.discovery_port : 11811 + l.dds.domain_id;
   const bool relay = dds::ParseRadio(l.radio) == dds::Radio::kRelay;
   // Beacon re-broadcasts recover lost beacons (and, relayed, lost frames). Direct, with C agents
   // every re-broadcast costs C deliveries, so they get rarer as the fleet grows (C = 10: 90 ms,
   // 50: 250 ms, 100: 450 ms); relayed, one costs one delivery.
   const int resend = relay ? 50 : 50 + 4 * agents;
-  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms : 500 + 3 * resend;
+  // Beyond 50 agents every step waits longer for the slowest of them (2 cores: a 200-agent step
+  // took up to seconds, and with 650 ms 58 commands came after the server had given up on them,
+  // so the run left `sim`): 10 ms more per agent over 50.
+  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms
+                                               : 500 + 3 * resend + 10 * std::max(0, agents - 50);
   const int refill_wait = 500;
   const int command_timeout =
       l.command_timeout_ms > 0 ? l.command_timeout_ms : 2 * (beacon_wait + refill_wait) + 1000;
@@ -276,8 +296,9 @@ int RunLaunch(int argc, char** argv) {
   sigset_t old_mask;
   sigprocmask(SIG_BLOCK, &signals, &old_mask);
 
-  // Every child gets launch's DDS options (domain, profile, faults, security).
+  // Every child gets launch's DDS options (domain, profile, faults, security, discovery).
   dds::ParticipantOptions child_dds = l.dds;
+  if (use_server) child_dds.discovery_server = "127.0.0.1:" + std::to_string(discovery_port);
   // DDS Security: every child gets --security-dir (its identity follows from its role).
   std::string security_dir = dds::SecurityDirFromFlagOrEnv(l.dds.security_dir);
   if (l.dds.secure || !security_dir.empty()) {
@@ -310,10 +331,15 @@ int RunLaunch(int argc, char** argv) {
   nlohmann::json respawns = nlohmann::json::array();
   {
     process::Supervisor fleet;
-    if (l.discovery_server) {
+    if (use_server) {
+      if (!l.quiet) {
+        std::fprintf(stderr, "launch: %d agents: discovery through a Discovery Server on %s "
+                     "(tools: --discovery-server %s)\n", agents,
+                     child_dds.discovery_server.c_str(), child_dds.discovery_server.c_str());
+      }
       fleet.Start({"discovery_server", -1,
                    {"/usr/bin/env", "fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p",
-                    std::to_string(l.discovery_port)},
+                    std::to_string(discovery_port)},
                    {.log = work + "/discovery_server.log"},
                    process::ExitPolicy::kRespawn});
       usleep(500000);
@@ -469,7 +495,8 @@ int RunLaunch(int argc, char** argv) {
   const double f = j.at("f").get<double>();
   const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
   j["outcome"] = outcome;
-  j["processes"] = agents + 2 + (l.discovery_server ? 1 : 0);
+  j["processes"] = agents + 2 + (use_server ? 1 : 0);
+  j["discovery"] = use_server ? "server" : "simple";
   j["wall_s"] = wall;
   j["tau_per_s"] = stepping_s > 0 ? steps / stepping_s : 0.0;
   j["agent_steps_per_s"] = stepping_s > 0 ? steps * agents / stepping_s : 0.0;

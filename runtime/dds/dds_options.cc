@@ -9,7 +9,8 @@ namespace firefleet::dds {
 
 namespace po = boost::program_options;
 
-void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
+void AddDdsOptions(po::options_description& desc, ParticipantOptions& out,
+                   bool with_discovery_server) {
   // clang-format off
   desc.add_options()
       ("domain", po::value(&out.domain_id)->default_value(0), "DDS domain id (0..232)")
@@ -28,6 +29,13 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out) {
       ("security-dir", po::value(&out.security_dir),
        "directory made by deploy/security/make-security.sh (CA, identities, signed governance "
        "and permissions); implies --secure (default: $FIREFLEET_SECURITY_DIR)");
+  if (with_discovery_server) {
+    desc.add_options()
+        ("discovery-server", po::value(&out.discovery_server),
+         "HOST:PORT: discover through the Fast DDS Discovery Server (id 0) there, as its "
+         "client, instead of the profile's discovery (firefleet launch starts one for large "
+         "fleets)");
+  }
   // clang-format on
 }
 
@@ -38,13 +46,14 @@ std::vector<std::string> DdsArgs(const ParticipantOptions& o) {
   if (!o.faults.empty()) a.insert(a.end(), {"--faults", o.faults});
   if (o.secure) a.push_back("--secure");
   if (!o.security_dir.empty()) a.insert(a.end(), {"--security-dir", o.security_dir});
+  if (!o.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", o.discovery_server});
   return a;
 }
 
 bool SameDdsOptions(const ParticipantOptions& a, const ParticipantOptions& b) {
   return a.domain_id == b.domain_id && a.profile_file == b.profile_file &&
          a.profile_name == b.profile_name && a.faults == b.faults && a.secure == b.secure &&
-         a.security_dir == b.security_dir;
+         a.security_dir == b.security_dir && a.discovery_server == b.discovery_server;
 }
 
 int RunMain(const char* program, int (*body)(int, char**), int argc, char** argv) {

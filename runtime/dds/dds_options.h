@@ -11,9 +11,11 @@
 
 namespace firefleet::dds {
 
-// Adds --domain, --profile, --profile-name, --faults, --secure and --security-dir, bound to
-// `out`.
-void AddDdsOptions(boost::program_options::options_description& desc, ParticipantOptions& out);
+// Adds --domain, --profile, --profile-name, --faults, --secure, --security-dir and, unless
+// `with_discovery_server` is false (launch and bench-dds start their own server), --discovery-server,
+// bound to `out`.
+void AddDdsOptions(boost::program_options::options_description& desc, ParticipantOptions& out,
+                   bool with_discovery_server = true);
 
 // The options of AddDdsOptions as argv words, parsed back to the same values: --domain and
 // --profile-name always; --profile, --faults and --security-dir only when set (unset, the

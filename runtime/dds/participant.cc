@@ -27,6 +27,8 @@
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
@@ -213,6 +215,44 @@ struct Participant::Impl {
   }
 };
 
+namespace {
+
+// Makes `qos` a CLIENT of the Discovery Server with id 0 at "HOST:PORT" (an IPv4 address).
+void UseDiscoveryServer(const std::string& address, fdds::DomainParticipantQos& qos) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  const size_t colon = address.rfind(':');
+  FIREFLEET_THROW_UNLESS(colon != std::string::npos && colon > 0,
+                         "--discovery-server wants HOST:PORT, got '", address, "'");
+  const std::string host = address.substr(0, colon);
+  const std::string port_text = address.substr(colon + 1);
+  int port = 0;
+  try {
+    size_t used = 0;
+    port = std::stoi(port_text, &used);
+    if (used != port_text.size()) port = 0;
+  } catch (const std::exception&) {
+    port = 0;
+  }
+  FIREFLEET_THROW_UNLESS(port >= 1 && port <= 65535, "--discovery-server: bad port in '",
+                         address, "'");
+  FIREFLEET_THROW_UNLESS(rtps::IPLocator::isIPv4(host), "--discovery-server: '", host,
+                         "' is not an IPv4 address");
+  rtps::RemoteServerAttributes server;
+  FIREFLEET_THROW_UNLESS(rtps::get_server_client_default_guidPrefix(0, server.guidPrefix),
+                         "no default GUID prefix for discovery server 0");
+  rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(locator, host);
+  locator.port = static_cast<std::uint32_t>(port);
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantOptions& options)
     : domain_id_(options.domain_id),
       identity_(options.identity.empty() ? IdentityForName(options.name) : options.identity),
@@ -239,6 +279,7 @@ Participant::Participant(const ParticipantOptions& options)
       factory->get_participant_qos_from_profile(profile_name, qos) == ReturnCode_t::RETCODE_OK,
       "no participant profile '", profile_name, "' in '", file, "'");
   qos.name(options.name);
+  if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, qos);
   if (!security_dir.empty()) {
     for (const auto& [key, value] : SecurityProperties(security_dir, identity_)) {
       qos.properties().properties().emplace_back(key, value);

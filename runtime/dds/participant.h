@@ -42,6 +42,9 @@ struct ParticipantOptions {
   // make-security.sh wrote), else from $FIREFLEET_SECURITY_DIR.
   bool secure = false;
   std::string security_dir;
+  // "HOST:PORT": discover through the Fast DDS Discovery Server with id 0 there (a CLIENT)
+  // instead of the profile's discovery; "" = the profile's.
+  std::string discovery_server;
   // The identity this participant authenticates as, and whose writer partition it uses; "" =
   // IdentityForName(name) (fire_server, base_station, agent_K for uav_agent_K, observer).
   std::string identity;

@@ -32,6 +32,7 @@ std::vector<FieldCase<X>> DdsCases() {
       {"dds.faults", [](X& x) { x.dds.faults = "loss=5,seed=3"; }},
       {"dds.secure", [](X& x) { x.dds.secure = true; }},
       {"dds.security_dir", [](X& x) { x.dds.security_dir = "/tmp/sec"; }},
+      {"dds.discovery_server", [](X& x) { x.dds.discovery_server = "127.0.0.1:11901"; }},
   };
 }
 

@@ -69,6 +69,7 @@ set(dds_multiprocess_tests
   KilledAgentIsDroppedAndTheEpisodeStillCompletes
   LateAgentIsWaitedForAndTheDigestMatches
   LaunchedEpisodeMatchesInProcessDigest
+  LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt
   LaunchSurvivesRandomKillsAndReportsThem
   LaunchedLimitedCapacityEpisodeMatchesInProcessDigest
   MadqnLaunchWithAnotherULimitMatchesSim

@@ -182,6 +182,33 @@ TEST(DdsRuntime, DirectRadioEpisodeMatchesInProcessDigest) {
   RunLaunchAndCompare({4, 0, 2}, 207, "launch-direct", "direct");
 }
 
+// Discovery through a Discovery Server that launch starts (the default from 30 agents on, here
+// asked for with 4): the same episode, and a tool told the server's address sees the fleet.
+TEST(DdsRuntime, LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt) {
+  const World w{4, 0, 5};
+  const int domain = 45;
+  const std::string dir = testing::TestDir("launch-discovery-server");
+  const std::string server = "127.0.0.1:" + std::to_string(11811 + domain);  // launch's default
+  // Started first: a client waits for its server, then discovers the fleet through it.
+  Process echo({BinDir() + "/firefleet", "topic", "echo", dds::kResultTopic, "--count", "1",
+                "--domain", std::to_string(domain), "--discovery-server", server},
+               dir + "/echo.log");
+  Process launch({BinDir() + "/firefleet", "launch", "--forest", "20", "--fires", "2", "--agents",
+                  std::to_string(w.agents), "--seed", std::to_string(w.seed), "--discovery",
+                  "server", "--domain", std::to_string(domain), "--quiet", "--logs", dir,
+                  "--json", dir + "/launch.json"},
+                 dir + "/launch.log");
+  ASSERT_TRUE(launch.Wait(120000)) << "launch did not finish";
+  ASSERT_TRUE(launch.exited_ok()) << launch.log();
+  const nlohmann::json j = ReadJson(dir + "/launch.json");
+  ExpectSameEpisode(j, InProcess(w));
+  EXPECT_EQ(j.at("discovery"), "server");
+  EXPECT_EQ(j.at("processes").get<int>(), w.agents + 3);
+  ASSERT_TRUE(echo.Wait(15000)) << echo.log();
+  EXPECT_NE(echo.log().find(j.at("forest_digest").get<std::string>()), std::string::npos)
+      << echo.log();
+}
+
 // MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
 // trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
 // the launched fleet plays exactly `firefleet sim`.

@@ -71,4 +71,15 @@ for b in fire_server base_station; do
   [ "$(wc -l < bad.log)" -eq 1 ] || fail "$b: a bad --log-level gave $(wc -l < bad.log) lines"
   grep -q "unknown --log-level 'loud'" bad.log || fail "$b: $(cat bad.log)"
 done
+
+# --discovery-server HOST:PORT: a bad address is one error line before anything joins DDS.
+for addr in nonsense 127.0.0.1:0 127.0.0.1:99999 example.org:11811 127.0.0.1:12x; do
+  if "$BIN/uav_agent" --id 0 --discovery-server "$addr" --join-timeout 100 > bad.txt 2> bad.log; then
+    fail "uav_agent accepted --discovery-server $addr"
+  fi
+  [ "$(grep -c . bad.log)" -eq 1 ] && grep -q -- "--discovery-server" bad.log ||
+    fail "--discovery-server $addr: $(cat bad.log)"
+done
+if "$F" launch --discovery sometimes > bad.txt 2> bad.log; then fail "launch accepted --discovery sometimes"; fi
+[ "$(grep -c . bad.log)" -eq 1 ] && grep -q "simple, server or auto" bad.log || fail "launch --discovery: $(cat bad.log)"
 echo "cli_output: ok"

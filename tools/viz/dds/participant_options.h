@@ -7,7 +7,7 @@
 
 namespace firefleet::viz {
 
-// Adds --domain, --profile and --profile-name, bound to `out`.
+// Adds --domain, --profile, --profile-name and --discovery-server, bound to `out`.
 inline void AddParticipantOptions(boost::program_options::options_description& desc,
                                   dds::ParticipantOptions& out) {
   namespace po = boost::program_options;
@@ -17,7 +17,10 @@ inline void AddParticipantOptions(boost::program_options::options_description& d
       ("profile", po::value(&out.profile_file),
        "Fast DDS XML profile file (default: $FIREFLEET_DDS_PROFILE or the shipped local profile)")
       ("profile-name", po::value(&out.profile_name)->default_value(dds::kDefaultProfileName),
-       "participant profile in that file");
+       "participant profile in that file")
+      ("discovery-server", po::value(&out.discovery_server),
+       "HOST:PORT of the Discovery Server the fleet discovers through (a large `firefleet "
+       "launch` prints it)");
   // clang-format on
 }
 
