@@ -187,21 +187,19 @@ TopicTap::TopicTap(dds::Participant& participant, int depth, const std::vector<i
 
 TopicTap::~TopicTap() = default;
 
+bool TopicTap::FromOwner(int topic, const std::array<std::uint8_t, 16>& writer) {
+  dds::OwnerBindings::ParticipantId from;
+  std::copy_n(writer.begin(), from.size(), from.begin());  // the GUID prefix
+  return owners_.Accept(owner_of_[topic], from, dds::OwnerBindings::Clock::now());
+}
+
 int TopicTap::Drain(const Sink& sink) {
   const Sink owned = [&](int topic, const std::array<std::uint8_t, 16>& writer,
                          const std::vector<std::uint8_t>& cdr) {
-    dds::OwnerBindings::ParticipantId from;
-    std::copy_n(writer.begin(), from.size(), from.begin());  // the GUID prefix
-    if (owners_.Accept(owner_of_[topic], from, dds::OwnerBindings::Clock::now())) {
-      sink(topic, writer, cdr);
-    }
+    if (FromOwner(topic, writer)) sink(topic, writer, cdr);
   };
   const Sink bind_only = [&](int topic, const std::array<std::uint8_t, 16>& writer,
-                             const std::vector<std::uint8_t>&) {
-    dds::OwnerBindings::ParticipantId from;
-    std::copy_n(writer.begin(), from.size(), from.begin());
-    owners_.Accept(owner_of_[topic], from, dds::OwnerBindings::Clock::now());
-  };
+                             const std::vector<std::uint8_t>&) { FromOwner(topic, writer); };
   int n = 0;
   for (size_t i = 0; i < channels_.size(); ++i) {
     if (!channels_[i]) continue;

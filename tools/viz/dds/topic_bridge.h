@@ -54,6 +54,9 @@ class TopicTap {
   long long refused() const { return owners_.refused(); }
 
  private:
+  // Whether a sample of `topic` from `writer` comes from the participant the topic is bound to.
+  bool FromOwner(int topic, const std::array<std::uint8_t, 16>& writer);
+
   std::vector<std::unique_ptr<Channel>> channels_;
   std::vector<dds::OwnerBindings::Owner> owner_of_;  // per topic index
   std::vector<bool> bind_only_;  // a keep-alive read only to bind its owner (not in `only`)
