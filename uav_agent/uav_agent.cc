@@ -211,7 +211,7 @@ struct UavAgent::Impl {
     if (id >= static_cast<std::uint32_t>(dds::kMaxAgents)) return true;  // refused by its check
     const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
-      std::fprintf(stderr,
+      cli::Log(cli::LogLevel::kWarn,
                    "uav_agent %d: a participant spoke for agent %u after speaking for another "
                    "agent: a forger; everything it sends is dropped from now on\n",
                    options.id, id);
