@@ -41,14 +41,19 @@ struct FireServer::Impl {
   FireServerOptions options;
   dds::Participant participant;
   dds::Writer<msg::WorldTick> tick_writer;
-  std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;  // per agent
+  // Per agent. Fused radio: written only while a tool (monitor, recorder) reads them; the agents
+  // get their image in their step input.
+  std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;
+  std::vector<std::unique_ptr<dds::Writer<msg::StepInput>>> step_writers;  // fused, per agent
+  std::vector<msg::BeaconPosition> fused_frame;  // fused: the step's frame (scratch)
   dds::Writer<msg::ForestFrame> forest_writer;
   dds::Writer<msg::FireAlert> alert_writer;
   dds::Writer<msg::EpisodeResult> result_writer;
   dds::Reader<msg::AgentCommand> command_reader;
   dds::Reader<msg::AgentStatus> status_reader;
   std::unique_ptr<dds::Reader<msg::Beacon>> beacon_reader;      // relay only
-  std::unique_ptr<dds::Writer<msg::RadioFrame>> frame_writer;   // relay only
+  // Relay; fused: for tools only (written while one reads it).
+  std::unique_ptr<dds::Writer<msg::RadioFrame>> frame_writer;
   std::unique_ptr<BeaconRelay> relay;  // relay only: the step's beacons and frames
   AgentRoster roster;
   dds::ClaimTable claims;  // a participant speaking for two agent ids is a forger
@@ -90,6 +95,14 @@ struct FireServer::Impl {
       pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(
           participant, dds::kPoseTopic, dds::Guarded(dds::kPoseQos));
       tracker = std::make_unique<Tracker>(o.arena, o.world.forest.height, o.world.agents);
+    }
+    if (o.radio == dds::Radio::kFused) {
+      for (int k = 0; k < o.world.agents; ++k) {
+        step_writers.push_back(std::make_unique<dds::Writer<msg::StepInput>>(
+            participant, dds::kStepInputTopic, dds::kStepInputQos, dds::CameraPartition(k)));
+      }
+      frame_writer = std::make_unique<dds::Writer<msg::RadioFrame>>(
+          participant, dds::kRadioFrameTopic, dds::kRadioFrameQos);
     }
     if (o.radio == dds::Radio::kRelay) {
       beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(
@@ -353,6 +366,34 @@ struct FireServer::Impl {
     return 0;
   }
 
+  // Waits (until `deadline`) for options.wait_viewers tools on the forest and on every camera.
+  // A camera writer's readers include its agent's own (relay, direct) when that agent is ready.
+  // Returns whether they all matched.
+  bool WaitForViewers(Clock::time_point deadline, const std::atomic<bool>& stop) {
+    const int n = options.wait_viewers;
+    if (n <= 0) return true;
+    dds::Waker& waker = participant.waker();
+    while (!stop.load()) {
+      const std::uint64_t seen = waker.generation();
+      bool all = forest_writer.matched() >= n;
+      for (int k = 0; all && k < agents(); ++k) {
+        const int own = step_writers.empty() && roster.ready(k) ? 1 : 0;
+        all = camera_writers[static_cast<std::size_t>(k)]->matched() >= n + own;
+      }
+      if (all) {
+        // Matched is not delivered: the episode's first forest frame, written before the
+        // wait, must reach them before the first model update replaces it (depth 1).
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        return forest_writer.WaitForAcks(static_cast<int>(std::max<std::int64_t>(1, left.count())));
+      }
+      if (Clock::now() >= deadline) return false;
+      DrainStatus();
+      KeepAlive();
+      waker.WaitUntil(seen, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+    }
+    return false;
+  }
+
   // Collects this step's commands until every live agent answered or `deadline`; relays the
   // step's beacons meanwhile (--radio relay).
   void CollectCommands(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop) {
@@ -385,11 +426,46 @@ struct FireServer::Impl {
   }
 
   void PublishStep(const core::World& world) {
-    for (int k = 0; k < world.num_agents(); ++k) {
-      camera_writers[k]->Write(
-          dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
+    if (!step_writers.empty()) {
+      PublishFusedStep(world);
+    } else {
+      for (int k = 0; k < world.num_agents(); ++k) {
+        camera_writers[k]->Write(
+            dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
+      }
     }
     PublishTick(world);
+  }
+
+  // Fused radio: the channel is simulated from the true positions of the agents whose radio is
+  // alive -- those waited for (a given-up agent is silent on the radio too, as its beacons would
+  // be in relay, until it answers a step again). Each agent gets its image and that frame in one
+  // sample; the image and frame topics are written only for tools that read them.
+  void PublishFusedStep(const core::World& world) {
+    fused_frame.clear();
+    for (int k = 0; k < world.num_agents(); ++k) {
+      if (!roster.alive(k)) continue;
+      msg::BeaconPosition bp;
+      bp.agent_id(static_cast<std::uint32_t>(k));
+      bp.x(world.pose(k).x);
+      bp.y(world.pose(k).y);
+      fused_frame.push_back(bp);
+    }
+    for (int k = 0; k < world.num_agents(); ++k) {
+      const core::Image image = world.Camera(k);
+      step_writers[k]->Write(
+          dds::ToStepInput(k, episode, tau, world.pose(k), image, fused_frame));
+      if (camera_writers[k]->matched() > 0) {
+        camera_writers[k]->Write(dds::ToCameraImage(k, episode, tau, world.pose(k), image));
+      }
+    }
+    if (frame_writer->matched() > 0) {
+      msg::RadioFrame f;
+      f.episode(episode);
+      f.tau(tau);
+      f.beacons(fused_frame);
+      frame_writer->Write(f);
+    }
   }
 
   void PublishTick(const core::World& world) {
@@ -414,6 +490,9 @@ struct FireServer::Impl {
     if (ticking) {
       if (now - tick_sent < dds::kServerKeepAlive) return;
       tick_writer.Write(tick);
+      // Fused radio: the agents read no tick; the fire alert (which they take, and drop as
+      // known) is what keeps them bound to this server while it waits.
+      if (!step_writers.empty()) alert_writer.Write(alert);
       tick_sent = now;
     } else {
       if (now - alert_sent < dds::kServerKeepAlive) return;
@@ -455,6 +534,11 @@ struct FireServer::Impl {
 
     const Clock::time_point join_start = Clock::now();
     out->joined = WaitForAgents(stop);
+    if (!WaitForViewers(join_start + std::chrono::milliseconds(options.join_timeout_ms), stop)) {
+      cli::Log(cli::LogLevel::kWarn,
+               "fire_server: episode %u: fewer than %d viewers matched within the join timeout; "
+               "starting without them\n", episode, options.wait_viewers);
+    }
     out->discovery_s = SecondsSince(join_start);
     if (options.progress || out->joined < world.num_agents()) {
       cli::Log(cli::LogLevel::kInfo, "fire_server: episode %u (seed %llu): %d/%d agents ready after %.2f s\n",
@@ -575,6 +659,10 @@ struct FireServer::Impl {
       roster.StartStep();
       if (relay) relay->StartStep(step_start);
       PublishStep(world);
+      if (trace) {
+        cli::Log(cli::LogLevel::kInfo, "tracepublish %lld %.2f ms\n", static_cast<long long>(tau),
+                 1e3 * SecondsSince(step_start));
+      }
       // Paced: the clock starts once the first step's commands are in (that step runs as in
       // lock-step), so the first deliveries after discovery or a restart do not cost the whole
       // fleet a step; from then on step tau ends at pace_start + (tau - first_tau) periods.
@@ -631,13 +719,15 @@ FireServer::FireServer(const FireServerOptions& options) {
                          options.agent_timeout_ms);
   FIREFLEET_THROW_UNLESS(options.radio_wait_ms >= 0, "--radio-wait must be >= 0 ms, got ",
                          options.radio_wait_ms);
-  FIREFLEET_THROW_UNLESS(options.radio != dds::Radio::kRelay ||
+  FIREFLEET_THROW_UNLESS(options.radio == dds::Radio::kDirect ||
                              options.world.agents <= dds::kMaxRadioBeacons,
-                         "--radio relay carries at most ", dds::kMaxRadioBeacons, " agents, got ",
+                         "--radio relay and fused carry at most ", dds::kMaxRadioBeacons, " agents, got ",
                          options.world.agents);
   if (options.tracked) options.arena.Validate(options.world.forest.height);
   FIREFLEET_THROW_UNLESS(options.join_timeout_ms >= 0, "--join-timeout must be >= 0 ms, got ",
                          options.join_timeout_ms);
+  FIREFLEET_THROW_UNLESS(options.wait_viewers >= 0 && options.wait_viewers <= 1000,
+                         "--wait-for-viewers must be in [0, 1000], got ", options.wait_viewers);
   FIREFLEET_THROW_UNLESS(options.world.forest.height <= dds::kMaxForestSide &&
                              options.world.forest.width <= dds::kMaxForestSide,
                          "the DDS runtime carries forests up to ", dds::kMaxForestSide, " x ",

@@ -29,12 +29,18 @@ struct FireServerOptions {
   dds::ParticipantOptions dds;
   // kRelay: the server also simulates the radio channel: it takes every agent's beacon of the
   // step and broadcasts one RadioFrame with all of them (the agents must run --radio relay).
-  dds::Radio radio = dds::Radio::kRelay;
+  // kFused: it simulates the channel from the agents' true positions and sends each agent one
+  // StepInput (image and frame) per step (the agents must run --radio fused).
+  dds::Radio radio = dds::Radio::kFused;
   int radio_wait_ms = 400;      // relay: longest wait for a step's beacons before broadcasting
   int tau_period_ms = 0;        // 0 = lock-step; > 0 = paced: one step every tau_period_ms
   int command_timeout_ms = 2000;  // lock-step: longest wait for the commands of one step
   int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for
   int join_timeout_ms = 60000;  // longest wait for every agent to announce itself ready
+  // Viewers to wait for (within the join timeout) before an episode's first step: readers of
+  // the forest and, beyond the agents' own, of every camera (recorders, monitors), so that a
+  // tool started beside the fleet records the whole episode. 0 = do not wait.
+  int wait_viewers = 0;
   bool progress = false;        // progress lines on stderr
   // World checkpoint file (runtime/core/checkpoint.h): written atomically at the start of every
   // episode and at every model update; when it exists at start, the server resumes that episode

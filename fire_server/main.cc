@@ -49,6 +49,7 @@ int Main(int argc, char** argv) {
   o.checkpoint = c.checkpoint;
   o.events = c.events;
   o.progress = c.progress;
+  o.wait_viewers = c.wait_viewers;
   o.radio = firefleet::dds::ParseRadio(c.radio);
   if (c.poses != "lattice" && c.poses != "tracked") {
     throw firefleet::Error("unknown --poses '" + c.poses + "' (expected lattice or tracked)");

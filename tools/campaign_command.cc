@@ -618,7 +618,9 @@ int RunCampaign(int argc, char** argv) {
       ("tau-period", po::value(&o.tau_period_ms)->default_value(0),
        "paced cells: one agent step every MS milliseconds of wall clock (0 = lock-step)")
       ("radio", po::value(&o.radio)->default_value(o.radio),
-       "relay (fire_server relays the beacons) or direct (agents broadcast them)")
+       "relay (fire_server relays the beacons), direct (agents broadcast them) or fused "
+       "(no beacons: fire_server sends each agent its image and the radio frame in one sample; "
+       "the radio is then as reliable as the image)")
       ("markdown", po::value(&o.markdown), "also write the table as Markdown to FILE");
   // clang-format on
   po::variables_map vm;
@@ -636,8 +638,8 @@ int RunCampaign(int argc, char** argv) {
   FinishWorldOptions(o.world);
   FIREFLEET_THROW_UNLESS(o.deadline_s >= 10, "--deadline must be >= 10 s, got ", o.deadline_s);
   FIREFLEET_THROW_UNLESS(o.tau_period_ms >= 0, "--tau-period must be >= 0, got ", o.tau_period_ms);
-  FIREFLEET_THROW_UNLESS(o.radio == "relay" || o.radio == "direct",
-                         "--radio must be relay or direct, got '", o.radio, "'");
+  FIREFLEET_THROW_UNLESS(o.radio == "relay" || o.radio == "direct" || o.radio == "fused",
+                         "--radio must be relay, direct or fused, got '", o.radio, "'");
   FIREFLEET_THROW_UNLESS(o.world.world.agents <= 200,
                          "campaign: at most 200 agents (one lab host each), got ",
                          o.world.world.agents);

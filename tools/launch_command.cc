@@ -49,6 +49,7 @@ struct LaunchOptions {
   int beacon_wait_ms = 0;     // 0 = scaled with the number of agents
   int command_timeout_ms = 0;  // 0 = derived from the beacon wait
   int join_timeout_ms = 120000;
+  int wait_viewers = 0;
   int stock = -1;
   std::string bin_dir;
   std::string log_dir;
@@ -56,7 +57,7 @@ struct LaunchOptions {
   bool discovery_server = false;     // --discovery-server: the same as --discovery server
   int discovery_port = 0;            // 0 = 11811 + domain id
   bool quiet = false;
-  std::string radio = "relay";
+  std::string radio = "fused";
   std::vector<std::string> on_exit;  // ROLE=POLICY
   bool checkpoint = true;
   // Robots (docs/robots.md): an arena and a vehicle make the run tracked.
@@ -144,9 +145,12 @@ int RunLaunch(int argc, char** argv) {
       ("episodes", po::value(&l.episodes)->default_value(1), "episodes; episode i uses seed + i")
       ("tau-period", po::value(&l.tau_period_ms)->default_value(0),
        "paced mode: one agent step every MS milliseconds (0 = lock-step)")
-      ("radio", po::value(&l.radio)->default_value("relay"),
-       "relay: fire_server simulates the radio channel and broadcasts one frame of beacons per "
-       "step (C deliveries); direct: every agent hears every other (C x C deliveries)")
+      ("radio", po::value(&l.radio)->default_value("fused"),
+       "fused: fire_server simulates the radio channel from the positions it knows and sends "
+       "each agent its image and the step's frame in one sample; agents send no beacon (one "
+       "message each way per agent and step); relay: agents send beacons, fire_server "
+       "broadcasts one frame of them per step (C deliveries); direct: every agent hears every "
+       "other (C x C deliveries; for radio-fault studies)")
       ("beacon-wait", po::value(&l.beacon_wait_ms)->default_value(0),
        "agents' longest wait (ms) for beacons per step (0 = 650 relayed; 650 + 12 per agent "
        "direct; both + 10 per agent over 50)")
@@ -154,6 +158,9 @@ int RunLaunch(int argc, char** argv) {
        "server's longest wait (ms) for a step's commands (0 = derived from --beacon-wait)")
       ("join-timeout", po::value(&l.join_timeout_ms)->default_value(120000),
        "longest wait (ms) for discovery before the first step")
+      ("wait-for-viewers", po::value(&l.wait_viewers)->default_value(0),
+       "also wait (within --join-timeout) for N viewers started beside the run (firefleet "
+       "record, monitor) to match fire_server before the first step, so that they see all of it")
       ("stock", po::value(&l.stock)->default_value(-1), "refills the station can grant (-1 = unlimited)")
       ("bin-dir", po::value(&l.bin_dir), "where fire_server, uav_agent, base_station are "
        "(default: next to firefleet)")
@@ -247,7 +254,7 @@ int RunLaunch(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(l.discovery_port >= 0 && l.discovery_port <= 65535,
                          "--discovery-port must be in [0, 65535], got ", l.discovery_port);
   const int discovery_port = l.discovery_port > 0 ? l.discovery_port : 11811 + l.dds.domain_id;
-  const bool relay = dds::ParseRadio(l.radio) == dds::Radio::kRelay;
+  const bool relay = dds::ParseRadio(l.radio) != dds::Radio::kDirect;  // relay or fused
   // Beacon re-broadcasts recover lost beacons (and, relayed, lost frames). Direct, with C agents
   // every re-broadcast costs C deliveries, so they get rarer as the fleet grows (C = 10: 90 ms,
   // 50: 250 ms, 100: 450 ms); relayed, one costs one delivery.
@@ -397,6 +404,7 @@ int RunLaunch(int argc, char** argv) {
     s.command_timeout_ms = command_timeout;
     s.agent_timeout_ms = agent_timeout;
     s.join_timeout_ms = l.join_timeout_ms;
+    s.wait_viewers = l.wait_viewers;
     s.progress = !l.quiet;
     if (tracked) {
       s.poses = "tracked";

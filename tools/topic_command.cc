@@ -175,11 +175,17 @@ void ListenLoop(const Listen& l, int topic, OnSample&& on_sample, Tick&& tick) {
   viz::TopicTap tap(participant, 256, {topic}, l.any_source);
   const Clock::time_point start = Clock::now();
   bool more = true;
+  bool told_bound = l.any_source;
   while (more && !stop.stop()) {
     const std::uint64_t seen = participant.waker().generation();
     tap.Drain([&](int, const std::array<std::uint8_t, 16>&, const std::vector<std::uint8_t>& cdr) {
       if (more) more = on_sample(cdr, Clock::now());
     });
+    if (!told_bound && tap.server_bound()) {
+      // From here on fire_server's topics are taken only from the participant heard first.
+      std::fprintf(stderr, "topic: bound fire_server's topics to the first participant heard\n");
+      told_bound = true;
+    }
     const Clock::time_point now = Clock::now();
     tick(now);
     if (l.duration_s > 0 && now - start >= std::chrono::duration<double>(l.duration_s)) break;

@@ -42,11 +42,14 @@ struct StepSnapshot {
 struct UavAgent::Impl {
   UavAgentOptions options;
   dds::Participant participant;
-  dds::Reader<msg::CameraImage> camera_reader;
+  // The step's image: a camera reader (relay, direct), or a step input that also carries the
+  // step's radio frame (fused).
+  std::unique_ptr<dds::Reader<msg::CameraImage>> camera_reader;
+  std::unique_ptr<dds::Reader<msg::StepInput>> step_reader;
   dds::Reader<msg::FireAlert> alert_reader;
   std::unique_ptr<dds::Reader<msg::Beacon>> beacon_reader;     // --radio direct
   std::unique_ptr<dds::Reader<msg::RadioFrame>> frame_reader;  // --radio relay
-  dds::ReaderBase* radio_in = nullptr;                         // whichever of the two exists
+  dds::ReaderBase* radio_in = nullptr;  // whichever of the two exists (none: fused)
   // Relay: the newest frame heard. A frame is final for its step (the server already waited
   // for the step's beacons), so the agent stops waiting once it has the frame of its step.
   bool frame_heard = false;
@@ -54,7 +57,8 @@ struct UavAgent::Impl {
   std::int64_t frame_tau = -1;
   dds::Reader<msg::RefillGrant> grant_reader;
   dds::Reader<msg::EpisodeResult> result_reader;
-  dds::Reader<msg::WorldTick> tick_reader;           // fire_server's keep-alive
+  // fire_server's keep-alive (not fused: there the step inputs and the re-sent fire alert are).
+  std::unique_ptr<dds::Reader<msg::WorldTick>> tick_reader;
   dds::Reader<msg::StationInfo> station_reader;      // base_station's keep-alive
   // fire_server's topics (camera, radio frame, fire alert, tick, result) are accepted only from
   // the participant they were first heard from, base_station's grants likewise; a new
@@ -69,8 +73,9 @@ struct UavAgent::Impl {
   // The newest image refused because it came from a participant other than the bound server:
   // a restarted fire_server's first image, used once the old server has been silent long enough.
   std::optional<msg::CameraImage> candidate;
+  std::optional<msg::RadioFrame> candidate_frame;  // fused: the frame that came with it
   dds::SampleMeta candidate_meta;
-  dds::Writer<msg::Beacon> beacon_writer;
+  std::unique_ptr<dds::Writer<msg::Beacon>> beacon_writer;  // not fused
   dds::Writer<msg::AgentCommand> command_writer;
   dds::Writer<msg::AgentStatus> status_writer;
   dds::Writer<msg::RefillRequest> request_writer;
@@ -119,14 +124,10 @@ struct UavAgent::Impl {
   explicit Impl(const UavAgentOptions& o)
       : options(o),
         participant(dds::Named(o.dds, "uav_agent_" + std::to_string(o.id))),
-        camera_reader(participant, dds::kCameraTopic, dds::Guarded(dds::kCameraQos), "", {},
-                      dds::CameraPartition(o.id)),
         alert_reader(participant, dds::kFireAlertTopic, dds::Guarded(dds::kFireAlertQos)),
         grant_reader(participant, dds::kRefillGrantTopic, dds::Guarded(dds::kRefillQos)),
         result_reader(participant, dds::kResultTopic, dds::Guarded(dds::kResultQos)),
-        tick_reader(participant, dds::kTickTopic, dds::Guarded(dds::kTickQos)),
         station_reader(participant, dds::kStationInfoTopic, dds::Guarded(dds::kStationInfoQos)),
-        beacon_writer(participant, dds::kBeaconTopic, dds::kBeaconQos),
         command_writer(participant, dds::kCommandTopic, dds::kCommandWriterQos),
         status_writer(participant, dds::kStatusTopic, dds::kStatusQos),
         request_writer(participant, dds::kRefillRequestTopic, dds::kRefillQos),
@@ -136,8 +137,21 @@ struct UavAgent::Impl {
         events(o.events, "uav_agent_" + std::to_string(o.id)) {
     // The keep-alives never wake the agent: they are taken whenever it wakes anyway (at least
     // every 100 ms), which is often enough for a silence of seconds.
-    tick_reader.ResetArrivals();
     station_reader.ResetArrivals();
+    if (o.radio == dds::Radio::kFused) {
+      step_reader = std::make_unique<dds::Reader<msg::StepInput>>(
+          participant, dds::kStepInputTopic, dds::Guarded(dds::kStepInputQos),
+          dds::CameraPartition(o.id));
+    } else {
+      camera_reader = std::make_unique<dds::Reader<msg::CameraImage>>(
+          participant, dds::kCameraTopic, dds::Guarded(dds::kCameraQos),
+          dds::CameraPartition(o.id));
+      tick_reader = std::make_unique<dds::Reader<msg::WorldTick>>(
+          participant, dds::kTickTopic, dds::Guarded(dds::kTickQos));
+      tick_reader->ResetArrivals();
+      beacon_writer =
+          std::make_unique<dds::Writer<msg::Beacon>>(participant, dds::kBeaconTopic, dds::kBeaconQos);
+    }
     if (o.vehicle != "lattice") {
       VehicleRunnerOptions vo;
       vo.arena = o.arena;
@@ -161,7 +175,7 @@ struct UavAgent::Impl {
       beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(
           participant, dds::kBeaconTopic, dds::Guarded(dds::kBeaconQos));
       radio_in = beacon_reader.get();
-    } else {
+    } else if (o.radio == dds::Radio::kRelay) {
       frame_reader = std::make_unique<dds::Reader<msg::RadioFrame>>(
           participant, dds::kRadioFrameTopic, dds::Guarded(dds::kRadioFrameQos));
       radio_in = frame_reader.get();
@@ -241,38 +255,70 @@ struct UavAgent::Impl {
     last_camera = Clock::now();
   }
 
+  // One received image (with `frame`, the radio frame of a fused step input): checked, then
+  // offered when it comes from the bound server, or kept as a restarted server's candidate.
+  void OnImage(const msg::CameraImage& cam, const dds::SampleMeta& cam_meta, const char* topic,
+               const msg::RadioFrame* frame) {
+    if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) {  // not in our partition?
+      rejects.Count(dds::Reject::kUnknownAgent, topic,
+                    "image for agent " + std::to_string(cam.agent_id()));
+      return;
+    }
+    core::Image image;
+    core::Vec2i p;
+    dds::Reject r =
+        dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
+    if (r == dds::Reject::kNone && in_episode) {
+      if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
+      else if (cam.episode() == episode && cam.tau() <= last_tau && !IsReplay(cam, cam_meta)) {
+        r = dds::Reject::kStaleTau;
+      }
+    }
+    if (r == dds::Reject::kNone && cam.tau() < 0) r = dds::Reject::kBadValue;
+    if (r == dds::Reject::kNone && frame != nullptr) r = dds::CheckRadioFrame(*frame, options.agents);
+    if (r != dds::Reject::kNone) {
+      rejects.Count(r, topic,
+                    "episode " + std::to_string(cam.episode()) + " tau " +
+                        std::to_string(cam.tau()));
+      return;
+    }
+    if (!FromServer(cam_meta, topic)) {
+      candidate = cam;
+      candidate_meta = cam_meta;
+      if (frame != nullptr) candidate_frame = *frame;
+      else candidate_frame.reset();
+      return;
+    }
+    if (frame != nullptr) HearFrame(*frame);
+    Offer(cam, cam_meta);
+  }
+
+  // A checked radio frame from the bound server: its beacons, and the step it is final for.
+  void HearFrame(const msg::RadioFrame& f) {
+    for (std::size_t i = 0; i < f.beacons().size(); ++i) Hear(dds::BeaconOf(f, i));
+    if (!frame_heard || f.episode() > frame_episode ||
+        (f.episode() == frame_episode && f.tau() > frame_tau)) {
+      frame_heard = true;
+      frame_episode = f.episode();
+      frame_tau = f.tau();
+    }
+  }
+
   void Drain() {
-    msg::CameraImage cam;
-    dds::SampleMeta cam_meta;
-    while (camera_reader.Take(cam, &cam_meta)) {
-      if (cam.agent_id() != static_cast<std::uint32_t>(options.id)) {  // not in our partition?
-        rejects.Count(dds::Reject::kUnknownAgent, dds::kCameraTopic,
-                      "image for agent " + std::to_string(cam.agent_id()));
-        continue;
+    if (camera_reader) {
+      msg::CameraImage cam;
+      dds::SampleMeta cam_meta;
+      while (camera_reader->Take(cam, &cam_meta)) OnImage(cam, cam_meta, dds::kCameraTopic, nullptr);
+    }
+    if (step_reader) {
+      msg::StepInput in;
+      dds::SampleMeta in_meta;
+      msg::CameraImage cam;
+      msg::RadioFrame f;
+      while (step_reader->Take(in, &in_meta)) {
+        dds::SplitStepInput(in, &cam, &f);
+        OnImage(cam, in_meta, dds::kStepInputTopic, &f);
       }
-      core::Image image;
-      core::Vec2i p;
-      dds::Reject r =
-          dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
-      if (r == dds::Reject::kNone && in_episode) {
-        if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
-        else if (cam.episode() == episode && cam.tau() <= last_tau && !IsReplay(cam, cam_meta)) {
-          r = dds::Reject::kStaleTau;
-        }
-      }
-      if (r == dds::Reject::kNone && cam.tau() < 0) r = dds::Reject::kBadValue;
-      if (r != dds::Reject::kNone) {
-        rejects.Count(r, dds::kCameraTopic,
-                      "episode " + std::to_string(cam.episode()) + " tau " +
-                          std::to_string(cam.tau()));
-        continue;
-      }
-      if (!FromServer(cam_meta, dds::kCameraTopic)) {
-        candidate = cam;
-        candidate_meta = cam_meta;
-        continue;
-      }
-      Offer(cam, cam_meta);
     }
     msg::FireAlert alert;
     dds::SampleMeta meta;
@@ -318,13 +364,7 @@ struct UavAgent::Impl {
                             std::to_string(f.beacons().size()) + " beacons");
           continue;
         }
-        for (std::size_t i = 0; i < f.beacons().size(); ++i) Hear(dds::BeaconOf(f, i));
-        if (!frame_heard || f.episode() > frame_episode ||
-            (f.episode() == frame_episode && f.tau() > frame_tau)) {
-          frame_heard = true;
-          frame_episode = f.episode();
-          frame_tau = f.tau();
-        }
+        HearFrame(f);
       }
     }
     msg::StationInfo info;
@@ -342,7 +382,7 @@ struct UavAgent::Impl {
     }
     DrainPoses();
     msg::WorldTick tick;
-    while (tick_reader.Take(tick, &meta)) FromServer(meta, dds::kTickTopic);
+    while (tick_reader && tick_reader->Take(tick, &meta)) FromServer(meta, dds::kTickTopic);
     msg::EpisodeResult res;
     while (result_reader.Take(res, &meta)) {
       if (!FromServer(meta, dds::kResultTopic)) continue;
@@ -358,8 +398,10 @@ struct UavAgent::Impl {
       candidate.reset();
       if (!in_episode || cam.episode() > episode ||
           (cam.episode() == episode && (cam.tau() > last_tau || IsReplay(cam, candidate_meta)))) {
+        if (candidate_frame) HearFrame(*candidate_frame);
         Offer(cam, candidate_meta);
       }
+      candidate_frame.reset();
     }
   }
 
@@ -456,10 +498,10 @@ struct UavAgent::Impl {
   }
 
   void SendBeaconIfDue(bool force) {
-    if (!have_beacon) return;
+    if (!have_beacon || !beacon_writer) return;
     const Clock::time_point now = Clock::now();
     if (force || now - last_beacon_send >= milliseconds(options.resend_ms)) {
-      beacon_writer.Write(beacon);
+      beacon_writer->Write(beacon);
       last_beacon_send = now;
     }
   }
@@ -711,21 +753,24 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   m.WaitFor(
       [&] {
         const bool ready = [&] {
-          if (m.camera_reader.matched() < 1 || m.command_writer.matched() < 1) return false;
+          if (m.command_writer.matched() < 1) return false;
           if (needs_station && !m.station.bound()) return false;
+          // Fused: the step inputs are the radio; nothing else to match.
+          if (m.step_reader) return m.step_reader->matched() >= 1;
+          if (m.camera_reader->matched() < 1) return false;
           if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
-            return m.beacon_writer.matched() >= 1 && m.frame_reader->matched() >= 1;
+            return m.beacon_writer->matched() >= 1 && m.frame_reader->matched() >= 1;
           }
           const int peers = o.agents;  // a reader also matches its own participant's writer
-          return m.beacon_reader->matched() >= peers && m.beacon_writer.matched() >= peers;
+          return m.beacon_reader->matched() >= peers && m.beacon_writer->matched() >= peers;
         }();
         return ready ? 0 : 1;
       },
       start + milliseconds(o.join_timeout_ms), stop);
   m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
   if (o.verbose) {
-    cli::Log(cli::LogLevel::kInfo, "uav_agent %d: ready after %.2f s (beacon peers %d/%d)\n", o.id,
-                 m.stats.discovery_s, m.radio_in->matched(), o.agents - 1);
+    cli::Log(cli::LogLevel::kInfo, "uav_agent %d: ready after %.2f s (radio endpoints matched %d)\n",
+             o.id, m.stats.discovery_s, m.radio_in ? m.radio_in->matched() : m.step_reader->matched());
   }
   m.PublishStatus(true, -1);
   m.last_camera = Clock::now();
@@ -736,7 +781,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
     const std::uint64_t seen = waker.generation();
     // Waiting for the next image: the next step's beacons of faster peers need not wake us
     // (they are taken by this Drain or by the step's beacon wait).
-    m.radio_in->ResetArrivals();
+    if (m.radio_in) m.radio_in->ResetArrivals();
     m.Drain();
     m.ServiceVehicle();
     if (m.last_result) {

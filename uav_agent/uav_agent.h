@@ -29,9 +29,11 @@ struct UavAgentOptions {
   int camera_h = 3;
   int camera_w = 3;
   dds::ParticipantOptions dds;
-  // kRelay: peers' beacons come in fire_server's RadioFrame (fire_server --radio relay);
-  // kDirect: from every peer's beacon writer. The agent's own beacon goes out the same way.
-  dds::Radio radio = dds::Radio::kRelay;
+  // kFused (default): peers' positions come with the camera image in fire_server's StepInput
+  // (fire_server --radio fused) and the agent sends no beacon. kRelay: in fire_server's
+  // RadioFrame; kDirect: from every peer's beacon writer. The agent's own beacon goes out the
+  // same way (relay: to fire_server).
+  dds::Radio radio = dds::Radio::kFused;
   int beacon_wait_ms = 500;    // longest wait for the other live agents' beacons of a step
   int peer_timeout_ms = 2000;  // a peer unheard this long is dropped from the nearest choice
   int refill_wait_ms = 500;    // longest wait for a refill grant before hovering for a step

@@ -6,7 +6,8 @@
 #   - governance.xml (authentication required, discovery and RTPS protection, every topic with
 #     read/write access control and AES-GCM encrypted payloads), signed -> governance.smime,
 #   - one permissions document per identity, signed -> permissions_<name>.smime:
-#       fire_server  publishes world/*, sensor/camera, radio/fire_alert; reads agent + station topics
+#       fire_server  publishes world/*, sensor/camera, sensor/step_input, radio/fire_alert and
+#                    radio/frame; reads agent + station topics
 #       base_station publishes station/*; reads station/refill_request
 #       agent_K      publishes radio/beacon, agent/*, station/refill_request only in DDS partition
 #                    "agent_K", so no other identity can publish as agent K
@@ -125,7 +126,7 @@ XML
 }
 
 agent_topics=(firefleet/radio/beacon firefleet/agent/command firefleet/agent/status firefleet/station/refill_request firefleet/robot/pose)
-world_topics=(firefleet/world/tick firefleet/world/forest firefleet/world/result firefleet/sensor/camera firefleet/radio/fire_alert firefleet/radio/frame)
+world_topics=(firefleet/world/tick firefleet/world/forest firefleet/world/result firefleet/sensor/camera firefleet/sensor/step_input firefleet/radio/fire_alert firefleet/radio/frame)
 station_topics=(firefleet/station/refill_grant firefleet/station/info)
 
 # Fast DDS 2.9 checks an endpoint against the first allow_rule naming its topic, and every one

@@ -38,7 +38,7 @@ bool FireServerCommandLine::operator==(const FireServerCommandLine& o) const {
     return std::tie(x.world, x.episodes, x.radio, x.radio_wait_ms, x.tau_period_ms,
                     x.command_timeout_ms, x.agent_timeout_ms, x.join_timeout_ms, x.checkpoint,
                     x.progress, x.poses, x.arena, x.arrival_timeout_s, x.events,
-                    x.log_level);
+                    x.log_level, x.wait_viewers);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
 }
@@ -53,7 +53,8 @@ void AddOptions(po::options_description& desc, FireServerCommandLine& o) {
        "episodes; episode i uses seed + i")
       ("radio", po::value(&o.radio)->default_value(d.radio),
        "relay: simulate the radio channel (take every beacon of a step, broadcast one frame); "
-       "direct: agents hear each other (the agents' --radio must match)")
+       "fused: simulate it from the known positions and send each agent its image and frame "
+       "in one sample; direct: agents hear each other (the agents' --radio must match)")
       ("radio-wait", po::value(&o.radio_wait_ms)->default_value(d.radio_wait_ms),
        "relay: longest wait (ms) for a step's beacons before broadcasting the frame; keep it "
        "a little below the agents' --beacon-wait (a beacon may be late because its agent's "
@@ -79,7 +80,11 @@ void AddOptions(po::options_description& desc, FireServerCommandLine& o) {
        "arena file's)")
       ("events", po::value(&o.events),
        "append structured event records (JSON Lines: given up, taken back, refilled, ...) to "
-       "FILE");
+       "FILE")
+      ("wait-for-viewers", po::value(&o.wait_viewers)->default_value(d.wait_viewers),
+       "before an episode's first step, also wait (within --join-timeout) until N viewers "
+       "(recorders, monitors: readers of the forest and of every camera) have matched, so "
+       "that they see the whole episode");
   // clang-format on
   AddLogLevelOption(desc, o.log_level);
 }
@@ -96,6 +101,7 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
   AppendIfSet(a, "--checkpoint", x.checkpoint);
   AppendIfSet(a, "--arena", x.arena);
   AppendIfSet(a, "--events", x.events);
+  if (x.wait_viewers != 0) Append(a, {"--wait-for-viewers", std::to_string(x.wait_viewers)});
   AppendLogLevel(a, x.log_level);
   if (x.progress) a.push_back("--progress");
   return a;
@@ -130,7 +136,8 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
       ("refill", po::value(&o.refill)->default_value(d.refill), "station | never | legacy")
       ("radio", po::value(&o.radio)->default_value(d.radio),
        "relay: peers' beacons arrive in fire_server's radio frame (fire_server --radio relay); "
-       "direct: from every peer")
+       "fused: the frame comes with the camera image in one sample and no beacon is sent "
+       "(fire_server --radio fused); direct: from every peer")
       ("beacon-wait", po::value(&o.beacon_wait_ms)->default_value(d.beacon_wait_ms),
        "longest wait (ms) for the other agents' beacons of a step")
       ("peer-timeout", po::value(&o.peer_timeout_ms)->default_value(d.peer_timeout_ms),

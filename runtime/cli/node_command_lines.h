@@ -24,7 +24,7 @@ struct FireServerCommandLine {
   CommonOptions world;
   dds::ParticipantOptions dds;
   int episodes = 1;                 // episode i uses seed + i
-  std::string radio = "relay";      // relay | direct
+  std::string radio = "fused";      // fused | relay | direct
   int radio_wait_ms = 400;          // relay: longest wait for a step's beacons
   int tau_period_ms = 0;            // paced: one agent step every this many ms (0 = lock-step)
   int command_timeout_ms = 2000;    // lock-step: longest wait for a step's commands
@@ -37,6 +37,7 @@ struct FireServerCommandLine {
   double arrival_timeout_s = -1.0;  // tracked: simulated s a step waits (-1 = the arena's)
   std::string events;               // structured event records, JSON Lines ("" = none)
   std::string log_level = "info";   // --log-level: debug | info | warn | error
+  int wait_viewers = 0;             // viewers (forest readers) to wait for before a first step
 
   bool operator==(const FireServerCommandLine& other) const;
 };
@@ -50,7 +51,7 @@ struct UavAgentCommandLine {
   int capacity = 0;                  // retardant capacity d (0 = unlimited)
   int u_limit = core::kDefaultULimit;
   std::string refill = "station";  // station | never | legacy
-  std::string radio = "relay";     // relay | direct
+  std::string radio = "fused";     // fused | relay | direct
   int beacon_wait_ms = 500;
   int peer_timeout_ms = 2000;
   int refill_wait_ms = 500;

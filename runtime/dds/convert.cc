@@ -139,12 +139,20 @@ Reject CheckBeacon(const msg::Beacon& m, std::uint32_t episode, int agents, int 
   return Reject::kNone;
 }
 
-const char* RadioName(Radio r) { return r == Radio::kRelay ? "relay" : "direct"; }
+const char* RadioName(Radio r) {
+  switch (r) {
+    case Radio::kDirect: return "direct";
+    case Radio::kRelay: return "relay";
+    case Radio::kFused: return "fused";
+  }
+  return "?";
+}
 
 Radio ParseRadio(const std::string& name) {
   if (name == "direct") return Radio::kDirect;
   if (name == "relay") return Radio::kRelay;
-  FIREFLEET_THROW("--radio must be direct or relay, got '", name, "'");
+  if (name == "fused") return Radio::kFused;
+  FIREFLEET_THROW("--radio must be direct, relay or fused, got '", name, "'");
 }
 
 Reject CheckRadioFrame(const msg::RadioFrame& m, int agents) {
@@ -164,6 +172,36 @@ msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i) {
   b.x(e.x());
   b.y(e.y());
   return b;
+}
+
+msg::StepInput ToStepInput(int agent_id, std::uint32_t episode, std::int64_t tau, core::Vec2i p,
+                           const core::Image& image, const std::vector<msg::BeaconPosition>& frame) {
+  const msg::CameraImage cam = ToCameraImage(agent_id, episode, tau, p, image);
+  msg::StepInput m;
+  m.agent_id(cam.agent_id());
+  m.episode(cam.episode());
+  m.tau(cam.tau());
+  m.x(cam.x());
+  m.y(cam.y());
+  m.h(cam.h());
+  m.w(cam.w());
+  m.pixels(cam.pixels());
+  m.beacons(frame);
+  return m;
+}
+
+void SplitStepInput(const msg::StepInput& m, msg::CameraImage* image, msg::RadioFrame* frame) {
+  image->agent_id(m.agent_id());
+  image->episode(m.episode());
+  image->tau(m.tau());
+  image->x(m.x());
+  image->y(m.y());
+  image->h(m.h());
+  image->w(m.w());
+  image->pixels(m.pixels());
+  frame->episode(m.episode());
+  frame->tau(m.tau());
+  frame->beacons(m.beacons());
 }
 
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f) {

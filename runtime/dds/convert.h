@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "runtime/core/agent.h"
 #include "runtime/core/forest.h"
@@ -86,9 +87,12 @@ Reject CheckBeacon(const msg::Beacon& m, std::uint32_t episode, int agents, int 
 // How beacons travel. kDirect: every agent publishes its beacon to every other agent (C x C
 // deliveries per step, the paper's broadcast taken literally). kRelay: agents publish their beacon
 // to fire_server, which simulates the radio channel and broadcasts one RadioFrame per step.
-enum class Radio { kDirect, kRelay };
+// kFused: fire_server simulates the channel from the positions it already knows (the agents whose
+// radio is alive: those it waits for) and sends each agent its camera image and the step's frame
+// in one StepInput; agents send no beacon. One message in and one out per agent and step.
+enum class Radio { kDirect, kRelay, kFused };
 const char* RadioName(Radio r);
-// "direct" | "relay"; throws firefleet::Error otherwise.
+// "direct" | "relay" | "fused"; throws firefleet::Error otherwise.
 Radio ParseRadio(const std::string& name);
 
 // Largest fleet the relay carries (IDL bound kMaxRadioBeacons).
@@ -98,6 +102,14 @@ inline constexpr int kMaxRadioBeacons = 1024;
 Reject CheckRadioFrame(const msg::RadioFrame& m, int agents);
 // Entry `i` of a frame as a Beacon of the frame's episode and step.
 msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i);
+
+// ---- fused step input (--radio fused) ----------------------------------------------------------
+// Agent `agent_id`'s input of step tau: its image at p and the frame's beacons.
+msg::StepInput ToStepInput(int agent_id, std::uint32_t episode, std::int64_t tau, core::Vec2i p,
+                           const core::Image& image, const std::vector<msg::BeaconPosition>& frame);
+// The two halves of a step input, each to be checked like the sample it stands for
+// (FromCameraImage, CheckRadioFrame).
+void SplitStepInput(const msg::StepInput& m, msg::CameraImage* image, msg::RadioFrame* frame);
 
 // ---- forest ------------------------------------------------------------------------------------
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f);

@@ -189,8 +189,6 @@ struct Participant::Impl {
   fdds::Subscriber* subscriber = nullptr;
   std::mutex mutex;
   std::map<std::string, fdds::Topic*> topics;
-  std::map<std::string, fdds::ContentFilteredTopic*> filtered;
-  int filtered_count = 0;
 
   // The topic `name` of type `type` (registered on first use). Takes ownership of `type`.
   fdds::Topic* GetTopic(const std::string& name, fdds::TopicDataType* type) {
@@ -344,6 +342,10 @@ void ApplyQos(const TopicQos& q, fdds::ReliabilityQosPolicy& reliability,
   limits.max_instances = kMaxInstances;
   limits.max_samples_per_instance = q.depth;
   limits.max_samples = kMaxInstances * q.depth;
+  // Fast DDS preallocates 100 samples of the type's largest size per endpoint; a fused step
+  // input (up to 1,024 beacons) is 12 KB, so that was 1.2 MB per writer and 60 MB for a
+  // 50-agent fire_server. Start with one history's worth and grow on demand.
+  limits.allocated_samples = q.depth;
 }
 
 }  // namespace
@@ -434,7 +436,6 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   bool secure = false;
   Waker* waker = nullptr;
   fdds::DataReader* reader = nullptr;
-  fdds::ContentFilteredTopic* filtered = nullptr;
   fdds::Subscriber* subscriber = nullptr;  // the participant's, or this reader's own (partition)
   bool own_subscriber = false;
   std::atomic<int> arrived{0};    // samples since the last ResetArrivals()
@@ -451,8 +452,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
 };
 
 ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
-                       const std::string& topic, const TopicQos& qos, const std::string& filter,
-                       const std::vector<std::string>& filter_params, const std::string& partition)
+                       const std::string& topic, const TopicQos& qos, const std::string& partition)
     : impl_(std::make_unique<Impl>()) {
   impl_->owner = &participant.impl();
   impl_->waker = &participant.waker();
@@ -468,15 +468,6 @@ ReaderBase::ReaderBase(Participant& participant, fdds::TopicDataType* type,
     impl_->own_subscriber = true;
   }
   fdds::TopicDescription* description = t;
-  if (!filter.empty()) {
-    std::lock_guard<std::mutex> lock(impl_->owner->mutex);
-    const std::string name = topic + "/filtered" + std::to_string(impl_->owner->filtered_count++);
-    impl_->filtered = impl_->owner->participant->create_contentfilteredtopic(name, t, filter,
-                                                                             filter_params);
-    FIREFLEET_THROW_UNLESS(impl_->filtered != nullptr, "cannot create content filter '", filter,
-                           "' on ", topic);
-    description = impl_->filtered;
-  }
   fdds::DataReaderQos rq = impl_->subscriber->get_default_datareader_qos();
   ApplyQos(qos, rq.reliability(), rq.durability(), rq.history(), rq.resource_limits());
   rq.data_sharing().off();
@@ -495,9 +486,6 @@ ReaderBase::~ReaderBase() {
     impl_->subscriber->delete_datareader(impl_->reader);
   }
   if (impl_->own_subscriber) impl_->owner->participant->delete_subscriber(impl_->subscriber);
-  if (impl_->filtered != nullptr) {
-    impl_->owner->participant->delete_contentfilteredtopic(impl_->filtered);
-  }
 }
 
 int ReaderBase::matched() const {

@@ -166,12 +166,12 @@ class WriterBase {
 // Type-erased reader; use Reader<T>.
 class ReaderBase {
  public:
-  // A non-empty `filter` ("agent_id = %0") with `filter_params` makes a content-filtered reader.
   // A non-empty `partition` (wildcards allowed, e.g. "camera_*") puts the reader in that DDS
-  // partition (its own Subscriber): it matches only writers of a matching partition.
+  // partition (its own Subscriber): it matches only writers of a matching partition. (No content
+  // filters: they need XTypes type objects, whose generated code cost a registry lookup on every
+  // message constructed; docs/perf.md.)
   ReaderBase(Participant& participant, eprosima::fastdds::dds::TopicDataType* type,
-             const std::string& topic, const TopicQos& qos, const std::string& filter,
-             const std::vector<std::string>& filter_params, const std::string& partition = "");
+             const std::string& topic, const TopicQos& qos, const std::string& partition = "");
   ~ReaderBase();
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
@@ -212,9 +212,8 @@ template <typename T>
 class Reader : public ReaderBase {
  public:
   Reader(Participant& participant, const std::string& topic, const TopicQos& qos,
-         const std::string& filter = "", const std::vector<std::string>& filter_params = {},
          const std::string& partition = "")
-      : ReaderBase(participant, NewTopicType<T>(), topic, qos, filter, filter_params, partition) {}
+      : ReaderBase(participant, NewTopicType<T>(), topic, qos, partition) {}
   // Takes the next valid sample, if any (non-blocking). `meta` may be null.
   bool Take(T& sample, SampleMeta* meta = nullptr) { return TakeRaw(&sample, meta); }
 };

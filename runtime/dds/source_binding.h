@@ -88,6 +88,11 @@ class OwnerBindings {
   }
   long long refused() const { return refused_; }
   long long rebound() const { return rebound_; }
+  // Whether `owner`'s topics are bound to a participant yet.
+  bool bound(Owner owner) const {
+    return owner == Owner::kFireServer ? server_.bound()
+                                       : owner == Owner::kBaseStation && station_.bound();
+  }
 
  private:
   SourceBinding server_;

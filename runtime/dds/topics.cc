@@ -5,36 +5,18 @@
 #include "firefleet/msg/sensorPubSubTypes.h"
 #include "firefleet/msg/stationPubSubTypes.h"
 #include "firefleet/msg/worldPubSubTypes.h"
-#include "firefleet/msg/agentTypeObject.h"
-#include "firefleet/msg/robotTypeObject.h"
-#include "firefleet/msg/sensorTypeObject.h"
-#include "firefleet/msg/stationTypeObject.h"
-#include "firefleet/msg/worldTypeObject.h"
 
 namespace firefleet::dds {
 
-namespace {
-// Content filters (the camera topic's "agent_id = %0") need the TypeObjects registered
-// locally. They are not sent in discovery (auto_fill_* off): Fast DDS 2.9 crashed in
-// PDP::check_and_notify_type_discovery -> DynamicType::get_all_members building a remote
-// type from them (seen in about 1 of 10 runs).
-void RegisterTypeObjects() {
-  static const bool done = [] {
-    ::registeragentTypes();
-    ::registerrobotTypes();
-    ::registersensorTypes();
-    ::registerstationTypes();
-    ::registerworldTypes();
-    return true;
-  }();
-  (void)done;
-}
-}  // namespace
-
+// No XTypes type objects (fastddsgen without -typeobject, idl/CMakeLists.txt): none is sent in
+// discovery (Fast DDS 2.9 crashed in PDP::check_and_notify_type_discovery building a remote
+// DynamicType from them, about 1 run in 10), and the generated code registered the whole IDL
+// file's types in a global, mutex-guarded registry in the constructor of every message -- for a
+// frame of 50 beacons, 50 registrations per sample (docs/perf.md). Endpoints match on the type
+// name, as with any vendor that sends no type information.
 #define FIREFLEET_TOPIC_TYPE(T)                                 \
   template <>                                                   \
   eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::T>() { \
-    RegisterTypeObjects();                                      \
     auto* type = new msg::T##PubSubType();                      \
     type->auto_fill_type_object(false);                         \
     type->auto_fill_type_information(false);                    \
@@ -54,6 +36,7 @@ FIREFLEET_TOPIC_TYPE(RefillRequest)
 FIREFLEET_TOPIC_TYPE(RefillGrant)
 FIREFLEET_TOPIC_TYPE(StationInfo)
 FIREFLEET_TOPIC_TYPE(RobotPose)
+FIREFLEET_TOPIC_TYPE(StepInput)
 
 #undef FIREFLEET_TOPIC_TYPE
 

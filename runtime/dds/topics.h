@@ -27,6 +27,8 @@ inline constexpr const char* kRefillRequestTopic = "firefleet/station/refill_req
 inline constexpr const char* kRefillGrantTopic = "firefleet/station/refill_grant";
 inline constexpr const char* kStationInfoTopic = "firefleet/station/info";
 inline constexpr const char* kPoseTopic = "firefleet/robot/pose";
+// --radio fused: an agent's camera image and radio frame of one step in one sample.
+inline constexpr const char* kStepInputTopic = "firefleet/sensor/step_input";
 
 // Camera images travel in one DDS partition per agent ("camera_K"; the server has one writer per
 // agent), so each agent's reader matches only its own image writer: no other agent's image, and
@@ -52,6 +54,10 @@ inline constexpr TopicQos kBeaconQos{false, false, 1};
 // server re-broadcasts a frame when an agent re-sends a beacon it already relayed. Depth 4 so
 // that a re-broadcast does not evict the previous step's frame before a slow agent takes it.
 inline constexpr TopicQos kRadioFrameQos{false, false, 4};
+// The fused step input (--radio fused): it is the agent's camera image, so its QoS is the
+// camera's (reliable, transient-local, one per agent, in the agent's camera_K partition). The
+// radio frame inside it becomes reliable too; a lost step input is repaired like an image.
+inline constexpr TopicQos kStepInputQos = kCameraQos;
 // Commands: reliable; transient-local so a command written just before the server's reader
 // matched still arrives. Readers keep a deeper history so a flood on one key cannot evict the
 // real agent's command before the server takes it.
@@ -111,5 +117,7 @@ template <>
 eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::StationInfo>();
 template <>
 eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::RobotPose>();
+template <>
+eprosima::fastdds::dds::TopicDataType* NewTopicType<msg::StepInput>();
 
 }  // namespace firefleet::dds

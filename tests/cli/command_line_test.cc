@@ -77,6 +77,7 @@ std::vector<FieldCase<FireServerCommandLine>> FireServerCases() {
       {"arrival_timeout_s", [](X& x) { x.arrival_timeout_s = 2.0 / 3.0; }},
       {"events", [](X& x) { x.events = "/tmp/fire_server.events.jsonl"; }},
       {"log_level", [](X& x) { x.log_level = "warn"; }},
+      {"wait_viewers", [](X& x) { x.wait_viewers = 2; }},
   };
   for (auto& c : WorldCases<X>()) cases.push_back(c);
   for (auto& c : DdsCases<X>()) cases.push_back(c);

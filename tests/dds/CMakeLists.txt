@@ -66,6 +66,8 @@ endforeach()
 set(dds_multiprocess_tests
   BaseStationKilledWhileAgentsWaitThenRestarted
   DirectRadioEpisodeMatchesInProcessDigest
+  FusedRadioEpisodeMatchesInProcessDigest
+  FusedRadioLimitedCapacityEpisodeMatchesInProcessDigest
   KilledAgentIsDroppedAndTheEpisodeStillCompletes
   LateAgentIsWaitedForAndTheDigestMatches
   LaunchedEpisodeMatchesInProcessDigest
@@ -76,6 +78,7 @@ set(dds_multiprocess_tests
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing
   HostileFloodWithDirectRadioChangesNothing
+  HostileFloodWithFusedRadioChangesNothing
 )
 foreach(name ${dds_multiprocess_tests})
   add_test(NAME DdsRuntime.${name}

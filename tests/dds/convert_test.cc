@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
+#include <vector>
 
 #include "runtime/core/check.h"
 
@@ -120,7 +122,60 @@ TEST(RadioFrame, EntriesBecomeBeaconsAndOversizedFramesAreRejected) {
   EXPECT_EQ(CheckRadioFrame(f, 6), Reject::kBadValue);
   EXPECT_EQ(ParseRadio("relay"), Radio::kRelay);
   EXPECT_EQ(ParseRadio("direct"), Radio::kDirect);
+  EXPECT_EQ(ParseRadio("fused"), Radio::kFused);
+  for (const Radio r : {Radio::kDirect, Radio::kRelay, Radio::kFused}) {
+    EXPECT_EQ(ParseRadio(RadioName(r)), r);
+  }
   EXPECT_THROW(ParseRadio("mesh"), firefleet::Error);
+}
+
+// --radio fused: a step input splits into the image and the frame it stands for, and each half
+// is checked like the sample it replaces.
+TEST(StepInput, SplitsIntoTheImageAndTheFrameItCarries) {
+  core::Image image;
+  for (int i = 0; i < 9; ++i) image.pixels[i] = static_cast<core::Tree>((i * 2) % 3);
+  std::vector<msg::BeaconPosition> frame;
+  for (const auto& [id, x, y] : std::vector<std::array<int, 3>>{{0, 4, 5}, {1, 7, 2}, {3, 1, 1}}) {
+    msg::BeaconPosition b;
+    b.agent_id(id);
+    b.x(x);
+    b.y(y);
+    frame.push_back(b);
+  }
+  const msg::StepInput in = ToStepInput(1, 2, 40, {7, 2}, image, frame);
+  msg::CameraImage cam;
+  msg::RadioFrame f;
+  SplitStepInput(in, &cam, &f);
+  // The image half is exactly the camera sample the other radios send.
+  const msg::CameraImage want = ToCameraImage(1, 2, 40, {7, 2}, image);
+  EXPECT_EQ(cam.agent_id(), want.agent_id());
+  EXPECT_EQ(cam.episode(), want.episode());
+  EXPECT_EQ(cam.tau(), want.tau());
+  EXPECT_EQ(cam.x(), want.x());
+  EXPECT_EQ(cam.y(), want.y());
+  EXPECT_EQ(cam.h(), want.h());
+  EXPECT_EQ(cam.w(), want.w());
+  EXPECT_EQ(cam.pixels(), want.pixels());
+  core::Image back;
+  core::Vec2i p;
+  ASSERT_EQ(FromCameraImage(cam, 1, 3, 3, &back, &p), Reject::kNone);
+  EXPECT_EQ(p, (core::Vec2i{7, 2}));
+  EXPECT_EQ(back.pixels, image.pixels);
+  // The frame half carries the step and every entry.
+  EXPECT_EQ(f.episode(), 2u);
+  EXPECT_EQ(f.tau(), 40);
+  ASSERT_EQ(f.beacons().size(), 3u);
+  EXPECT_EQ(CheckRadioFrame(f, 4), Reject::kNone);
+  EXPECT_EQ(BeaconOf(f, 2).agent_id(), 3u);
+  EXPECT_EQ(BeaconOf(f, 2).tau(), 40);
+  EXPECT_EQ(BeaconOf(f, 1).x(), 7);
+  // A hostile step input: more beacons than agents, or a bad image, is refused like the
+  // separate samples would be.
+  EXPECT_EQ(CheckRadioFrame(f, 2), Reject::kBadSize);
+  msg::StepInput bad = in;
+  bad.pixels().push_back(0);
+  SplitStepInput(bad, &cam, &f);
+  EXPECT_NE(FromCameraImage(cam, 1, 3, 3, &back, &p), Reject::kNone);
 }
 
 TEST(CheckForestFrame, AcceptsARealFrameAndRejectsInconsistentOnes) {

@@ -50,8 +50,9 @@ core::EpisodeResult InProcess(const World& w) {
   return core::RunEpisode(c, static_cast<std::uint64_t>(w.seed), &policy);
 }
 
-// Timeouts of one deployment (ms).
+// Timeouts of one deployment (ms), and its radio.
 struct Timeouts {
+  std::string radio = "fused";  // the nodes' default
   int beacon_wait = 1000;
   int peer_timeout = 3000;
   int refill_wait = 1000;
@@ -77,6 +78,7 @@ std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& 
   s.join_timeout_ms = t.join_timeout;
   // The relay waits for late beacons almost as long as the agents do (as launch sets it).
   s.radio_wait_ms = t.beacon_wait - 150;
+  s.radio = t.radio;
   return cli::Argv(BinDir() + "/fire_server", s);
 }
 
@@ -91,6 +93,7 @@ std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Tim
   a.beacon_wait_ms = t.beacon_wait;
   a.peer_timeout_ms = t.peer_timeout;
   a.refill_wait_ms = t.refill_wait;
+  a.radio = t.radio;
   a.verbose = true;
   return cli::Argv(BinDir() + "/uav_agent", a);
 }
@@ -180,6 +183,17 @@ TEST(DdsRuntime, LaunchedEpisodeMatchesInProcessDigest) {
 // the same episode.
 TEST(DdsRuntime, DirectRadioEpisodeMatchesInProcessDigest) {
   RunLaunchAndCompare({4, 0, 2}, 207, "launch-direct", "direct");
+}
+
+// fire_server simulating the radio from the positions it knows and sending each agent its image
+// and the step's frame in one sample (the agents send no beacon): the same episode, with
+// unlimited and with limited tanks.
+TEST(DdsRuntime, FusedRadioEpisodeMatchesInProcessDigest) {
+  RunLaunchAndCompare({4, 0, 2}, 46, "launch-fused", "fused");
+}
+
+TEST(DdsRuntime, FusedRadioLimitedCapacityEpisodeMatchesInProcessDigest) {
+  RunLaunchAndCompare({4, 1, 3}, 47, "launch-fused-limited", "fused");
 }
 
 // Discovery through a Discovery Server that launch starts (the default from 30 agents on, here
@@ -456,7 +470,8 @@ TEST(DdsRuntime, BaseStationKilledWhileAgentsWaitThenRestarted) {
 TEST(DdsRuntime, RogueCommandsChangeNothing) {
   const World w{4, 0, 1};
   const int domain = 206;
-  const Timeouts t;
+  Timeouts t;
+  t.radio = "relay";  // fire_server reads beacons, so the rogue's forged ones reach it
   const std::string dir = testing::TestDir("rogue");
   Observer observer(domain);
   dds::Writer<msg::AgentCommand> rogue(observer.participant(), dds::kCommandTopic,
@@ -515,13 +530,15 @@ TEST(DdsRuntime, RogueCommandsChangeNothing) {
 }
 
 // A hostile participant without DDS Security: once the fleet is ready it floods every topic
-// -- fire_server's (camera in every partition, radio frame, alert, tick, forest, result),
+// -- fire_server's (camera and fused step input in every partition, radio frame, alert, tick,
+// forest, result),
 // base_station's (grants, info), the agents' (status, command, beacon, refill request, pose) --
 // with forged samples for the current, past and future steps, every id and wild values, until
 // the run ends. Every node binds each topic to its owner (the roster, dds::SourceBinding), so
 // the launched episode still ends with the in-process digest, nobody is driven out (no exit,
 // no respawn) and the forgeries are counted as rejections.
-// `radio`: relay (fire_server collects the beacons) or direct (agents hear each other's).
+// `radio`: relay (fire_server collects the beacons), direct (agents hear each other's) or fused
+// (fire_server sends each agent one step input).
 void FloodEveryTopic(const std::string& radio, int domain) {
   const World w{4, 2, 7};  // limited tanks: refill requests and grants are flooded too
   const std::string dir = testing::TestDir("hostile-" + radio);
@@ -534,6 +551,11 @@ void FloodEveryTopic(const std::string& radio, int domain) {
   for (int k = 0; k < w.agents; ++k) {
     cameras.push_back(std::make_unique<dds::Writer<msg::CameraImage>>(
         rogue, dds::kCameraTopic, dds::kCameraQos, dds::CameraPartition(k)));
+  }
+  std::vector<std::unique_ptr<dds::Writer<msg::StepInput>>> inputs;
+  for (int k = 0; k < w.agents; ++k) {
+    inputs.push_back(std::make_unique<dds::Writer<msg::StepInput>>(
+        rogue, dds::kStepInputTopic, dds::kStepInputQos, dds::CameraPartition(k)));
   }
   dds::Writer<msg::RadioFrame> frames(rogue, dds::kRadioFrameTopic, dds::kRadioFrameQos);
   dds::Writer<msg::FireAlert> alerts(rogue, dds::kFireAlertTopic, dds::kFireAlertQos);
@@ -559,6 +581,13 @@ void FloodEveryTopic(const std::string& radio, int domain) {
                   "--quiet", "--logs", dir, "--json", dir + "/launch.json"},
                  dir + "/launch.log");
   ASSERT_GE(observer.WaitForTau(1, 90000), 1) << launch.log();
+  // The flood starts once the tool has bound fire_server's topics: it binds the participant it
+  // hears first, and a rogue heard before the owner would be bound instead (docs/security.md:
+  // only DDS Security prevents that).
+  for (int i = 0; i < 500 && echo.log().find("bound fire_server's topics") == std::string::npos;
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 
   // A plausible world to forge from: real-looking images and forests.
   core::WorldConfig c;
@@ -574,6 +603,12 @@ void FloodEveryTopic(const std::string& radio, int domain) {
       for (int k = 0; k < w.agents; ++k) {
         const core::Vec2i p{static_cast<int>(rng() % 20), static_cast<int>(rng() % 20)};
         cameras[k]->Write(dds::ToCameraImage(k, 0, t, p, fake.Camera(k)));
+        std::vector<msg::BeaconPosition> forged(static_cast<std::size_t>(w.agents));
+        for (int j = 0; j < w.agents; ++j) {
+          forged[static_cast<std::size_t>(j)].agent_id(static_cast<std::uint32_t>(j));
+          forged[static_cast<std::size_t>(j)].x(static_cast<int>(rng() % 20));
+        }
+        inputs[k]->Write(dds::ToStepInput(k, 0, t, p, fake.Camera(k), forged));
         statuses.Write([&] {
           msg::AgentStatus st;
           st.agent_id(k);
@@ -685,6 +720,8 @@ void FloodEveryTopic(const std::string& radio, int domain) {
 TEST(DdsRuntime, HostileFloodOnEveryTopicChangesNothing) { FloodEveryTopic("relay", 213); }
 
 TEST(DdsRuntime, HostileFloodWithDirectRadioChangesNothing) { FloodEveryTopic("direct", 200); }
+
+TEST(DdsRuntime, HostileFloodWithFusedRadioChangesNothing) { FloodEveryTopic("fused", 48); }
 
 }  // namespace
 }  // namespace firefleet

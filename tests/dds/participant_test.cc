@@ -59,7 +59,7 @@ TEST(Partitions, ACameraReaderHearsOnlyItsOwnPartition) {
   Writer<msg::CameraImage> w0(server, kCameraTopic, kCameraQos, CameraPartition(0));
   Writer<msg::CameraImage> w1(server, kCameraTopic, kCameraQos, CameraPartition(1));
   Writer<msg::CameraImage> w2(server, kCameraTopic, kCameraQos, CameraPartition(2));
-  Reader<msg::CameraImage> r(agent, kCameraTopic, kCameraQos, "", {}, CameraPartition(1));
+  Reader<msg::CameraImage> r(agent, kCameraTopic, kCameraQos, CameraPartition(1));
   ASSERT_TRUE(WaitMatched(agent, r, 1));
   std::this_thread::sleep_for(milliseconds(300));  // would the other two match too?
   EXPECT_EQ(r.matched(), 1);
@@ -78,7 +78,7 @@ TEST(Partitions, AWildcardReaderHearsEveryCamera) {
   Writer<msg::CameraImage> w7(server, kCameraTopic, kCameraQos, CameraPartition(7));
   // A writer in the default partition is not a camera of any agent.
   Writer<msg::CameraImage> stray(server, kCameraTopic, kCameraQos);
-  Reader<msg::CameraImage> r(monitor, kCameraTopic, kCameraQos, "", {}, kAllCamerasPartition);
+  Reader<msg::CameraImage> r(monitor, kCameraTopic, kCameraQos, kAllCamerasPartition);
   ASSERT_TRUE(WaitMatched(monitor, r, 2));
   std::this_thread::sleep_for(milliseconds(300));
   EXPECT_EQ(r.matched(), 2);

@@ -76,8 +76,12 @@ void MakeIdentities(const std::string& dir) {
 }
 
 // `firefleet launch` of the 20 x 20 world with the DDS options `dds` (domain, profile, security).
+// `viewers`: observers fire_server waits for before the first step (launch --wait-for-viewers),
+// so that a short episode cannot end before their authentication handshake does. `radio`: ""
+// = launch's default.
 std::unique_ptr<Process> Launch(long long seed, const dds::ParticipantOptions& dds,
-                                const std::string& dir) {
+                                const std::string& dir, int viewers = 0,
+                                const std::string& radio = "") {
   cli::CommonOptions world;
   world.world.forest.height = kForest;
   world.world.fires = kFires;
@@ -88,6 +92,8 @@ std::unique_ptr<Process> Launch(long long seed, const dds::ParticipantOptions& d
   for (const std::vector<std::string>& part : {cli::ToArgs(world), dds::DdsArgs(dds)}) {
     argv.insert(argv.end(), part.begin(), part.end());
   }
+  if (viewers > 0) argv.insert(argv.end(), {"--wait-for-viewers", std::to_string(viewers)});
+  if (!radio.empty()) argv.insert(argv.end(), {"--radio", radio});
   return std::make_unique<Process>(argv, dir + "/launch.log");
 }
 
@@ -126,7 +132,8 @@ class Peer {
   explicit Peer(const dds::ParticipantOptions& o)
       : participant_(o),
         ticks_(participant_, dds::kTickTopic, dds::kTickQos),
-        cameras_(participant_, dds::kCameraTopic, dds::kCameraQos) {}
+        cameras_(participant_, dds::kCameraTopic, dds::kCameraQos),
+        forest_(participant_, dds::kForestTopic, dds::kForestQos) {}
 
   // Adds the writers of an intruder (agent topics).
   void Arm() {
@@ -213,6 +220,7 @@ class Peer {
   dds::Participant participant_;
   dds::Reader<msg::WorldTick> ticks_;
   dds::Reader<msg::CameraImage> cameras_;
+  dds::Reader<msg::ForestFrame> forest_;  // makes it a viewer fire_server can wait for
   std::unique_ptr<dds::Writer<msg::AgentCommand>> commands_;
   std::unique_ptr<dds::Writer<msg::Beacon>> beacons_;
   std::unique_ptr<dds::Writer<msg::AgentStatus>> statuses_;
@@ -295,7 +303,7 @@ struct IntruderRun {
 IntruderRun RunWithIntruder(long long seed, int domain, const std::string& dir,
                             const std::string& security_dir,
                             const dds::ParticipantOptions& intruder_options,
-                            const std::vector<int>& ids) {
+                            const std::vector<int>& ids, const std::string& radio = "") {
   IntruderRun run;
   dds::ParticipantOptions launch_dds;
   launch_dds.domain_id = domain;
@@ -303,7 +311,8 @@ IntruderRun RunWithIntruder(long long seed, int domain, const std::string& dir,
   Peer observer(Options(domain, "test_observer", security_dir, "observer"));
   Peer intruder(intruder_options);  // there from the start: discovery is attacked too
   intruder.Arm();
-  auto launch = Launch(seed, launch_dds, dir);
+  // The observer (authenticated) is a viewer: the fleet starts once it has matched.
+  auto launch = Launch(seed, launch_dds, dir, 1, radio);
   EXPECT_GE(observer.WaitForTau(0, 90000), 0) << launch->log();
   intruder.FloodUntilExit(*launch, ids);
   run.launch = FinishLaunch(*launch, dir);
@@ -377,14 +386,16 @@ TEST(DdsSecurity, AgentIdentityCannotSpeakForAnotherAgent) {
                  firefleet::Error);
   }
   // agent_1's valid identity, in its own partition agent_1, claiming to be agents 0, 2 and 3.
-  const IntruderRun run = RunWithIntruder(seed, domain, dir, sec,
-                                          Options(domain, "impostor", sec, "agent_1"), {0, 2, 3});
+  // Relayed radio: fire_server reads beacons and so has forged ones to refuse (fused, nobody
+  // reads beacons at all).
+  const IntruderRun run = RunWithIntruder(
+      seed, domain, dir, sec, Options(domain, "impostor", sec, "agent_1"), {0, 2, 3}, "relay");
   ExpectReferenceEpisode(run.launch, seed);
   EXPECT_GT(run.intruder_ticks, 0) << "an authenticated agent identity may read the clock";
   const std::string rejects = run.launch.value("rejects", std::string());
   EXPECT_NE(rejects.find("not_authorized"), std::string::npos) << rejects;
-  // The forged beacons were refused too (by fire_server, which relays the radio by default;
-  // with --radio direct each agent refuses them).
+  // The forged beacons were refused too (by fire_server, which relays the radio here; with
+  // --radio direct each agent refuses them).
   EXPECT_NE(run.logs.find("firefleet/radio/beacon sample (not_authorized)"), std::string::npos)
       << run.logs;
 }

@@ -18,8 +18,9 @@ P="--profile-name firefleet_shm"
 [ ! -s empty.txt ] || fail "topics listed on an empty domain"
 
 # 4 agents, one step every 40 ms: two episodes, about 20 s of ticks (one, about 10 s, sometimes
-# ended before the last echo on a loaded machine).
-"$F" launch --domain "$D" $P --forest 20 --fires 2 --agents 4 --seed 3 --tau-period 40 --episodes 2 \
+# ended before the last echo on a loaded machine). Relayed radio: the agents send the beacons
+# echoed below (with the default, fused, they send none).
+"$F" launch --domain "$D" $P --forest 20 --fires 2 --agents 4 --seed 3 --tau-period 40 --episodes 2 --radio relay \
   --json launch.json > launch.log 2>&1 &
 L=$!
 KILL_ON_EXIT="$L"

@@ -220,7 +220,9 @@ TEST(RecordLaunch, RecordingOfALaunchRunDrawsTheSamePictureAsTheRun) {
       // discover fire_server before this short episode ended.
       "$F record --profile-name firefleet_shm --domain " + d + " --out " + rec +
       " --overwrite --until-result --duration 50 > " + rec + ".log 2>&1 &\nR=$!\n"
-      "$F launch --profile-name firefleet_shm --domain " + d + world + " --quiet --json " +
+      // And fire_server waits for the recorder to match before the first step.
+      "$F launch --profile-name firefleet_shm --domain " + d + world +
+      " --wait-for-viewers 1 --quiet --json " +
       TempPath("launch.json") + " > " +
       rec + ".launch 2>&1\nL=$?\nwait $R\nexit $((L + $?))");
   if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
@@ -232,8 +234,21 @@ TEST(RecordLaunch, RecordingOfALaunchRunDrawsTheSamePictureAsTheRun) {
                          "sim.gif > /dev/null")
                             .c_str()),
             0);
-  EXPECT_EQ(Slurp(out + "rec.png"), Slurp(out + "sim.png"));
-  EXPECT_EQ(Slurp(out + "rec.gif"), Slurp(out + "sim.gif"));
+  const bool same = Slurp(out + "rec.png") == Slurp(out + "sim.png") &&
+                    Slurp(out + "rec.gif") == Slurp(out + "sim.gif");
+  if (!same) {
+    // Kept for a look (the temporary directory goes with the test): both pictures, the
+    // recording and the logs.
+    const std::filesystem::path keep =
+        std::filesystem::temp_directory_path() / ("firefleet-record-launch-" + std::to_string(getpid()));
+    std::filesystem::create_directories(keep);
+    for (const std::string f : {"rec.png", "sim.png", "rec.gif", "sim.gif", "launch.db",
+                                "launch.db.log", "launch.db.launch", "launch.json"}) {
+      std::error_code ec;
+      std::filesystem::copy_file(out + f, keep / f, ec);
+    }
+    ADD_FAILURE() << "the recording's pictures differ from the in-process ones; kept in " << keep;
+  }
   EXPECT_GT(Slurp(out + "sim.gif").size(), 1000u);
 }
 

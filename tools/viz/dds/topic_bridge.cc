@@ -61,7 +61,7 @@ class ReaderChannel final : public Channel {
  public:
   ReaderChannel(dds::Participant& p, const char* topic, dds::TopicQos qos,
                 const std::string& partition)
-      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos, "", {}, partition) {}
+      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos, partition) {}
   int Drain(int topic, const TopicTap::Sink& sink) override {
     int n = 0;
     dds::SampleMeta meta;

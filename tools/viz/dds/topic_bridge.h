@@ -52,6 +52,8 @@ class TopicTap {
   int matched(int topic) const;
   // Samples dropped because they did not come from the topic's owner.
   long long refused() const { return owners_.refused(); }
+  // Whether fire_server's topics are bound to a participant yet (its first tick, say, heard).
+  bool server_bound() const { return owners_.bound(dds::OwnerBindings::Owner::kFireServer); }
 
  private:
   // Whether a sample of `topic` from `writer` comes from the participant the topic is bound to.
