@@ -336,7 +336,8 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
                     dir + "/agent" + std::to_string(agent.id) + ".log"});
   }
   Proc discovery{"discovery_server",
-                 {"/usr/bin/env", "fastdds", "discovery", "-i", "0", "-l",
+                 // The binary, not the `fastdds discovery` wrapper (which left it running).
+                 {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l",
                   lab ? lab->Address("srv") : "", "-p", "11811"},
                  dir + "/discovery.log"};
   if (lab) {

@@ -344,8 +344,10 @@ int RunLaunch(int argc, char** argv) {
                      "(tools: --discovery-server %s)\n", agents,
                      child_dds.discovery_server.c_str(), child_dds.discovery_server.c_str());
       }
+      // The server binary itself, not the `fastdds discovery` Python wrapper: stopping the
+      // wrapper by its pid left its fast-discovery-server child running after every launch.
       fleet.Start({"discovery_server", -1,
-                   {"/usr/bin/env", "fastdds", "discovery", "-i", "0", "-l", "127.0.0.1", "-p",
+                   {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p",
                     std::to_string(discovery_port)},
                    {.log = work + "/discovery_server.log"},
                    process::ExitPolicy::kRespawn});

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <regex>
@@ -221,6 +222,16 @@ TEST(DdsRuntime, LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt) {
   ASSERT_TRUE(echo.Wait(15000)) << echo.log();
   EXPECT_NE(echo.log().find(j.at("forest_digest").get<std::string>()), std::string::npos)
       << echo.log();
+  // launch stopped the Discovery Server it started: no fast-discovery-server on its port is
+  // left running (the `fastdds discovery` wrapper, stopped by its pid, used to leave one).
+  const std::string port = std::to_string(11811 + domain);
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::string cmdline = testing::ReadFile((entry.path() / "cmdline").string());
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("fast-discovery-server") == std::string::npos) continue;
+    EXPECT_EQ(cmdline.find("-p " + port + " "), std::string::npos)
+        << "left running: pid " << entry.path().filename() << ": " << cmdline;
+  }
 }
 
 // MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
