@@ -251,6 +251,8 @@ int RunLaunch(int argc, char** argv) {
                          "--discovery must be simple, server or auto, got '", l.discovery, "'");
   const bool use_server =
       l.discovery == "server" || (l.discovery == "auto" && agents >= kDiscoveryServerFrom);
+  FIREFLEET_THROW_UNLESS(l.wait_viewers >= 0 && l.wait_viewers <= 1000,
+                         "--wait-for-viewers must be in [0, 1000], got ", l.wait_viewers);
   FIREFLEET_THROW_UNLESS(l.discovery_port >= 0 && l.discovery_port <= 65535,
                          "--discovery-port must be in [0, 65535], got ", l.discovery_port);
   const int discovery_port = l.discovery_port > 0 ? l.discovery_port : 11811 + l.dds.domain_id;

@@ -41,7 +41,10 @@ int RunTrain(int argc, char** argv) {
   std::string out;
   std::string json;
   std::string checkpoint;
-  int checkpoint_every = 10;
+  // Every 50 episodes: a checkpoint of the shipped recipe is about 300 MB (the running runs'
+  // replay buffers), and writing, copying and hashing it every 10 episodes was a large share of
+  // the training's CPU (docs/perf.md). The model does not depend on it.
+  int checkpoint_every = 50;
   bool resume = false;
   bool quiet = false;
   po::options_description desc("train options");
@@ -109,8 +112,9 @@ int RunTrain(int argc, char** argv) {
        "worker threads (default 0 = one per core): the runs train in parallel and the "
        "validation episodes use the threads left; the model does not depend on it")
       ("checkpoint", po::value(&checkpoint), "checkpoint file (default: OUT.ckpt)")
-      ("checkpoint-every", po::value(&checkpoint_every)->default_value(10),
-       "episodes between checkpoints (0 = none)")
+      ("checkpoint-every", po::value(&checkpoint_every)->default_value(checkpoint_every),
+       "episodes between checkpoints (0 = none); each is the running runs' whole state, replay "
+       "buffers included (about 300 MB for the shipped recipe)")
       ("resume", po::bool_switch(&resume), "continue from the checkpoint if it exists")
       ("quiet", po::bool_switch(&quiet), "no per-episode progress lines")
       ("json", po::value(&json), "write the result as JSON to FILE ('-' = stdout)");

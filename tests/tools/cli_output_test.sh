@@ -82,4 +82,9 @@ for addr in nonsense 127.0.0.1:0 127.0.0.1:99999 example.org:11811 127.0.0.1:12x
 done
 if "$F" launch --discovery sometimes > bad.txt 2> bad.log; then fail "launch accepted --discovery sometimes"; fi
 [ "$(grep -c . bad.log)" -eq 1 ] && grep -q "simple, server or auto" bad.log || fail "launch --discovery: $(cat bad.log)"
+if "$F" launch --wait-for-viewers -1 > bad.txt 2> bad.log; then fail "launch accepted --wait-for-viewers -1"; fi
+[ "$(grep -c . bad.log)" -eq 1 ] && grep -q -- "--wait-for-viewers must be in" bad.log ||
+  fail "launch --wait-for-viewers: $(cat bad.log)"
+if "$F" launch --radio mesh > bad.txt 2> bad.log; then fail "launch accepted --radio mesh"; fi
+[ "$(grep -c . bad.log)" -eq 1 ] && grep -q "direct, relay or fused" bad.log || fail "launch --radio: $(cat bad.log)"
 echo "cli_output: ok"
