@@ -55,11 +55,13 @@ struct UavAgent::Impl {
   bool frame_heard = false;
   std::uint32_t frame_episode = 0;
   std::int64_t frame_tau = -1;
-  dds::Reader<msg::RefillGrant> grant_reader;
+  // The refill service's endpoints, with limited tanks only (an unlimited tank never asks; and
+  // every endpoint is discovery traffic to all the fleet's participants).
+  std::unique_ptr<dds::Reader<msg::RefillGrant>> grant_reader;
   dds::Reader<msg::EpisodeResult> result_reader;
   // fire_server's keep-alive (not fused: there the step inputs and the re-sent fire alert are).
   std::unique_ptr<dds::Reader<msg::WorldTick>> tick_reader;
-  dds::Reader<msg::StationInfo> station_reader;      // base_station's keep-alive
+  std::unique_ptr<dds::Reader<msg::StationInfo>> station_reader;  // base_station's keep-alive
   // fire_server's topics (camera, radio frame, fire alert, tick, result) are accepted only from
   // the participant they were first heard from, base_station's grants likewise; a new
   // participant only after the old one was silent (a restart). See dds::SourceBinding.
@@ -78,7 +80,7 @@ struct UavAgent::Impl {
   std::unique_ptr<dds::Writer<msg::Beacon>> beacon_writer;  // not fused
   dds::Writer<msg::AgentCommand> command_writer;
   dds::Writer<msg::AgentStatus> status_writer;
-  dds::Writer<msg::RefillRequest> request_writer;
+  std::unique_ptr<dds::Writer<msg::RefillRequest>> request_writer;
   dds::RejectLog rejects;
   // Vehicle layer (--vehicle unicycle): poses out every control step, the peers' poses in.
   std::unique_ptr<VehicleRunner> runner;
@@ -125,19 +127,24 @@ struct UavAgent::Impl {
       : options(o),
         participant(dds::Named(o.dds, "uav_agent_" + std::to_string(o.id))),
         alert_reader(participant, dds::kFireAlertTopic, dds::Guarded(dds::kFireAlertQos)),
-        grant_reader(participant, dds::kRefillGrantTopic, dds::Guarded(dds::kRefillQos)),
         result_reader(participant, dds::kResultTopic, dds::Guarded(dds::kResultQos)),
-        station_reader(participant, dds::kStationInfoTopic, dds::Guarded(dds::kStationInfoQos)),
         command_writer(participant, dds::kCommandTopic, dds::kCommandWriterQos),
         status_writer(participant, dds::kStatusTopic, dds::kStatusQos),
-        request_writer(participant, dds::kRefillRequestTopic, dds::kRefillQos),
         rejects("uav_agent " + std::to_string(o.id)),
         policy(core::MakePolicy(o.policy, o.model)),
         peers(o.agents, o.id, milliseconds(o.peer_timeout_ms)),
         events(o.events, "uav_agent_" + std::to_string(o.id)) {
     // The keep-alives never wake the agent: they are taken whenever it wakes anyway (at least
     // every 100 ms), which is often enough for a silence of seconds.
-    station_reader.ResetArrivals();
+    if (o.capacity > 0) {
+      grant_reader = std::make_unique<dds::Reader<msg::RefillGrant>>(
+          participant, dds::kRefillGrantTopic, dds::Guarded(dds::kRefillQos));
+      station_reader = std::make_unique<dds::Reader<msg::StationInfo>>(
+          participant, dds::kStationInfoTopic, dds::Guarded(dds::kStationInfoQos));
+      station_reader->ResetArrivals();
+      request_writer = std::make_unique<dds::Writer<msg::RefillRequest>>(
+          participant, dds::kRefillRequestTopic, dds::kRefillQos);
+    }
     if (o.radio == dds::Radio::kFused) {
       step_reader = std::make_unique<dds::Reader<msg::StepInput>>(
           participant, dds::kStepInputTopic, dds::Guarded(dds::kStepInputQos),
@@ -368,9 +375,11 @@ struct UavAgent::Impl {
       }
     }
     msg::StationInfo info;
-    while (station_reader.Take(info, &meta)) FromSource(station, "base_station", meta, dds::kStationInfoTopic);
+    while (station_reader && station_reader->Take(info, &meta)) {
+      FromSource(station, "base_station", meta, dds::kStationInfoTopic);
+    }
     msg::RefillGrant g;
-    while (grant_reader.Take(g, &meta)) {
+    while (grant_reader && grant_reader->Take(g, &meta)) {
       if (g.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // someone else's
       if (!FromSource(station, "base_station", meta, dds::kRefillGrantTopic)) continue;
       const dds::Reject r = dds::CheckRefillGrant(g, options.id, episode);
@@ -574,7 +583,7 @@ struct UavAgent::Impl {
     req.episode(episode);
     req.request_seq(refill.seq());
     req.tau(tau);
-    request_writer.Write(req);
+    if (request_writer) request_writer->Write(req);
   }
 
   // The world went back to its checkpoint (a restarted fire_server sends a step this agent
