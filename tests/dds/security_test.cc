@@ -303,7 +303,8 @@ struct IntruderRun {
 IntruderRun RunWithIntruder(long long seed, int domain, const std::string& dir,
                             const std::string& security_dir,
                             const dds::ParticipantOptions& intruder_options,
-                            const std::vector<int>& ids, const std::string& radio = "") {
+                            const std::vector<int>& ids, const std::string& radio = "",
+                            int viewers = 1) {
   IntruderRun run;
   dds::ParticipantOptions launch_dds;
   launch_dds.domain_id = domain;
@@ -311,8 +312,10 @@ IntruderRun RunWithIntruder(long long seed, int domain, const std::string& dir,
   Peer observer(Options(domain, "test_observer", security_dir, "observer"));
   Peer intruder(intruder_options);  // there from the start: discovery is attacked too
   intruder.Arm();
-  // The observer (authenticated) is a viewer: the fleet starts once it has matched.
-  auto launch = Launch(seed, launch_dds, dir, 1, radio);
+  // The observer (authenticated) is a viewer: the fleet starts once it has matched; with
+  // `viewers` 2 also once an intruder that can authenticate has (its flood then reaches a fleet
+  // whose short episode has not ended yet).
+  auto launch = Launch(seed, launch_dds, dir, viewers, radio);
   EXPECT_GE(observer.WaitForTau(0, 90000), 0) << launch->log();
   intruder.FloodUntilExit(*launch, ids);
   run.launch = FinishLaunch(*launch, dir);
@@ -363,8 +366,9 @@ TEST(DdsSecurity, InsecureRunLetsTheSameIntruderIn) {
   // and the clock, and its commands reach the server (rejected there by the plain checks).
   const long long seed = 3;
   const std::string dir = testing::TestDir("intruder-insecure");
-  const IntruderRun run =
-      RunWithIntruder(seed, 228, dir, "", Options(228, "intruder", "", "observer"), {0, 1, 2, 3});
+  const IntruderRun run = RunWithIntruder(seed, 228, dir, "",
+                                          Options(228, "intruder", "", "observer"), {0, 1, 2, 3},
+                                          "", 2);
   EXPECT_GT(run.intruder_ticks, 0);
   EXPECT_GT(run.intruder_cameras, 0);
   EXPECT_GT(run.intruder_matched, 0);
@@ -388,8 +392,9 @@ TEST(DdsSecurity, AgentIdentityCannotSpeakForAnotherAgent) {
   // agent_1's valid identity, in its own partition agent_1, claiming to be agents 0, 2 and 3.
   // Relayed radio: fire_server reads beacons and so has forged ones to refuse (fused, nobody
   // reads beacons at all).
-  const IntruderRun run = RunWithIntruder(
-      seed, domain, dir, sec, Options(domain, "impostor", sec, "agent_1"), {0, 2, 3}, "relay");
+  const IntruderRun run = RunWithIntruder(seed, domain, dir, sec,
+                                          Options(domain, "impostor", sec, "agent_1"), {0, 2, 3},
+                                          "relay", 2);
   ExpectReferenceEpisode(run.launch, seed);
   EXPECT_GT(run.intruder_ticks, 0) << "an authenticated agent identity may read the clock";
   const std::string rejects = run.launch.value("rejects", std::string());
