@@ -45,7 +45,7 @@ struct FireServer::Impl {
   // get their image in their step input.
   std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;
   std::vector<std::unique_ptr<dds::Writer<msg::StepInput>>> step_writers;  // fused, per agent
-  std::vector<msg::BeaconPosition> fused_frame;  // fused: the step's frame (scratch)
+  msg::StepInput step_input;  // fused: the step's frame, and one agent's image at a time
   dds::Writer<msg::ForestFrame> forest_writer;
   dds::Writer<msg::FireAlert> alert_writer;
   dds::Writer<msg::EpisodeResult> result_writer;
@@ -442,28 +442,28 @@ struct FireServer::Impl {
   // be in relay, until it answers a step again). Each agent gets its image and that frame in one
   // sample; the image and frame topics are written only for tools that read them.
   void PublishFusedStep(const core::World& world) {
-    fused_frame.clear();
+    std::vector<msg::BeaconPosition>& frame = step_input.beacons();
+    frame.clear();
     for (int k = 0; k < world.num_agents(); ++k) {
       if (!roster.alive(k)) continue;
       msg::BeaconPosition bp;
       bp.agent_id(static_cast<std::uint32_t>(k));
       bp.x(world.pose(k).x);
       bp.y(world.pose(k).y);
-      fused_frame.push_back(bp);
+      frame.push_back(bp);
     }
     for (int k = 0; k < world.num_agents(); ++k) {
-      const core::Image image = world.Camera(k);
-      step_writers[k]->Write(
-          dds::ToStepInput(k, episode, tau, world.pose(k), image, fused_frame));
-      if (camera_writers[k]->matched() > 0) {
-        camera_writers[k]->Write(dds::ToCameraImage(k, episode, tau, world.pose(k), image));
-      }
+      const msg::CameraImage cam =
+          dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
+      dds::SetStepImage(cam, &step_input);
+      step_writers[k]->Write(step_input);
+      if (camera_writers[k]->matched() > 0) camera_writers[k]->Write(cam);
     }
     if (frame_writer->matched() > 0) {
       msg::RadioFrame f;
       f.episode(episode);
       f.tau(tau);
-      f.beacons(fused_frame);
+      f.beacons(frame);
       frame_writer->Write(f);
     }
   }

@@ -49,6 +49,7 @@
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
+#include "runtime/dds/convert.h"
 #include "runtime/events/event_log.h"
 #include "tools/campaign_command_lines.h"
 #include "tools/commands.h"
@@ -639,8 +640,7 @@ int RunCampaign(int argc, char** argv) {
   FinishWorldOptions(o.world);
   FIREFLEET_THROW_UNLESS(o.deadline_s >= 10, "--deadline must be >= 10 s, got ", o.deadline_s);
   FIREFLEET_THROW_UNLESS(o.tau_period_ms >= 0, "--tau-period must be >= 0, got ", o.tau_period_ms);
-  FIREFLEET_THROW_UNLESS(o.radio == "relay" || o.radio == "direct" || o.radio == "fused",
-                         "--radio must be relay, direct or fused, got '", o.radio, "'");
+  dds::ParseRadio(o.radio);  // one error line for a bad name
   FIREFLEET_THROW_UNLESS(o.world.world.agents <= 200,
                          "campaign: at most 200 agents (one lab host each), got ",
                          o.world.world.agents);

@@ -239,7 +239,7 @@ int RunDdsBench(int argc, char** argv) {
         core::RunEpisode(world.world, static_cast<std::uint64_t>(seed), policy.get()).forest_digest;
     struct Runs {
       std::vector<double> steps_per_s, discovery_s, load, agent_mb, server_mb;
-      std::vector<nlohmann::json> results;
+      nlohmann::json last;  // the last launch's JSON (tau_final, rss_kb)
       bool equal = true;
     };
     std::vector<Runs> runs(radios.size());
@@ -283,7 +283,7 @@ int RunDdsBench(int argc, char** argv) {
         w.agent_mb.push_back(r.at("rss_kb").at("uav_agent_max").get<double>() / 1024.0);
         w.server_mb.push_back(r.at("rss_kb").value("fire_server", 0.0) / 1024.0);
         w.equal = w.equal && r.at("forest_digest").get<std::string>() == sim_digest;
-        w.results.push_back(r);
+        w.last = r;
         if (repeat > 1) {
           std::fprintf(stderr, "bench-dds: %d agents, %s, run %d/%d: %.1f steps/s\n", c,
                        radios[ri].c_str(), rep + 1, repeat, w.steps_per_s.back());
@@ -308,12 +308,12 @@ int RunDdsBench(int argc, char** argv) {
                       {"floor_ms_per_step", floor_ms},
                       {"x_floor", ms / floor_ms},
                       {"agent_steps_per_s", steps_per_s * c},
-                      {"tau_final", w.results.back().at("tau_final")},
+                      {"tau_final", w.last.at("tau_final")},
                       {"discovery_s", Median(w.discovery_s)},
                       {"equals_sim", w.equal},
                       {"sim_digest", sim_digest},
                       {"load", Median(w.load)},
-                      {"rss_kb", w.results.back().at("rss_kb")}});
+                      {"rss_kb", w.last.at("rss_kb")}});
     }
   }
   WriteJson({{"round_trip_us", {{"median", rt.median_us}, {"mean", rt.mean_us},

@@ -31,6 +31,12 @@ namespace {
 using dds::Clock;
 using std::chrono::milliseconds;
 
+// Whether the agent asks base_station for refills: a limited tank refilled by the station (an
+// unlimited tank never asks; legacy and never refill without it).
+bool UsesStation(const UavAgentOptions& o) {
+  return o.capacity > 0 && o.refill == core::RefillMode::kStation;
+}
+
 // The agent's state at the start of one step, to go back to when the world replays that step.
 struct StepSnapshot {
   core::AgentBrain brain{0, 0, core::RefillMode::kStation};
@@ -55,8 +61,8 @@ struct UavAgent::Impl {
   bool frame_heard = false;
   std::uint32_t frame_episode = 0;
   std::int64_t frame_tau = -1;
-  // The refill service's endpoints, with limited tanks only (an unlimited tank never asks; and
-  // every endpoint is discovery traffic to all the fleet's participants).
+  // The refill service's endpoints, only when the agent uses the station (UsesStation; every
+  // endpoint is discovery traffic to all the fleet's participants).
   std::unique_ptr<dds::Reader<msg::RefillGrant>> grant_reader;
   dds::Reader<msg::EpisodeResult> result_reader;
   // fire_server's keep-alive (not fused: there the step inputs and the re-sent fire alert are).
@@ -136,7 +142,7 @@ struct UavAgent::Impl {
         events(o.events, "uav_agent_" + std::to_string(o.id)) {
     // The keep-alives never wake the agent: they are taken whenever it wakes anyway (at least
     // every 100 ms), which is often enough for a silence of seconds.
-    if (o.capacity > 0) {
+    if (UsesStation(o)) {
       grant_reader = std::make_unique<dds::Reader<msg::RefillGrant>>(
           participant, dds::kRefillGrantTopic, dds::Guarded(dds::kRefillQos));
       station_reader = std::make_unique<dds::Reader<msg::StationInfo>>(
@@ -323,7 +329,7 @@ struct UavAgent::Impl {
       msg::CameraImage cam;
       msg::RadioFrame f;
       while (step_reader->Take(in, &in_meta)) {
-        dds::SplitStepInput(in, &cam, &f);
+        dds::SplitStepInput(std::move(in), &cam, &f);
         OnImage(cam, in_meta, dds::kStepInputTopic, &f);
       }
     }
@@ -757,7 +763,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
   // Discovery: the server's camera writer and command reader, every peer's beacon endpoints,
   // and with limited tanks base_station's info heard (which binds its grants: an agent that
   // discovers the station only after the fleet started would bind whoever it heard first).
-  const bool needs_station = o.capacity > 0 && o.refill == core::RefillMode::kStation;
+  const bool needs_station = UsesStation(o);
   m.PublishStatus(false, -1);
   m.WaitFor(
       [&] {

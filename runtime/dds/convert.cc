@@ -174,34 +174,36 @@ msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i) {
   return b;
 }
 
-msg::StepInput ToStepInput(int agent_id, std::uint32_t episode, std::int64_t tau, core::Vec2i p,
-                           const core::Image& image, const std::vector<msg::BeaconPosition>& frame) {
-  const msg::CameraImage cam = ToCameraImage(agent_id, episode, tau, p, image);
+namespace {
+// The camera fields, which CameraImage and StepInput share by name, from `a` to `b`.
+template <typename From, typename To>
+void CopyCameraFields(const From& a, To* b) {
+  b->agent_id(a.agent_id());
+  b->episode(a.episode());
+  b->tau(a.tau());
+  b->x(a.x());
+  b->y(a.y());
+  b->h(a.h());
+  b->w(a.w());
+  b->pixels(a.pixels());
+}
+}  // namespace
+
+void SetStepImage(const msg::CameraImage& image, msg::StepInput* m) { CopyCameraFields(image, m); }
+
+msg::StepInput ToStepInput(const msg::CameraImage& image,
+                           const std::vector<msg::BeaconPosition>& frame) {
   msg::StepInput m;
-  m.agent_id(cam.agent_id());
-  m.episode(cam.episode());
-  m.tau(cam.tau());
-  m.x(cam.x());
-  m.y(cam.y());
-  m.h(cam.h());
-  m.w(cam.w());
-  m.pixels(cam.pixels());
+  SetStepImage(image, &m);
   m.beacons(frame);
   return m;
 }
 
-void SplitStepInput(const msg::StepInput& m, msg::CameraImage* image, msg::RadioFrame* frame) {
-  image->agent_id(m.agent_id());
-  image->episode(m.episode());
-  image->tau(m.tau());
-  image->x(m.x());
-  image->y(m.y());
-  image->h(m.h());
-  image->w(m.w());
-  image->pixels(m.pixels());
+void SplitStepInput(msg::StepInput&& m, msg::CameraImage* image, msg::RadioFrame* frame) {
+  CopyCameraFields(m, image);
   frame->episode(m.episode());
   frame->tau(m.tau());
-  frame->beacons(m.beacons());
+  frame->beacons(std::move(m.beacons()));
 }
 
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f) {

@@ -104,12 +104,14 @@ Reject CheckRadioFrame(const msg::RadioFrame& m, int agents);
 msg::Beacon BeaconOf(const msg::RadioFrame& m, std::size_t i);
 
 // ---- fused step input (--radio fused) ----------------------------------------------------------
-// Agent `agent_id`'s input of step tau: its image at p and the frame's beacons.
-msg::StepInput ToStepInput(int agent_id, std::uint32_t episode, std::int64_t tau, core::Vec2i p,
-                           const core::Image& image, const std::vector<msg::BeaconPosition>& frame);
-// The two halves of a step input, each to be checked like the sample it stands for
-// (FromCameraImage, CheckRadioFrame).
-void SplitStepInput(const msg::StepInput& m, msg::CameraImage* image, msg::RadioFrame* frame);
+// An agent's input of a step: its camera sample (ToCameraImage) and the step's frame.
+msg::StepInput ToStepInput(const msg::CameraImage& image,
+                           const std::vector<msg::BeaconPosition>& frame);
+// Replaces the image half of `m` (the frame stays): one frame, many agents' inputs.
+void SetStepImage(const msg::CameraImage& image, msg::StepInput* m);
+// The two halves of a step input (its beacons are moved out), each to be checked like the
+// sample it stands for (FromCameraImage, CheckRadioFrame).
+void SplitStepInput(msg::StepInput&& m, msg::CameraImage* image, msg::RadioFrame* frame);
 
 // ---- forest ------------------------------------------------------------------------------------
 msg::ForestFrame ToForestFrame(std::uint32_t episode, std::int64_t tau, const core::Forest& f);

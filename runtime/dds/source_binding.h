@@ -81,13 +81,11 @@ class OwnerBindings {
     if (owner == Owner::kNone) return true;
     SourceBinding& b = owner == Owner::kFireServer ? server_ : station_;
     const SourceBinding::Verdict v = b.Hear(from, now);
-    if (v == SourceBinding::Verdict::kRebound) ++rebound_;
     if (SourceBinding::Accepted(v)) return true;
     ++refused_;
     return false;
   }
   long long refused() const { return refused_; }
-  long long rebound() const { return rebound_; }
   // Whether `owner`'s topics are bound to a participant yet.
   bool bound(Owner owner) const {
     return owner == Owner::kFireServer ? server_.bound()
@@ -98,7 +96,6 @@ class OwnerBindings {
   SourceBinding server_;
   SourceBinding station_;
   long long refused_ = 0;
-  long long rebound_ = 0;
 };
 
 // Which agent id each participant speaks for. An agent process speaks for one id, always the

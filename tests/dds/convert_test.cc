@@ -142,12 +142,12 @@ TEST(StepInput, SplitsIntoTheImageAndTheFrameItCarries) {
     b.y(y);
     frame.push_back(b);
   }
-  const msg::StepInput in = ToStepInput(1, 2, 40, {7, 2}, image, frame);
+  const msg::CameraImage want = ToCameraImage(1, 2, 40, {7, 2}, image);
+  const msg::StepInput in = ToStepInput(want, frame);
   msg::CameraImage cam;
   msg::RadioFrame f;
-  SplitStepInput(in, &cam, &f);
+  SplitStepInput(msg::StepInput(in), &cam, &f);
   // The image half is exactly the camera sample the other radios send.
-  const msg::CameraImage want = ToCameraImage(1, 2, 40, {7, 2}, image);
   EXPECT_EQ(cam.agent_id(), want.agent_id());
   EXPECT_EQ(cam.episode(), want.episode());
   EXPECT_EQ(cam.tau(), want.tau());
@@ -169,12 +169,20 @@ TEST(StepInput, SplitsIntoTheImageAndTheFrameItCarries) {
   EXPECT_EQ(BeaconOf(f, 2).agent_id(), 3u);
   EXPECT_EQ(BeaconOf(f, 2).tau(), 40);
   EXPECT_EQ(BeaconOf(f, 1).x(), 7);
+  // fire_server reuses one input for every agent of a step: a new image, the same frame.
+  msg::StepInput next = in;
+  SetStepImage(ToCameraImage(2, 2, 40, {4, 5}, image), &next);
+  EXPECT_EQ(next.agent_id(), 2u);
+  EXPECT_EQ(next.x(), 4);
+  EXPECT_EQ(next.y(), 5);
+  ASSERT_EQ(next.beacons().size(), 3u);
+  EXPECT_EQ(next.beacons()[1].x(), 7);
   // A hostile step input: more beacons than agents, or a bad image, is refused like the
   // separate samples would be.
   EXPECT_EQ(CheckRadioFrame(f, 2), Reject::kBadSize);
   msg::StepInput bad = in;
   bad.pixels().push_back(0);
-  SplitStepInput(bad, &cam, &f);
+  SplitStepInput(std::move(bad), &cam, &f);
   EXPECT_NE(FromCameraImage(cam, 1, 3, 3, &back, &p), Reject::kNone);
 }
 

@@ -619,7 +619,7 @@ void FloodEveryTopic(const std::string& radio, int domain) {
           forged[static_cast<std::size_t>(j)].agent_id(static_cast<std::uint32_t>(j));
           forged[static_cast<std::size_t>(j)].x(static_cast<int>(rng() % 20));
         }
-        inputs[k]->Write(dds::ToStepInput(k, 0, t, p, fake.Camera(k), forged));
+        inputs[k]->Write(dds::ToStepInput(dds::ToCameraImage(k, 0, t, p, fake.Camera(k)), forged));
         statuses.Write([&] {
           msg::AgentStatus st;
           st.agent_id(k);

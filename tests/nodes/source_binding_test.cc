@@ -63,8 +63,11 @@ TEST(ClaimTable, AParticipantSpeakingForASecondIdIsBannedForGood) {
 TEST(OwnerBindings, EachOwnerIsBoundApartAndAgentTopicsAreOpen) {
   using O = OwnerBindings::Owner;
   OwnerBindings o(milliseconds(1000), milliseconds(10000));
+  EXPECT_FALSE(o.bound(O::kFireServer));
   // fire_server's participant is heard first on its topics, the station's on its own.
   EXPECT_TRUE(o.Accept(O::kFireServer, P(1), t0));
+  EXPECT_TRUE(o.bound(O::kFireServer));
+  EXPECT_FALSE(o.bound(O::kBaseStation));
   EXPECT_TRUE(o.Accept(O::kBaseStation, P(2), t0));
   // A rogue on either: refused; the station may not speak for fire_server either.
   EXPECT_FALSE(o.Accept(O::kFireServer, P(9), t0 + milliseconds(10)));
@@ -78,7 +81,6 @@ TEST(OwnerBindings, EachOwnerIsBoundApartAndAgentTopicsAreOpen) {
   EXPECT_TRUE(o.Accept(O::kFireServer, P(3), t0 + milliseconds(1100)));
   EXPECT_FALSE(o.Accept(O::kBaseStation, P(3), t0 + milliseconds(1100)));
   EXPECT_FALSE(o.Accept(O::kFireServer, P(1), t0 + milliseconds(1200)));
-  EXPECT_EQ(o.rebound(), 1);
   EXPECT_EQ(o.refused(), 5);
 }
 

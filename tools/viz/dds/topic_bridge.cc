@@ -166,15 +166,22 @@ dds::OwnerBindings::Owner OwnerOf(const std::string& topic) {
 TopicTap::TopicTap(dds::Participant& participant, int depth, const std::vector<int>& only,
                    bool any_source)
     : any_source_(any_source), owners_(dds::kServerSilence, dds::kStationSilence) {
+  // Whether a shown topic is one `owner` writes.
+  const auto shows_owned_by = [&](dds::OwnerBindings::Owner owner) {
+    return std::any_of(only.begin(), only.end(),
+                       [&](int i) { return OwnerOf(AllTopics()[i].name) == owner; });
+  };
   ForEachTopic([&]<typename T>(const char* name, dds::TopicQos qos) {
     const int index = static_cast<int>(channels_.size());
     owner_of_.push_back(OwnerOf(name));
     const bool wanted = only.empty() || std::find(only.begin(), only.end(), index) != only.end();
     // The owners' keep-alives (fire_server's tick, base_station's info) bind their topics even
     // when only another of them is shown: without them `topic echo` of the result would bind
-    // whoever sent a result first.
-    const bool keep_alive = !any_source && (std::string(name) == dds::kTickTopic ||
-                                            std::string(name) == dds::kStationInfoTopic);
+    // whoever sent a result first. (Not read when no shown topic is that owner's.)
+    const bool keep_alive = !any_source &&
+                            (std::string(name) == dds::kTickTopic ||
+                             std::string(name) == dds::kStationInfoTopic) &&
+                            shows_owned_by(owner_of_.back());
     bind_only_.push_back(!wanted && keep_alive);
     if (!wanted && !keep_alive) {
       channels_.push_back(nullptr);
