@@ -11,7 +11,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j2
 out=out/demo
 mkdir -p "$out"
-rm -f "$out"/recording.db "$out"/record.log
+rm -f "$out"/recording.mcap "$out"/recording.db "$out"/record.log
 ff=build/bin/firefleet
 # Seed 2: MADQN contains the 4 x 4 fire in 38 model updates and keeps 97.6 % of the forest (a win;
 # the paper's heuristic loses the same seed with f 0.114). SEED=... picks another episode.

@@ -18,7 +18,8 @@ int RunEval(int argc, char** argv) {
   AddWorldOptions(desc, o);
   desc.add_options()("episodes,n", po::value(&episodes)->default_value(1000),
                      "episodes (seeds seed .. seed + N - 1)")(
-      "threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
+      "threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)");
+  AddQuietOption(desc, quiet);
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
                         "usage: firefleet eval [options]\n"

@@ -105,8 +105,9 @@ int RunRender(int argc, char** argv) {
       ("tau", po::value(&at_tau), "draw the PNG at this agent step instead of the end")
       ("no-trajectories", po::bool_switch(&no_trajectories), "do not draw the agents' paths")
       ("trail", po::value(&render.trail_steps),
-       "draw only the last N agent steps of each path (0 = the whole path; default: the PNG "
-       "shows the last 4 model updates, the GIF the last 6 frames)")
+       ("draw only the last N agent steps of each path (0 = the whole path; default: the PNG "
+        "shows the last " + std::to_string(viz::kAutoTrailUpdates) +
+        " model updates, the GIF the last 6 frames)").c_str())
       ("title", po::value(&title), "header text (default: the options of the run)")
       ("recording", po::value(&recording),
        "draw an episode of this recording (firefleet record) instead of running one")

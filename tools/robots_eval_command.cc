@@ -34,7 +34,8 @@ int RunRobotsEval(int argc, char** argv) {
   AddWorldOptions(desc, o);
   AddRobotsOptions(desc, robots);
   desc.add_options()("episodes,n", po::value(&episodes)->default_value(200),
-                     "episodes (seeds seed .. seed + N - 1)")("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
+                     "episodes (seeds seed .. seed + N - 1)");
+  AddQuietOption(desc, quiet);
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
                         "usage: firefleet robots-eval --arena FILE [options]\n"

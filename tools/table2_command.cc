@@ -76,9 +76,9 @@ int RunTable2(int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(0), "first seed of every cell")
       ("threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")
       ("no-station-rows", po::bool_switch(&skip_station), "skip the extra refill: station rows")
-      ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)")
-      ("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
+      ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)");
   // clang-format on
+  AddQuietOption(desc, quiet);
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
                         "usage: firefleet table2 [options]\n"

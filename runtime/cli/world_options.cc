@@ -328,6 +328,10 @@ double NowSeconds() {
       .count();
 }
 
+void AddQuietOption(po::options_description& desc, bool& quiet) {
+  desc.add_options()("quiet", po::bool_switch(&quiet), "no progress lines on stderr");
+}
+
 Progress::Progress(std::string label, int total, bool quiet)
     : label_(std::move(label)),
       total_(total),

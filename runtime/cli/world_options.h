@@ -97,11 +97,14 @@ nlohmann::json ToJson(const core::EpisodeResult& r);
 // (`model` only when --model was given).
 nlohmann::json WorldToJson(const CommonOptions& o);
 
+// --quiet of the commands that show a Progress line, bound to `quiet`.
+void AddQuietOption(po::options_description& desc, bool& quiet);
+
 // A progress line on stderr for long work: rewritten in place on a terminal, one line per
 // ~10% otherwise.
 class Progress {
  public:
-  // quiet: Update and Finish print nothing (--quiet).
+  // quiet: Update and Finish print nothing (--quiet, AddQuietOption).
   Progress(std::string label, int total, bool quiet = false);
   void Update(int done, const std::string& detail = "");
   void Finish(const std::string& detail = "");

@@ -118,7 +118,6 @@ TEST(Outcomes, CountsAddUpAndTheLimitedShareIsNeverNegative) {
   EXPECT_EQ(d.limited, 0);
   const std::string text = ShareWithInterval("limited", d.limited, d.episodes());
   EXPECT_EQ(text, "limited 0.0% [0.0, 27.8]");
-  EXPECT_EQ(text.find('-'), std::string::npos);
 }
 
 // Wilson 95 % intervals: a published value, the estimate inside, [0, 1] bounds, exact ends at

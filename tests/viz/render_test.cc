@@ -55,11 +55,10 @@ bool NearStation(const EpisodeView& v, int row, int col) {
   return std::abs(row - s.row) <= 1 && std::abs(col - s.col) <= 1;
 }
 
-// `view` drawn with `o` (at `tau`, default the end) into TempPath(name), read back.
-std::unique_ptr<Png> Drawn(const EpisodeView& view, const RenderOptions& o, const std::string& name,
-                           std::int64_t tau = -1) {
+// `view` drawn with `o` at its end into TempPath(name), read back.
+std::unique_ptr<Png> Drawn(const EpisodeView& view, const RenderOptions& o, const std::string& name) {
   const std::string path = TempPath(name);
-  WritePng(view, path, o, tau);
+  WritePng(view, path, o, -1);
   auto png = std::make_unique<Png>(path);
   EXPECT_TRUE(png->ok()) << path;
   return png;
@@ -348,9 +347,7 @@ TEST(RenderGif, TheClockChangesBetweenFramesAndTheBarGrows) {
   const std::string path = TempPath("clock.gif");
   WriteGif(view, path, o, g);
   const testing::DecodedGif gif = testing::DecodeGif(path);
-  RenderOptions go = o;
-  go.antialias = false;
-  const Layout layout(view, go);
+  const Layout layout(view, o);
   ASSERT_GE(gif.frames.size(), 5u);
   auto clock_line = [&](size_t i) {
     std::vector<std::uint8_t> band;

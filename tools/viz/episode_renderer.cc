@@ -33,7 +33,8 @@ void CheckOptions(const RenderOptions& o) {
                          o.cell_px);
   FIREFLEET_THROW_UNLESS(o.margin_cells >= 0 && o.margin_cells <= 64,
                          "margin must be 0..64 cells, got ", o.margin_cells);
-  FIREFLEET_THROW_UNLESS(o.trail_steps >= kAutoTrail, "--trail must be >= 0, got ", o.trail_steps);
+  FIREFLEET_THROW_UNLESS(o.trail_steps >= kAutoTrail, "--trail must be >= 0 (or -1: automatic), got ",
+                         o.trail_steps);
   FIREFLEET_THROW_UNLESS(o.header_px >= 0 && o.header_px <= 200, "header must be 0..200 px, got ",
                          o.header_px);
 }
@@ -42,7 +43,6 @@ constexpr int kAxisLeftPx = 34;    // y labels
 constexpr int kAxisBottomPx = 20;  // x labels
 constexpr int kKeyWidthPx = 240;
 constexpr int kMinWidthPx = 480;   // room for the title of a small forest
-constexpr int kKeyEntries = 6;
 
 // Cells between labelled ticks: 1, 2 or 5 times a power of ten, at least ~60 px apart.
 int TickStep(int cell_px) {
@@ -174,14 +174,16 @@ Layout::Layout(const EpisodeView& view, const RenderOptions& o)
   const int area_h = (row_hi_ - row_lo_ + 1) * cell_px_;
   width_px_ = left_px_ + area_w + key_px_;
   if (o.key || o.header_px > 0) width_px_ = std::max(width_px_, kMinWidthPx);
-  const int key_h = o.key ? static_cast<int>(6 + kKeyEntries * kKeyRowPx + 6) : 0;
+  const int key_h =
+      o.key ? static_cast<int>(6 + static_cast<double>(KeyEntries(view, o).size()) * kKeyRowPx + 6)
+            : 0;
   height_px_ = header_px_ + std::max(area_h + bottom_px_, key_h);
   FIREFLEET_THROW_UNLESS(width_px_ <= 16384 && height_px_ <= 16384, "picture of ", width_px_,
                          " x ", height_px_, " pixels is too large; lower --cell-px");
 }
 
-double Layout::KeySymbolX() const { return KeyLeft() + 0.35 * kKeyRowPx; }
-double Layout::KeySymbolY(int i) const { return KeyTop() + (i + 0.5) * kKeyRowPx; }
+double Layout::KeySymbolX() const { return KeyColumnSymbolX(KeyLeft()); }
+double Layout::KeySymbolY(int i) const { return KeyColumnSymbolY(KeyTop(), i); }
 
 core::Cell Layout::CellOf(core::Vec2i p) const {
   const core::Cell c = core::AgentFrameToCell(height_, p);

@@ -72,10 +72,9 @@ class Layout {
   double AreaRight() const { return CellLeft(col_hi_ + 1); }
   double AreaTop() const { return header_px_; }
   double AreaBottom() const { return CellTop(row_hi_ + 1); }
-  // Left edge and top of the colour key (one entry per kKeyRowPx row); key_px() = 0 without it.
+  // Left edge and top of the colour key (one entry per kKeyRowPx row).
   double KeyLeft() const { return AreaRight() + 14; }
   double KeyTop() const { return header_px_ + 6; }
-  int key_px() const { return key_px_; }
   // Centre of the symbol of key entry i (healthy, on fire, burnt, station, UAV, trail).
   double KeySymbolX() const;
   double KeySymbolY(int i) const;

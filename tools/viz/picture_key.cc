@@ -21,24 +21,23 @@ double FitText(cairo_t* cr, const std::string& text, double size, double width) 
   return size;
 }
 
-std::vector<KeyPlace> DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& keys, double x0,
-                                     double x_max, double top, bool columns) {
+void DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& keys, double x0, double x_max,
+                    double top, bool columns) {
   const double size = std::min(12.0, 0.55 * kKeyRowPx);
-  const double sym = 0.7 * kKeyRowPx;  // symbol box
+  const double sym = kKeySymbolPx;
   cairo_set_font_size(cr, size);
   cairo_set_line_width(cr, 1.0);
-  std::vector<KeyPlace> places;
-  double x = x0, mid = top + 0.5 * kKeyRowPx;
-  for (const KeyEntry& k : keys) {
+  double x = x0, mid = KeyColumnSymbolY(top, 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const KeyEntry& k = keys[i];
     cairo_text_extents_t e;
     cairo_text_extents(cr, k.label.c_str(), &e);
     const double symbol_w = k.kind == KeyEntry::kScaleBar ? k.bar_px : sym;
     const double w = symbol_w + 4 + e.x_advance;
-    if (!places.empty() && (columns || (x > x0 && x + w > x_max))) {  // next row
+    if (i > 0 && (columns || (x > x0 && x + w > x_max))) {  // next row
       x = x0;
       mid += kKeyRowPx;
     }
-    places.push_back({x + symbol_w / 2, mid});
     cairo_new_path(cr);
     SetColour(cr, k.colour);
     switch (k.kind) {
@@ -87,7 +86,6 @@ std::vector<KeyPlace> DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& k
     cairo_show_text(cr, k.label.c_str());
     x += w + 16;
   }
-  return places;
 }
 
 }  // namespace firefleet::viz

@@ -33,12 +33,15 @@ struct KeyEntry {
 
 inline constexpr double kKeyRowPx = 22.0;
 
+// Width of an entry's symbol box (a scale bar is as wide as its bar).
+inline constexpr double kKeySymbolPx = 0.7 * kKeyRowPx;
+// Centre of the symbol of entry `i` of a key drawn in columns from (x0, top).
+inline double KeyColumnSymbolX(double x0) { return x0 + kKeySymbolPx / 2; }
+inline double KeyColumnSymbolY(double top, int i) { return top + (i + 0.5) * kKeyRowPx; }
+
 // Draws `keys` left to right from (x0, top), wrapping into rows of kKeyRowPx before `x_max`
-// (columns = true: one entry per row). Returns the centre y of every entry's symbol, in order.
-struct KeyPlace {
-  double x = 0, y = 0;  // centre of the symbol
-};
-std::vector<KeyPlace> DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& keys, double x0,
-                                     double x_max, double top, bool columns);
+// (columns = true: one entry per row).
+void DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& keys, double x0, double x_max,
+                    double top, bool columns);
 
 }  // namespace firefleet::viz

@@ -93,6 +93,17 @@ void HWhisker(cairo_t* cr, double x0, double x1, double y, double cap) {
   cairo_stroke(cr);
 }
 
+// A vertical error bar from y0 to y1 at x with end caps `cap` wide.
+void VWhisker(cairo_t* cr, double x, double y0, double y1, double cap) {
+  cairo_move_to(cr, x, y0);
+  cairo_line_to(cr, x, y1);
+  cairo_move_to(cr, x - cap / 2, y0);
+  cairo_line_to(cr, x + cap / 2, y0);
+  cairo_move_to(cr, x - cap / 2, y1);
+  cairo_line_to(cr, x + cap / 2, y1);
+  cairo_stroke(cr);
+}
+
 }  // namespace
 
 OutcomeCounts CountOutcomes(const std::vector<double>& f) {
@@ -156,8 +167,7 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
   FIREFLEET_THROW_UNLESS(bottom - top >= 60, "plot height ", o.height_px, " px leaves no room for ",
                          series.size(), " series; raise --height");
 
-  // Bin counts per series; the y range covers the tallest bin.
-  // The y range covers the tallest bin's interval.
+  // Bin counts per series; the y range covers the tallest bin's interval.
   std::vector<std::vector<int>> counts;
   double ymax = 0.0;
   for (const FSeries& s : series) {
@@ -248,13 +258,7 @@ void WriteFDistributionPlot(const std::vector<FSeries>& series, const std::strin
       const unsigned c = kSeriesColours[k % std::size(kSeriesColours)];
       Hex(cr, ((((c >> 16) & 0xFF) * 55 / 100) << 16) | ((((c >> 8) & 0xFF) * 55 / 100) << 8) |
                   ((c & 0xFF) * 55 / 100));
-      cairo_move_to(cr, x, Y(ci.lo));
-      cairo_line_to(cr, x, Y(ci.hi));
-      cairo_move_to(cr, x - cap / 2, Y(ci.hi));
-      cairo_line_to(cr, x + cap / 2, Y(ci.hi));
-      cairo_move_to(cr, x - cap / 2, Y(ci.lo));
-      cairo_line_to(cr, x + cap / 2, Y(ci.lo));
-      cairo_stroke(cr);
+      VWhisker(cr, x, Y(ci.lo), Y(ci.hi), cap);
     }
   }
 

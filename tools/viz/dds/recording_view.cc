@@ -143,7 +143,7 @@ EpisodeView ViewOfRecording(const RecordingReader& recording, std::int64_t episo
   const std::string run = seed ? "seed " + std::to_string(*seed)
                               : "episode " + std::to_string(static_cast<long long>(episode));
   v.title = SettingsTitle(policy.empty() ? "?" : policy, agents, run, v.height, v.width,
-                          v.forests.empty() ? 0 : InitialFireSide(v.forests.front()));
+                          InitialFireSide(v.forests.front()));  // frames: checked above
   v.Validate();
   return v;
 }
