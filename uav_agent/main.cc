@@ -31,7 +31,8 @@ int Main(int argc, char** argv) {
           vm)) {
     return 0;
   }
-  cli::SetLogLevel(cli::ParseLogLevel(c.log_level));
+  // --verbose is --log-level debug (the episodes, discovery and the end-of-run summary).
+  cli::SetLogLevel(c.verbose ? cli::LogLevel::kDebug : cli::ParseLogLevel(c.log_level));
   UavAgentOptions o;
   o.id = c.id;
   o.agents = c.agents;
@@ -47,7 +48,6 @@ int Main(int argc, char** argv) {
   o.resend_ms = c.resend_ms;
   o.join_timeout_ms = c.join_timeout_ms;
   o.idle_timeout_ms = c.idle_timeout_ms;
-  o.verbose = c.verbose;
   o.events = c.events;
   o.vehicle = c.vehicle;
   o.forest_side = c.forest;
@@ -71,8 +71,9 @@ int Main(int argc, char** argv) {
   // What this node refused, by reason, for the tools (firefleet launch's JSON).
   firefleet::events::EventLog(o.events, "uav_agent_" + std::to_string(o.id))
       .Emit("rejects", {{"total", stats.rejected}, {"by_reason", agent.RejectSummary()}});
-  if (o.verbose || stats.rejected > 0 || o.vehicle != "lattice") {
-    cli::Log(cli::LogLevel::kInfo,
+  {
+    const bool notable = stats.rejected > 0 || o.vehicle != "lattice";
+    cli::Log(notable ? cli::LogLevel::kInfo : cli::LogLevel::kDebug,
                  "uav_agent %d: %lld steps, %lld stale beacons, %lld refills, %lld hover steps, "
                  "%lld control steps (%lld without every peer's last pose), rejected: %s\n",
                  o.id, static_cast<long long>(stats.steps),

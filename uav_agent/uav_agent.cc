@@ -614,7 +614,7 @@ struct UavAgent::Impl {
       refill.Reset();
       peers.StartEpisode(episode, now);
       snapshots.Clear();
-      if (options.verbose) cli::Log(cli::LogLevel::kInfo, "uav_agent %d: episode %u\n", options.id, episode);
+      cli::Log(cli::LogLevel::kDebug, "uav_agent %d: episode %u\n", options.id, episode);
     }
   }
 
@@ -783,10 +783,8 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
       },
       start + milliseconds(o.join_timeout_ms), stop);
   m.stats.discovery_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (o.verbose) {
-    cli::Log(cli::LogLevel::kInfo, "uav_agent %d: ready after %.2f s (radio endpoints matched %d)\n",
-             o.id, m.stats.discovery_s, m.radio_in ? m.radio_in->matched() : m.step_reader->matched());
-  }
+  cli::Log(cli::LogLevel::kDebug, "uav_agent %d: ready after %.2f s (radio endpoints matched %d)\n",
+           o.id, m.stats.discovery_s, m.radio_in ? m.radio_in->matched() : m.step_reader->matched());
   m.PublishStatus(true, -1);
   m.last_camera = Clock::now();
 

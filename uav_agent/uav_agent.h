@@ -40,7 +40,6 @@ struct UavAgentOptions {
   int resend_ms = 50;          // re-broadcast the current beacon this often while waiting
   int join_timeout_ms = 60000; // longest wait for discovery before announcing ready anyway
   int idle_timeout_ms = 0;     // exit when no camera image arrives this long (0 = never)
-  bool verbose = false;
   // Structured event records (JSON Lines: replayed, refilled, peer_dropped); "" = none.
   std::string events;
   // The vehicle below the brain (docs/robots.md). "lattice": the instant move of SPEC §2, no

@@ -150,7 +150,7 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
        "longest wait (ms) for discovery before announcing ready")
       ("idle-timeout", po::value(&o.idle_timeout_ms)->default_value(d.idle_timeout_ms),
        "exit when no camera image arrives for this long (ms; 0 = never)")
-      ("verbose", po::bool_switch(&o.verbose), "log episodes and discovery on stderr")
+      ("verbose", po::bool_switch(&o.verbose), "log episodes and discovery on stderr (the same as --log-level debug)")
       ("vehicle", po::value(&o.vehicle)->default_value(d.vehicle),
        "lattice: the instant lattice move (no poses); unicycle: a simulated robot in --arena "
        "that drives to its cell, avoids the others and publishes its pose")

@@ -419,19 +419,9 @@ TEST(NodeLog, TheLevelDropsTheLinesBelowIt) {
   EXPECT_THROW(ParseLogLevel("verbose"), Error);
 }
 
-// --log-level is a node option like the others: parsed, written back only when not the default.
-TEST(NodeLog, LogLevelRoundTripsThroughTheNodeCommandLines) {
-  UavAgentCommandLine a;
-  a.id = 2;
-  a.log_level = "debug";
-  const std::vector<std::string> args = ToArgs(a);
-  EXPECT_NE(std::find(args.begin(), args.end(), "--log-level"), args.end());
-  UavAgentCommandLine b;
-  po::options_description d("uav_agent options");
-  AddOptions(d, b);
-  ParseArgs(args, d);
-  EXPECT_EQ(b.log_level, "debug");
-  EXPECT_TRUE(a == b);
+// --log-level round-trips with every other field (the cases above); it is written back only when
+// not the default.
+TEST(NodeLog, DefaultLogLevelIsNotWritten) {
   const std::vector<std::string> plain = ToArgs(BaseStationCommandLine{});
   EXPECT_EQ(std::find(plain.begin(), plain.end(), "--log-level"), plain.end());
 }

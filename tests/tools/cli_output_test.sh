@@ -26,7 +26,11 @@ done
 # --version on every binary.
 for b in firefleet fire_server uav_agent base_station; do
   "$BIN/$b" --version > version.txt 2>&1 || fail "$b --version"
-  grep -qxE "(firefleet|$b \(firefleet\)) [0-9][0-9.]*" version.txt || fail "$b --version printed: $(cat version.txt)"
+  # The nodes say whose program they are ("NAME (firefleet) X", as help2man wants); firefleet
+  # says just "firefleet X".
+  want="$b \(firefleet\)"
+  [ "$b" = firefleet ] && want=firefleet
+  grep -qxE "$want [0-9][0-9.]*" version.txt || fail "$b --version printed: $(cat version.txt)"
 done
 
 # --quiet: the progress lines of eval are gone, the result is still printed.
