@@ -94,6 +94,7 @@ int Main(int argc, char** argv) {
       j["collisions"] = t.validity.collisions;
       j["boundary_violations"] = t.validity.boundary_violations;
       j["actuator_violations"] = t.validity.actuator_violations;
+      j["body_outside_violations"] = t.validity.body_outside_violations;
       j["arrival_timeouts"] = t.arrival_timeouts;
       j["checked_control_steps"] = t.validity.steps;
       j["unchecked_control_steps"] = t.unchecked_steps;

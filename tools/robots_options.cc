@@ -47,6 +47,7 @@ void AddTrackedJson(const core::robots::TrackedStats& s, nlohmann::json& j) {
   j["collisions"] = v.collisions;
   j["boundary_violations"] = v.boundary_violations;
   j["actuator_violations"] = v.actuator_violations;
+  j["body_outside_violations"] = v.body_outside_violations;
   j["arrival_timeouts"] = s.arrival_timeouts;
   j["goals_outside"] = s.goals_outside;
 }

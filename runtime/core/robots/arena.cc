@@ -51,6 +51,11 @@ void Arena::Validate(int forest_side) const {
   RequirePositive(vehicle.max_linear_mps, "vehicle.max_linear");
   RequirePositive(vehicle.max_angular_radps, "vehicle.max_angular");
   RequirePositive(vehicle.control_period_s, "vehicle.control_period");
+  RequirePositive(vehicle.wheel_radius_m, "vehicle.wheel_radius");
+  RequirePositive(vehicle.base_length_m, "vehicle.base_length");
+  FIREFLEET_THROW_UNLESS(vehicle.base_length_m <= vehicle.diameter_m, "vehicle.base_length (",
+                         vehicle.base_length_m, ") must not exceed vehicle.diameter (",
+                         vehicle.diameter_m, "): the wheels sit inside the body");
   RequirePositive(safety.collision_diameter_m, "safety.collision_diameter");
   RequirePositive(safety.safety_distance_m, "safety.safety_distance");
   RequirePositive(safety.barrier_gain, "safety.barrier_gain");
@@ -156,6 +161,10 @@ Arena ParseArena(const std::string& text, const std::string& name) {
        po::value(&a.vehicle.max_angular_radps)->default_value(a.vehicle.max_angular_radps))
       ("vehicle.control_period",
        po::value(&a.vehicle.control_period_s)->default_value(a.vehicle.control_period_s))
+      ("vehicle.wheel_radius",
+       po::value(&a.vehicle.wheel_radius_m)->default_value(a.vehicle.wheel_radius_m))
+      ("vehicle.base_length",
+       po::value(&a.vehicle.base_length_m)->default_value(a.vehicle.base_length_m))
       ("safety.collision_diameter",
        po::value(&a.safety.collision_diameter_m)->default_value(a.safety.collision_diameter_m))
       ("safety.collision_offset",
@@ -200,6 +209,8 @@ std::string ArenaToIni(const Arena& a) {
       << "\nmax_linear = " << a.vehicle.max_linear_mps
       << "\nmax_angular = " << a.vehicle.max_angular_radps
       << "\ncontrol_period = " << a.vehicle.control_period_s
+      << "\nwheel_radius = " << a.vehicle.wheel_radius_m
+      << "\nbase_length = " << a.vehicle.base_length_m
       << "\n\n[safety]\ncollision_diameter = " << a.safety.collision_diameter_m
       << "\ncollision_offset = " << a.safety.collision_offset_m
       << "\nsafety_distance = " << a.safety.safety_distance_m

@@ -2,6 +2,7 @@
 // robots that drive on it. Read from an INI file (deploy/arenas/*.ini, docs/robots.md).
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "runtime/core/geometry.h"
@@ -16,12 +17,32 @@ struct Pose2 {
   friend constexpr bool operator==(const Pose2&, const Pose2&) = default;
 };
 
-// Unicycle limits and geometry (the Robotarium's GRITSBot by default).
+// Unicycle limits and geometry (the Robotarium's GRITSBot by default): a differential drive
+// whose wheels are limited, besides |v| and |omega| each.
 struct VehicleSpec {
   double diameter_m = 0.11;          // body
   double max_linear_mps = 0.2;       // |v|
   double max_angular_radps = 3.6;    // |omega|
   double control_period_s = 0.033;   // one control step
+  double wheel_radius_m = 0.016;     // drive wheel
+  double base_length_m = 0.11;       // distance between the wheels
+  // The wheel-speed limit (rad/s): max_linear_mps / wheel_radius_m (a wheel at it moves its side
+  // of the robot at max_linear_mps).
+  double MaxWheelSpeed() const { return max_linear_mps / wheel_radius_m; }
+  // The speeds (rad/s) of the left and right wheel for (v m/s, omega rad/s):
+  // (2 v -+ base_length omega) / (2 wheel_radius).
+  double LeftWheel(double v, double omega) const {
+    return (2.0 * v - base_length_m * omega) / (2.0 * wheel_radius_m);
+  }
+  double RightWheel(double v, double omega) const {
+    return (2.0 * v + base_length_m * omega) / (2.0 * wheel_radius_m);
+  }
+  // True when (v, omega) drives a wheel over MaxWheelSpeed(): the Robotarium simulator's
+  // actuator check, judged on the commanded velocity.
+  bool ExceedsWheelLimit(double v, double omega) const {
+    const double limit = MaxWheelSpeed();
+    return std::abs(LeftWheel(v, omega)) > limit || std::abs(RightWheel(v, omega)) > limit;
+  }
   friend bool operator==(const VehicleSpec&, const VehicleSpec&) = default;
 };
 

@@ -306,26 +306,30 @@ void ValidityMonitor::Check(std::span<const Pose2> poses,
                             std::span<const VelocityCommand> commands) {
   ++v_.steps;
   const double r = arena_.vehicle.diameter_m / 2;
-  const double lim_v = arena_.vehicle.max_linear_mps * (1 + 1e-9);
-  const double lim_w = arena_.vehicle.max_angular_radps * (1 + 1e-9);
+  bool centre_outside = false;
+  bool wheel_over = false;
   for (size_t i = 0; i < poses.size(); ++i) {
     const Pose2& p = poses[i];
+    if (p.x < arena_.x_min || p.x > arena_.x_max || p.y < arena_.y_min || p.y > arena_.y_max) {
+      centre_outside = true;
+    }
     if (p.x - r < arena_.x_min || p.x + r > arena_.x_max || p.y - r < arena_.y_min ||
         p.y + r > arena_.y_max) {
-      ++v_.boundary_violations;
+      ++v_.body_outside_violations;
     }
-    if (i < commands.size() &&
-        (std::abs(commands[i].v) > lim_v || std::abs(commands[i].omega) > lim_w)) {
-      ++v_.actuator_violations;
+    if (i < commands.size() && arena_.vehicle.ExceedsWheelLimit(commands[i].v, commands[i].omega)) {
+      wheel_over = true;
     }
     const Vec2d a = CheckPoint(arena_.safety, p);
     for (size_t j = i + 1; j < poses.size(); ++j) {
       const Vec2d b = CheckPoint(arena_.safety, poses[j]);
       const double d = std::hypot(a.x - b.x, a.y - b.y);
       v_.min_separation_m = std::min(v_.min_separation_m, d);
-      if (d < arena_.safety.collision_diameter_m) ++v_.collisions;
+      if (d <= arena_.safety.collision_diameter_m) ++v_.collisions;
     }
   }
+  if (centre_outside) ++v_.boundary_violations;
+  if (wheel_over) ++v_.actuator_violations;
 }
 
 }  // namespace firefleet::core::robots

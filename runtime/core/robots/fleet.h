@@ -50,8 +50,8 @@ Vec2d RoomGoal(const Arena& arena, int forest_side, Vec2i cell, Vec2d slot, cons
 // The deadlock fallback of a lattice step: after kSequenceAfterS seconds the robots that are
 // still out (not inside their arrival squares) and can arrive (their commanded cell is
 // Arena::CellInside) take turns, in id order, kTurnS seconds each, until none is out.
-inline constexpr double kSequenceAfterS = 3.0;
-inline constexpr double kTurnS = 6.0;
+inline constexpr double kSequenceAfterS = 4.5;
+inline constexpr double kTurnS = 8.0;
 // Radius (metres, between centres) a robot that gives way keeps from the robot whose turn it is.
 inline constexpr double kWaitRadiusM = 0.35;
 
@@ -70,11 +70,19 @@ inline constexpr double kWaitRadiusM = 0.35;
 Vec2d StepGoal(const Arena& arena, int forest_side, Vec2i cell, Vec2d slot, const Pose2& self,
                int self_id, std::span<const PeerPose> peers, double step_time_s);
 
-// Counters of the Robotarium's simulator, over control steps.
+// Counters of the Robotarium simulator's validity check (ARobotarium._validate of
+// robotarium_python_simulator 2.1), over control steps, counted as it counts them.
 struct Validity {
-  std::int64_t collisions = 0;           // robot pairs whose check points are too close, per step
-  std::int64_t boundary_violations = 0;  // robots outside the bounds, per step
-  std::int64_t actuator_violations = 0;  // robots whose command exceeds a limit, per step
+  // Pairs of robots whose check points are at most collision_diameter_m apart, per step.
+  std::int64_t collisions = 0;
+  // Control steps in which some robot's centre lies outside the bounds.
+  std::int64_t boundary_violations = 0;
+  // Control steps in which some robot's commanded (v, omega) drives a wheel over
+  // VehicleSpec::MaxWheelSpeed().
+  std::int64_t actuator_violations = 0;
+  // Stricter than the Robotarium: robots whose body (the disc of vehicle.diameter) leaves the
+  // bounds, per robot and step.
+  std::int64_t body_outside_violations = 0;
   double min_separation_m = std::numeric_limits<double>::infinity();  // between check points
   std::int64_t steps = 0;
 };
@@ -82,7 +90,7 @@ struct Validity {
 class ValidityMonitor {
  public:
   explicit ValidityMonitor(const Arena& arena);
-  // One control step: every live robot's pose and the command it applied (same order).
+  // One control step: every live robot's pose and the command it was given (same order).
   void Check(std::span<const Pose2> poses, std::span<const VelocityCommand> commands);
   const Validity& validity() const { return v_; }
 

@@ -22,8 +22,12 @@ Pose2 IntegrateUnicycle(const Pose2& pose, const VelocityCommand& command, doubl
 // v = [cos, sin] . u, omega = [-sin, cos] . u / offset_m. offset_m > 0.
 VelocityCommand SiToUnicycle(const Eigen::Vector2d& u, double theta, double offset_m);
 
-// Scales v and omega by one factor so that |v| <= max_linear_mps and |omega| <=
-// max_angular_radps (the direction the controlled point moves in is kept).
+// Relative margin below the wheel-speed limit that ScaleToLimits keeps.
+inline constexpr double kWheelLimitMargin = 1e-6;
+
+// Scales v and omega by one factor so that |v| <= max_linear_mps, |omega| <= max_angular_radps
+// and both wheels turn at most (1 - kWheelLimitMargin) MaxWheelSpeed() (the direction the
+// controlled point moves in is kept: u scales by the same factor).
 VelocityCommand ScaleToLimits(const VelocityCommand& command, const VehicleSpec& spec);
 
 // The go-to-point gain (1/s): u_nom = kGoToGain * (goal - centre), capped at max_linear_mps.

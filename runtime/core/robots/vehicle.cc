@@ -35,8 +35,14 @@ VelocityCommand SiToUnicycle(const Eigen::Vector2d& u, double theta, double offs
 }
 
 VelocityCommand ScaleToLimits(const VelocityCommand& command, const VehicleSpec& spec) {
+  // The faster wheel of a differential drive turns at (|v| + |omega| L / 2) / r; it gets the
+  // limit less kWheelLimitMargin, so that the wheel check (VehicleSpec::ExceedsWheelLimit, the
+  // Robotarium's) never sees a command scaled to the limit round over it.
+  const double wheel = (std::abs(command.v) + std::abs(command.omega) * spec.base_length_m / 2) /
+                       spec.wheel_radius_m;
   const double scale = std::max({1.0, std::abs(command.v) / spec.max_linear_mps,
-                                 std::abs(command.omega) / spec.max_angular_radps});
+                                 std::abs(command.omega) / spec.max_angular_radps,
+                                 wheel / (spec.MaxWheelSpeed() * (1.0 - kWheelLimitMargin))});
   return {command.v / scale, command.omega / scale};
 }
 

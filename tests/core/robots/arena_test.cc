@@ -30,6 +30,9 @@ TEST(ArenaFile, ThePresetLoadsAsTheRobotarium) {
   EXPECT_EQ(a.vehicle.diameter_m, 0.11);
   EXPECT_EQ(a.vehicle.max_linear_mps, 0.2);
   EXPECT_EQ(a.vehicle.control_period_s, 0.033);
+  EXPECT_EQ(a.vehicle.wheel_radius_m, 0.016);
+  EXPECT_EQ(a.vehicle.base_length_m, 0.11);
+  EXPECT_DOUBLE_EQ(a.vehicle.MaxWheelSpeed(), 12.5);  // the Robotarium's 0.2 / 0.016 rad/s
   EXPECT_EQ(a.safety.collision_diameter_m, 0.135);
   EXPECT_EQ(a.safety.collision_offset_m, 0.025);
   EXPECT_EQ(a.safety.safety_distance_m, 0.14);
@@ -69,6 +72,10 @@ TEST(ArenaFile, EveryErrorIsOneLineNamingTheFileAndTheKey) {
       {"negative limit", "[vehicle]\nmax_angular = -3.6\n", "vehicle.max_angular"},
       {"zero limit", "[vehicle]\nmax_linear = 0\n", "vehicle.max_linear"},
       {"zero period", "[vehicle]\ncontrol_period = 0\n", "vehicle.control_period"},
+      {"zero wheel", "[vehicle]\nwheel_radius = 0\n", "vehicle.wheel_radius"},
+      {"bad wheel", "[vehicle]\nwheel_radius = small\n", "vehicle.wheel_radius"},
+      {"negative base", "[vehicle]\nbase_length = -0.11\n", "vehicle.base_length"},
+      {"base wider than the body", "[vehicle]\nbase_length = 0.2\n", "vehicle.base_length"},
       {"zero cell", "[lattice]\ncell_size = 0\n", "lattice.cell_size"},
       {"negative offset", "[safety]\ncollision_offset = -0.01\n", "safety.collision_offset"},
       {"zero gain", "[safety]\nbarrier_gain = 0\n", "safety.barrier_gain"},

@@ -75,14 +75,33 @@ TEST(IntegrateUnicycle, AQuarterCircleEndsWhereGeometrySays) {
   EXPECT_NEAR(straight.y, 2 + 0.1 / std::sqrt(2.0), 1e-12);
 }
 
-TEST(ScaleToLimits, ScalesSpeedAndTurnRateTogether) {
+TEST(ScaleToLimits, ScalesSpeedAndTurnRateTogetherIntoTheWheelLimits) {
   const VehicleSpec spec;
-  const VelocityCommand c = ScaleToLimits({0.1, 7.2}, spec);  // omega twice the limit
-  EXPECT_NEAR(c.v, 0.05, 1e-12);
-  EXPECT_NEAR(c.omega, 3.6, 1e-12);
+  // The faster wheel of (0.1, 7.2) moves at 0.1 + 7.2 * 0.055 = 0.496 m/s: scaled by 2.48.
+  const VelocityCommand c = ScaleToLimits({0.1, 7.2}, spec);
+  EXPECT_NEAR(c.v / c.omega, 0.1 / 7.2, 1e-12);  // one factor: the direction is kept
+  EXPECT_NEAR(std::abs(c.v) + std::abs(c.omega) * spec.base_length_m / 2, 0.2, 1e-6);
+  EXPECT_FALSE(spec.ExceedsWheelLimit(c.v, c.omega));
+  // Inside every limit: unchanged.
   const VelocityCommand same = ScaleToLimits({-0.1, 1.0}, spec);
   EXPECT_EQ(same.v, -0.1);
   EXPECT_EQ(same.omega, 1.0);
+  // The command the Robotarium flagged: v = -0.09 with omega = 3.6 (a wheel at 0.288 m/s).
+  const VelocityCommand flagged = ScaleToLimits({-0.09, 3.6}, spec);
+  EXPECT_FALSE(spec.ExceedsWheelLimit(flagged.v, flagged.omega));
+  EXPECT_NEAR(flagged.omega / 3.6, flagged.v / -0.09, 1e-12);
+  // Random commands: never over a wheel limit afterwards, never scaled up.
+  std::uint64_t x = 12345;
+  for (int i = 0; i < 10000; ++i) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double v = (static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5) * 2.0;
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double w = (static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5) * 40.0;
+    const VelocityCommand s = ScaleToLimits({v, w}, spec);
+    ASSERT_FALSE(spec.ExceedsWheelLimit(s.v, s.omega)) << v << " " << w;
+    ASSERT_LE(std::abs(s.v), std::abs(v));
+    ASSERT_LE(std::abs(s.omega), std::abs(w));
+  }
 }
 
 TEST(Unicycle, ReachesAGoalWithinToleranceInBoundedTimeFromEveryHeading) {
@@ -277,20 +296,36 @@ TEST(SlotGoal, StaysAwayFromTheWalls) {
   }
 }
 
-TEST(ValidityMonitor, CountsCollisionsBoundaryAndActuatorViolations) {
+// The counters count what the Robotarium simulator's _validate counts: steps with a centre
+// outside, pairs of check points at most 0.135 m apart, steps with a wheel over its limit.
+TEST(ValidityMonitor, CountsAsTheRobotariumCounts) {
   const Arena arena;
   ValidityMonitor m(arena);
-  const std::vector<Pose2> poses = {{0, 0, 0}, {0.15, 0, 0}, {1.58, 0, 0}};
-  const std::vector<VelocityCommand> commands = {{0.1, 0}, {0.25, 0}, {0, -4}};
+  // Robot 2's body crosses x_max = 1.6 but its centre is inside; robot 3's centre is outside.
+  const std::vector<Pose2> poses = {{0, 0, 0}, {0.15, 0, 0}, {1.58, 0, 0}, {1.0, 1.01, 0}};
+  // Robot 1: v = 0.25 (both wheels at 15.6 rad/s); robot 2: omega = -4 alone (a wheel at
+  // 0.22 m/s); robot 3: v = 0.1 with omega = 3.6 (the case the old |v|, |omega| check passed:
+  // a wheel at 0.298 m/s).
+  const std::vector<VelocityCommand> commands = {{0.1, 0}, {0.25, 0}, {0, -4}, {0.1, 3.6}};
   m.Check(poses, commands);
   EXPECT_EQ(m.validity().collisions, 0);  // check points 0.15 apart
-  EXPECT_EQ(m.validity().boundary_violations, 1);
-  EXPECT_EQ(m.validity().actuator_violations, 2);
+  EXPECT_EQ(m.validity().boundary_violations, 1);     // one step with a centre outside
+  EXPECT_EQ(m.validity().body_outside_violations, 2);  // robots 2 and 3
+  EXPECT_EQ(m.validity().actuator_violations, 1);     // one step with a wheel over
   EXPECT_NEAR(m.validity().min_separation_m, 0.15, 1e-12);
+  // Within the limits: both wheels at most 0.2 m/s, the centre on the wall itself.
+  const std::vector<Pose2> inside = {{0, 0, 0}, {1.6, 0.5, 0}};
+  m.Check(inside, std::vector<VelocityCommand>{{0.2, 0}, {0.09, 2.0}});
+  EXPECT_EQ(m.validity().boundary_violations, 1);
+  EXPECT_EQ(m.validity().actuator_violations, 1);
   const std::vector<Pose2> facing = {{0, 0, 0}, {0.15, 0, kPi}};  // check points 0.1 apart
   m.Check(facing, commands);
   EXPECT_EQ(m.validity().collisions, 1);
-  EXPECT_EQ(m.validity().steps, 2);
+  // Exactly at the collision diameter counts (the Robotarium's <=).
+  const std::vector<Pose2> touching = {{0, 0, 0}, {0.135, 0, 0}};
+  m.Check(touching, {});
+  EXPECT_EQ(m.validity().collisions, 2);
+  EXPECT_EQ(m.validity().steps, 4);
 }
 
 TEST(MakeVehicle, TheLatticeVehicleJumpsAtTheFirstTick) {
