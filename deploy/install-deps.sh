@@ -19,6 +19,8 @@ packages=(
   # the Python module (pybind11) and its tests; torch (python3-torch) is optional, for the
   # training example only (tools/python/scripts/train_dqn.py)
   pybind11-dev python3-dev python3-numpy python3-pytest
+  # the Robotarium's simulator (rps, kept in ../shared/thirdparty for the tests) needs these
+  python3-matplotlib python3-cvxopt
   # network namespaces, fault injection, terminal tests
   iproute2 nftables util-linux procps tmux
   # Debian packages (cpack: file finds the ELF files for dpkg-shlibdeps); man pages from --help

@@ -11,8 +11,8 @@ target_link_libraries(firefleet_batched_worlds
   PUBLIC firefleet_core firefleet_learning PRIVATE Threads::Threads)
 
 set(FIREFLEET_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/firefleet)
-pybind11_add_module(firefleet_py MODULE src/module.cc)
-target_link_libraries(firefleet_py PRIVATE firefleet_batched_worlds firefleet_cli)
+pybind11_add_module(firefleet_py MODULE src/module.cc src/robots_binding.cc)
+target_link_libraries(firefleet_py PRIVATE firefleet_batched_worlds firefleet_cli firefleet_robots)
 target_compile_definitions(firefleet_py PRIVATE FIREFLEET_VERSION="${PROJECT_VERSION}")
 set_target_properties(firefleet_py PROPERTIES
   OUTPUT_NAME _core
@@ -24,6 +24,7 @@ set(FIREFLEET_PYTHON_SOURCES
   firefleet/_options.py
   firefleet/models.py
   firefleet/parallel_env.py
+  firefleet/robotarium.py
   firefleet/spaces.py
   firefleet/vec_env.py
 )

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -45,8 +47,96 @@ struct TrackedTrace {
   std::vector<std::int64_t> tau;          // the lattice step in progress at sample i
 };
 
-// Runs one tracked episode. Throws firefleet::Error when the arena does not fit the forest or a
-// start cell lies outside the arena. `trace` (optional) gets every `trace_every`-th control step.
+// The lattice episode driven by one vehicle per agent, one control step at a time: the loop of
+// RunTrackedEpisode, whose vehicles may run over any plant. With simulated plants the caller
+// only steps it; over an outside simulator or testbed (the Robotarium: its get_poses() and
+// set_velocities()) the caller feeds each robot's measured pose to its plant before every
+// ControlStep and sends commands() out after it (ExternalPlant).
+class TrackedFleet {
+ public:
+  // vehicles[k] drives agent k (one per agent). Throws firefleet::Error for a forest that is not
+  // square or does not fit the arena, or a start cell outside the arena.
+  TrackedFleet(const WorldConfig& config, std::uint64_t seed, Policy* policy, const Arena& arena,
+               std::vector<std::unique_ptr<Vehicle>> vehicles);
+
+  // Where each robot starts (its start cell's slot, facing pi/2: robots a cell apart facing
+  // each other would already be closer than the collision check).
+  const std::vector<Pose2>& start_poses() const { return start_poses_; }
+  // Places every vehicle at its start pose (Vehicle::Reset): simulated plants.
+  void PlaceAtStarts();
+  // Robots that start elsewhere (a testbed that parked them apart) first drive to their start
+  // slots: the control steps until every robot has arrived in its start cell are placement
+  // (placement_time_s()), before the first lattice step. Call before the first ControlStep.
+  void DriveToStarts();
+
+  // One control step: ends the lattice step in progress when every robot has arrived (or on
+  // the arrival timeout) and starts the next; then every robot's goal (StepGoal) and command
+  // (Vehicle::Tick, which applies it to its plant). Returns false, computing nothing, once the
+  // episode has ended. Throws firefleet::Error when placement does not end within the arrival
+  // timeout.
+  bool ControlStep();
+  // The commands of the last ControlStep (agent order).
+  const std::vector<VelocityCommand>& commands() const { return commands_; }
+  const Vehicle& vehicle(int k) const { return *vehicles_[k]; }
+  int size() const { return static_cast<int>(vehicles_.size()); }
+  bool placing() const { return placing_; }
+  double placement_time_s() const { return placement_s_; }
+  // The simulated time of the running lattice step (s).
+  double step_time_s() const { return t_; }
+  // Sim time, timeouts, goals outside, step times and sharing; distance_m and validity are the
+  // caller's (RunTrackedEpisode fills them from the true poses).
+  const TrackedStats& stats() const { return stats_; }
+  TrackedStats& stats() { return stats_; }
+  const World& world() const { return sim_.world(); }
+  EpisodeResult Result() const { return sim_.Result(); }
+
+ private:
+  bool Arrived(int k, Vec2i cell) const;
+  bool AllArrived(std::span<const Vec2i> cells) const;
+  void BeginStep();
+  void EndStep();
+  void Tick(std::span<const Vec2i> cells, double t);
+
+  Arena arena_;
+  int side_;
+  Policy* policy_;
+  Simulation sim_;
+  std::vector<std::unique_ptr<Vehicle>> vehicles_;
+  std::vector<Pose2> start_poses_;
+  std::vector<Vec2i> start_cells_;
+  std::vector<PeerPose> peers_;
+  std::vector<Vec2i> targets_;
+  std::vector<Vec2d> slots_;
+  std::vector<Vec2i> final_cells_;
+  std::vector<VelocityCommand> commands_;
+  MoveChooser chooser_;
+  std::vector<Move> moves_;
+  TrackedStats stats_;
+  bool placing_ = false;
+  double placement_s_ = 0.0;
+  bool in_step_ = false;
+  bool reachable_ = true;
+  int sharing_ = 0;
+  double t_ = 0.0;
+};
+
+// Where a testbed that drives robots onto its floor by itself (the Robotarium's initialisation,
+// whose barrier keeps ~0.25 m between points 0.05 m ahead of the robots) should park them before
+// the episode: in id order, robot k's start pose when it lies at least `spacing_m` from every
+// point already chosen and from the start of every robot j > k; otherwise the nearest free
+// point (ties: the first in x-major order) of the grid x_min + inset + spacing * i, y_min + inset +
+// spacing * j inside the bounds shrunk by `inset_m` with the same clearances. Heading pi/2. The
+// fleet then drives from there to its starts (TrackedFleet::DriveToStarts). Throws
+// firefleet::Error when the grid has no free point left.
+inline constexpr double kStagingSpacingM = 0.3;
+inline constexpr double kStagingInsetM = 0.25;
+std::vector<Pose2> StagingPoses(const Arena& arena, std::span<const Pose2> starts,
+                                double spacing_m = kStagingSpacingM,
+                                double inset_m = kStagingInsetM);
+
+// Runs one tracked episode (simulated vehicles of options.vehicle, placed at their starts).
+// Throws firefleet::Error when the arena does not fit the forest or a start cell lies outside the
+// arena. `trace` (optional) gets every `trace_every`-th control step.
 EpisodeResult RunTrackedEpisode(const WorldConfig& config, std::uint64_t seed, Policy* policy,
                                 const TrackedOptions& options, TrackedStats* stats,
                                 TrackedTrace* trace = nullptr, int trace_every = 1);

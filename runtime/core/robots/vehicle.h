@@ -94,6 +94,22 @@ class UnicyclePlant {
 // noise added to every measurement).
 std::unique_ptr<UnicyclePlant> MakeSimulatedUnicycle(const VehicleNoise& noise = {});
 
+// A plant whose pose comes from outside: another simulator or a testbed that this process does
+// not drive itself (the Robotarium's get_poses() / set_velocities()). The caller sets the
+// measured pose before each control step; Apply keeps the command for the caller to send.
+class ExternalPlant final : public UnicyclePlant {
+ public:
+  void Place(const Pose2& start) override { pose_ = start; }
+  void Apply(const VelocityCommand& command, double /*dt_s*/) override { command_ = command; }
+  Pose2 MeasuredPose() const override { return pose_; }
+  void SetMeasured(const Pose2& pose) { pose_ = pose; }
+  const VelocityCommand& command() const { return command_; }
+
+ private:
+  Pose2 pose_;
+  VelocityCommand command_;
+};
+
 // The unicycle vehicle over any plant: go-to-point control of the point collision_offset_m
 // ahead of the centre (steering the centre to the goal), the decentralised barrier certificate
 // against the peers' poses and the walls (a 2-D QP, qp.h), a right-hand rule when blocked, the

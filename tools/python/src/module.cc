@@ -15,6 +15,7 @@
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
 #include "tools/python/src/batched_worlds.h"
+#include "tools/python/src/robots_binding.h"
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -333,6 +334,7 @@ PYBIND11_MODULE(_core, m) {
     }
   });
   m.attr("__version__") = FIREFLEET_VERSION;
+  BindRobots(m, &ResultDict);
   py::list moves;
   for (int i = 0; i < core::kNumMoves; ++i) {
     moves.append(std::string(core::MoveName(static_cast<core::Move>(i))));

@@ -1,0 +1,143 @@
+"""The Robotarium's own simulator (rps, robotarium_python_simulator 2.1.0) as the judge.
+
+rps is not a Debian package: the tests import the unmodified copy in ../shared/thirdparty/ (next
+to the checkout) and skip, saying so, when it is absent (a user's plain clone).
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import cli
+
+ROOT = os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "../.."))
+RPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "thirdparty", "robotarium_python_simulator"))
+if not os.path.isdir(os.path.join(RPS, "rps")):
+    pytest.skip(f"the Robotarium simulator is not at {RPS} (../shared/thirdparty of the checkout)",
+                allow_module_level=True)
+for needed in ("matplotlib", "cvxopt"):
+    try:
+        __import__(needed)
+    except ImportError:
+        pytest.skip(f"rps needs {needed} (apt-get install python3-{needed})", allow_module_level=True)
+sys.path.insert(0, RPS)
+os.environ.setdefault("MPLBACKEND", "Agg")
+from rps.robotarium_abc import ARobotarium  # noqa: E402
+
+import firefleet  # noqa: E402,F401  (build/python on PYTHONPATH)
+from firefleet import _core  # noqa: E402
+
+HARDWARE = ["--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform"]
+ROBOTARIUM_MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
+
+
+def driver(*args, check=True):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([env.get("PYTHONPATH", ""), RPS])
+    env["MPLBACKEND"] = "Agg"
+    return subprocess.run([sys.executable, "-m", "firefleet.robotarium", *map(str, args)],
+                          capture_output=True, text=True, env=env, check=check, timeout=600)
+
+
+class _Judge(ARobotarium):
+    """rps's validity check on poses and velocities we set: only _validate is used."""
+
+    def get_poses(self):
+        return self._poses
+
+    def initialize(self, initial_conditions):
+        pass
+
+    def step(self):
+        pass
+
+    def debug(self):
+        pass
+
+
+def test_the_validity_counters_count_what_rps_validate_counts():
+    # Random control steps of 5 robots crowded on and around the floor, with commands near and
+    # over the wheel limits: every counter equals rps's after every step.
+    rng = np.random.default_rng(7)
+    judge = _Judge(number_of_robots=5)
+    judge.initializing = False
+    ours = _core.ValidityMonitor()
+    errors = {}
+    for step in range(3000):
+        poses = np.vstack([rng.uniform(-1.7, 1.7, 5) * rng.choice([0.1, 1.0]),
+                           rng.uniform(-1.1, 1.1, 5) * rng.choice([0.1, 1.0]),
+                           rng.uniform(-np.pi, np.pi, 5)])
+        commands = np.vstack([rng.uniform(-0.25, 0.25, 5), rng.uniform(-4.5, 4.5, 5)])
+        if step % 3 == 0:
+            commands *= 0.4  # often inside the limits
+        judge._poses = poses
+        judge._velocities = commands
+        errors = judge._validate(errors)
+        ours.check(poses, commands)
+        c = ours.counts()
+        assert c["collisions"] == errors.get("robots_too_close", 0), step
+        assert c["boundary_violations"] == errors.get("robots_outside_boundaries", 0), step
+        assert c["actuator_violations"] == errors.get("exceeded_actuator_limits", 0), step
+    # Enough of each kind happened for the comparison to mean something.
+    assert min(errors.get(k, 0) for k in
+               ("robots_too_close", "robots_outside_boundaries", "exceeded_actuator_limits")) > 100
+    assert errors["exceeded_actuator_limits"] < 3000
+
+
+@pytest.mark.parametrize("policy", ["heuristic", "madqn"])
+def test_hardware_episodes_in_rps_have_no_errors_and_the_digest_of_sim(policy):
+    model = ["--model", ROBOTARIUM_MODEL] if policy == "madqn" else []
+    for seed in range(1, 11):
+        world = [*HARDWARE, "--policy", policy, *model, "--seed", str(seed)]
+        run = driver(*world, "--json", "-")
+        doc = json.loads(run.stdout)
+        expected = cli("sim", *world)
+        assert doc["forest_digest"] == expected["forest_digest"], (seed, run.stderr[-2000:])
+        assert "No errors or warnings in your simulation!" in run.stderr, (seed, run.stderr[-2000:])
+        assert doc["robots_too_close"] == 0
+        assert doc["robots_outside_boundaries"] == 0
+        assert doc["exceeded_actuator_limits"] == 0
+        # firefleet's own counters over the same poses say the same.
+        own = doc["firefleet_validity"]
+        assert own["collisions"] == own["boundary_violations"] == own["actuator_violations"] == 0
+        assert own["control_steps"] == doc["iterations"] - doc["init_iterations"]
+        assert doc["iterations"] > doc["init_iterations"] > 0
+        assert doc["sim_time_s"] == pytest.approx(doc["iterations"] * ARobotarium.TIME_STEP)
+        assert doc["episode_time_s"] + doc["placement_time_s"] <= doc["sim_time_s"]
+        assert doc["lattice_steps"] == expected["tau_final"]
+
+
+def test_the_figure_draws_the_forest_on_rps_axes(tmp_path):
+    png = tmp_path / "floor.png"
+    run = driver(*HARDWARE, "--policy", "heuristic", "--seed", "3", "--t-limit", "2",
+                 "--show-figure", "--save-figure", png, "--json", "-")
+    doc = json.loads(run.stdout)
+    assert doc["t_final"] <= 2
+    import matplotlib.image
+    image = matplotlib.image.imread(str(png))
+    rgb = image[..., :3]
+    # Healthy trees (green) cover most of the frame; fire (orange) or burnt trees (dark) are there.
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    green = (g > r + 0.2) & (g > b + 0.2)
+    orange = (r > g + 0.3) & (g > b + 0.2)
+    dark = (r < 0.45) & (g < 0.45) & (b < 0.45) & (abs(r - g) < 0.1)
+    assert green.sum() > 20000
+    assert orange.sum() + dark.sum() > 100
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--agents", "60", "--forest", "10", "--starts", "uniform"], "1 to 50 robots"),
+    (["--forest", "ten"], "forest"),
+    (["--policy", "madqn", "--model", "/nonexistent.ffm"], "nonexistent.ffm"),
+    (["--arena", "/nonexistent.ini"], "nonexistent.ini"),
+])
+def test_bad_options_give_one_error_line(args, words):
+    run = driver(*args, check=False)
+    assert run.returncode == 2, run.stderr
+    lines = [line for line in run.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, run.stderr
+    assert words in lines[0]
