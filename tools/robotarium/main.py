@@ -872,3 +872,757 @@ def run_lattice_episode(world, seed, policy, starts=None):
         sim.commit(sim.choose(policy))
         sim.apply()
     return sim.result()
+
+
+# ------------------------------------------------------------------------------------------------
+# The arena: the lattice on the floor, in metres (runtime/core/robots/arena.cc).
+# ------------------------------------------------------------------------------------------------
+
+SLOT_SLACK_M = 0.003  # how far inside the arrival square a sub-cell slot sits
+WALL_SLACK_M = 0.005  # goal clearance from the walls beyond body radius + collision offset
+
+# The arena keys of deploy/arenas/robotarium.ini and their preset values.
+ARENA_DEFAULTS = {
+    "arena.x_min": -1.6, "arena.x_max": 1.6, "arena.y_min": -1.0, "arena.y_max": 1.0,
+    "lattice.cell_size": 1.0 / 6.0, "lattice.centred": True, "lattice.origin_x": 0.0,
+    "lattice.origin_y": 0.0, "lattice.rotation_deg": 0.0,
+    "vehicle.diameter": 0.11, "vehicle.max_linear": 0.2, "vehicle.max_angular": 3.6,
+    "vehicle.control_period": 0.033, "vehicle.wheel_radius": 0.016, "vehicle.base_length": 0.11,
+    "safety.collision_diameter": 0.135, "safety.collision_offset": 0.025,
+    "safety.safety_distance": 0.14, "safety.barrier_gain": 10.0,
+    "arrival.margin": 0.01, "arrival.timeout": 30.0,
+}
+
+
+class Arena:
+    """Floor bounds, lattice placement, vehicle limits and safety distances (metres, s, rad)."""
+
+    def __init__(self, keys, side):
+        unknown = sorted(set(keys) - set(ARENA_DEFAULTS))
+        if unknown:
+            raise ValueError(f"experiment.json arena: unknown key {unknown[0]}")
+        a = dict(ARENA_DEFAULTS, **keys)
+        self.side = side
+        self.x_min, self.x_max = float(a["arena.x_min"]), float(a["arena.x_max"])
+        self.y_min, self.y_max = float(a["arena.y_min"]), float(a["arena.y_max"])
+        self.cell = float(a["lattice.cell_size"])
+        self.rotation = math.radians(float(a["lattice.rotation_deg"]))
+        self.cos, self.sin = math.cos(self.rotation), math.sin(self.rotation)
+        self.diameter = float(a["vehicle.diameter"])
+        self.max_linear = float(a["vehicle.max_linear"])
+        self.max_angular = float(a["vehicle.max_angular"])
+        self.period = float(a["vehicle.control_period"])
+        self.wheel_radius = float(a["vehicle.wheel_radius"])
+        self.base_length = float(a["vehicle.base_length"])
+        self.collision_diameter = float(a["safety.collision_diameter"])
+        self.offset = float(a["safety.collision_offset"])
+        self.safety_distance = float(a["safety.safety_distance"])
+        self.gain = float(a["safety.barrier_gain"])
+        self.margin = float(a["arrival.margin"])
+        self.timeout = float(a["arrival.timeout"])
+        if a["lattice.centred"]:
+            half = (side + 1) * self.cell / 2  # the frame's centre, agent-frame metres
+            rx, ry = self.rotate(half, half)
+            self.origin = ((self.x_min + self.x_max) / 2 - rx, (self.y_min + self.y_max) / 2 - ry)
+        else:
+            self.origin = (float(a["lattice.origin_x"]), float(a["lattice.origin_y"]))
+        if self.offset <= 0:
+            raise ValueError("the unicycle controller needs safety.collision_offset > 0")
+
+    def rotate(self, x, y):
+        """R(rotation) (x, y)."""
+        return self.cos * x - self.sin * y, self.sin * x + self.cos * y
+
+    def unrotate(self, x, y):
+        return self.cos * x + self.sin * y, -self.sin * x + self.cos * y
+
+    def cell_centre(self, c):
+        """Metres of agent-frame cell c's centre."""
+        rx, ry = self.rotate(c[0] * self.cell, c[1] * self.cell)
+        return self.origin[0] + rx, self.origin[1] + ry
+
+    def cell_of(self, p):
+        """The agent-frame cell whose square contains p (metres); rounds half away from zero."""
+        qx, qy = self.unrotate(p[0] - self.origin[0], p[1] - self.origin[1])
+        return _lround(qx / self.cell), _lround(qy / self.cell)
+
+    def arrived(self, p, c):
+        """True when p lies inside cell c's square shrunk by the arrival margin."""
+        cx, cy = self.cell_centre(c)
+        qx, qy = self.unrotate(p[0] - cx, p[1] - cy)
+        half = self.cell / 2 - self.margin
+        return abs(qx) <= half and abs(qy) <= half
+
+    def cell_inside(self, c):
+        """True when a robot centred in cell c stays inside the bounds (by its radius)."""
+        x, y = self.cell_centre(c)
+        r = self.diameter / 2
+        return x - r >= self.x_min and x + r <= self.x_max and y - r >= self.y_min and \
+            y + r <= self.y_max
+
+    def slot_offset(self):
+        return self.cell / 2 - self.margin - SLOT_SLACK_M
+
+    def wall_clearance(self):
+        return self.diameter / 2 + self.offset
+
+    def clamp_inside(self, p):
+        """The nearest point whose distance from every wall is at least the goal clearance."""
+        m = self.wall_clearance() + WALL_SLACK_M
+        return (min(max(p[0], self.x_min + m), self.x_max - m),
+                min(max(p[1], self.y_min + m), self.y_max - m))
+
+
+def _lround(v):
+    return int(math.floor(v + 0.5)) if v >= 0 else -int(math.floor(-v + 0.5))
+
+
+# ------------------------------------------------------------------------------------------------
+# Where each robot parks and the deadlock fallback (runtime/core/robots/fleet.cc).
+# ------------------------------------------------------------------------------------------------
+
+SLOT_RELAX_ITERATIONS = 30
+ROOM_RADIUS_M = 0.3
+SEQUENCE_AFTER_S = 3.0
+TURN_S = 6.0
+WAIT_RADIUS_M = 0.35
+_TAN15 = 0.26794919243112270
+
+
+def _triangle(sx, sy):
+    return [(sx, sy), (-sx, sy * (1 - 2 * _TAN15)), (sx * (1 - 2 * _TAN15), -sy)]
+
+
+# Slot sets in cell axes, in units of the slot offset (the slot box is [-1, 1]^2).
+PAIRS = [[(1, 1), (-1, -1)], [(-1, 1), (1, -1)]]
+TRIPLES = [_triangle(-1, -1), _triangle(1, -1), _triangle(1, 1), _triangle(-1, 1)]
+QUADS = [[(1, 1), (-1, 1), (-1, -1), (1, -1)]]
+
+
+class Peer:
+    """What a robot hears of another: id, pose, commanded cell and where it stood (`from`)."""
+
+    __slots__ = ("id", "pose", "goal_cell", "origin")
+
+    def __init__(self, pid, pose, goal_cell, origin):
+        self.id, self.pose, self.goal_cell, self.origin = pid, pose, tuple(goal_cell), origin
+
+
+def _slot(arena, centre, u):
+    a = arena.slot_offset()
+    rx, ry = arena.rotate(a * u[0], a * u[1])
+    return arena.clamp_inside((centre[0] + rx, centre[1] + ry))
+
+
+def _neighbour_clearance(arena, cell, slot_set, goals):
+    """Smallest distance of a slot of the set to the centre of a neighbouring goal cell."""
+    centre = arena.cell_centre(cell)
+    score = 1e9
+    for u in slot_set:
+        q = _slot(arena, centre, u)
+        for g in goals:
+            gc = g["cell"]
+            if gc == cell or abs(gc[0] - cell[0]) > 1 or abs(gc[1] - cell[1]) > 1:
+                continue
+            c = arena.cell_centre(gc)
+            score = min(score, math.hypot(q[0] - c[0], q[1] - c[1]))
+    return score
+
+
+def _initial_slots(arena, cell, members, goals):
+    """First guess of the goals of the robots commanded into `cell` (fleet.cc InitialSlots)."""
+    centre = arena.cell_centre(cell)
+    n = len(members)
+    if n == 1:
+        goals[members[0]]["p"] = arena.clamp_inside(centre)
+        return
+    sets = PAIRS if n == 2 else (TRIPLES if n == 3 else QUADS)
+    directed = n <= 4
+    best, best_order, best_cost, best_clearance = sets[0], list(range(4)), 1e18, -1.0
+    for slot_set in sets:
+        clearance = _neighbour_clearance(arena, cell, slot_set, goals)
+        if not directed:
+            if clearance > best_clearance:
+                best_clearance, best = clearance, slot_set
+            continue
+        for order in itertools.permutations(range(n)):  # std::next_permutation's order
+            cost = 0.0
+            for i in range(n):
+                q = _slot(arena, centre, slot_set[order[i]])
+                f = goals[members[i]]["from"]
+                cost += math.hypot(q[0] - f[0], q[1] - f[1])
+            if n == 2:
+                better = clearance > best_clearance + 1e-9 or (
+                    clearance > best_clearance - 1e-9 and cost < best_cost - 1e-9)
+            else:
+                better = cost < best_cost - 1e-9 or (
+                    cost < best_cost + 1e-9 and clearance > best_clearance + 1e-9)
+            if better:
+                best_cost, best_clearance, best, best_order = cost, clearance, slot_set, order
+    for i in range(n):
+        slot = best_order[i] if directed else i % len(best)
+        goals[members[i]]["p"] = _slot(arena, centre, best[slot])
+
+
+def _clamp_to_slot_box(arena, cell, p):
+    centre = arena.cell_centre(cell)
+    h = arena.slot_offset()
+    u, v = arena.unrotate(p[0] - centre[0], p[1] - centre[1])
+    u, v = min(max(u, -h), h), min(max(v, -h), h)
+    rx, ry = arena.rotate(u, v)
+    return arena.clamp_inside((centre[0] + rx, centre[1] + ry))
+
+
+def slot_goals(arena, peers):
+    """Every robot's goal point in its commanded cell (SlotGoal for every id at once).
+
+    `peers` holds every robot (its `origin` is where it stood when commanded). Alone: the cell
+    centre; shared: the slot set and assignment of least summed travel; then 30 Jacobi rounds
+    push goals of different cells apart. Returns {id: (x, y)}.
+    """
+    goals = [{"id": p.id, "cell": p.goal_cell, "p": None, "from": p.origin}
+             for p in sorted(peers, key=lambda p: p.id)]
+    done = [False] * len(goals)
+    for i, g in enumerate(goals):
+        if done[i]:
+            continue
+        members = [j for j in range(i, len(goals)) if goals[j]["cell"] == g["cell"]]
+        for j in members:
+            done[j] = True
+        _initial_slots(arena, g["cell"], members, goals)
+    spacing = arena.safety_distance + 2 * arena.offset + SLOT_SLACK_M
+    reach = 2.5 * arena.cell
+    initial = [g["p"] for g in goals]
+    for _ in range(SLOT_RELAX_ITERATIONS):
+        moved = False
+        push = [[0.0, 0.0] for _ in goals]
+        for i in range(len(goals)):
+            for j in range(i + 1, len(goals)):
+                dx = goals[i]["p"][0] - goals[j]["p"][0]
+                dy = goals[i]["p"][1] - goals[j]["p"][1]
+                d = math.hypot(dx, dy)
+                if goals[i]["cell"] == goals[j]["cell"]:
+                    want = math.hypot(initial[i][0] - initial[j][0], initial[i][1] - initial[j][1])
+                else:
+                    want = spacing
+                if d >= want - 1e-12 or d > reach or d < 1e-12:
+                    continue
+                k = (want - d) / 2 / d
+                push[i][0] += k * dx
+                push[i][1] += k * dy
+                push[j][0] -= k * dx
+                push[j][1] -= k * dy
+                moved = True
+        if not moved:
+            break
+        for i, g in enumerate(goals):
+            g["p"] = _clamp_to_slot_box(arena, g["cell"], (g["p"][0] + push[i][0],
+                                                           g["p"][1] + push[i][1]))
+    return {g["id"]: g["p"] for g in goals}
+
+
+def slot_heading(arena, cell, slot):
+    """Parking heading: facing away from the cell's centre, pi/2 at the centre."""
+    c = arena.cell_centre(cell)
+    if math.hypot(slot[0] - c[0], slot[1] - c[1]) < 0.01:
+        return math.pi / 2
+    return math.atan2(slot[1] - c[1], slot[0] - c[0])
+
+
+def room_goal(arena, cell, slot, me, self_id, peers):
+    """An arrived robot's goal while it makes room for the robots in `peers` (RoomGoal)."""
+    if not arena.arrived(me, cell):
+        return slot
+    gx, gy = slot
+    for p in peers:
+        if p.id == self_id or p.goal_cell == cell:
+            continue
+        if arena.arrived(p.pose, p.goal_cell):
+            continue
+        dx, dy = me[0] - p.pose[0], me[1] - p.pose[1]
+        d = math.hypot(dx, dy)
+        if d >= ROOM_RADIUS_M or d < 1e-9:
+            continue
+        gx += dx / d * (ROOM_RADIUS_M - d)
+        gy += dy / d * (ROOM_RADIUS_M - d)
+    return _clamp_to_slot_box(arena, cell, (gx, gy))
+
+
+def step_goal(arena, cell, slot, me, self_id, peers, t):
+    """The goal point at t seconds into a lattice step: the slot, or the deadlock fallback."""
+    if t < SEQUENCE_AFTER_S:
+        return slot
+    out = []  # (id, peer or None) of the robots still out that can arrive
+    self_out = not arena.arrived(me, cell)
+    if self_out and arena.cell_inside(cell):
+        out.append((self_id, None))
+    for p in peers:
+        if p.id == self_id or len(out) == 64:
+            continue
+        if arena.arrived(p.pose, p.goal_cell) or not arena.cell_inside(p.goal_cell):
+            continue
+        out.append((p.id, p))
+    if not out:
+        return slot
+    out.sort(key=lambda e: e[0])
+    turn = int((t - SEQUENCE_AFTER_S) / TURN_S) % len(out)
+    if out[turn][0] == self_id:
+        return slot
+    mover = out[turn][1]
+    walled_in = cell != mover.goal_cell and arena.cell_of(mover.pose) == cell
+    if not self_out and not walled_in:
+        return room_goal(arena, cell, slot, me, self_id, [mover])
+    dx, dy = me[0] - mover.pose[0], me[1] - mover.pose[1]
+    d = math.hypot(dx, dy)
+    gx, gy = me[0], me[1]
+    if 1e-9 < d < WAIT_RADIUS_M:
+        gx += dx / d * (WAIT_RADIUS_M - d)
+        gy += dy / d * (WAIT_RADIUS_M - d)
+    return arena.clamp_inside((gx, gy))
+
+
+# ------------------------------------------------------------------------------------------------
+# The unicycle controller and the barrier certificate (runtime/core/robots/{vehicle,qp}.cc).
+# ------------------------------------------------------------------------------------------------
+
+GO_TO_GAIN = 4.0      # u_nom = gain (goal - centre), capped at max_linear
+ALIGN_RADIUS_M = 0.05  # within this of the goal the parking controller runs
+PARK_RHO, PARK_ALPHA, PARK_BETA = 3.0, 8.0, -2.0
+QP_TOLERANCE = 1e-9
+
+
+def solve_qp2(u_nom, constraints):
+    """min |u - u_nom|^2 s.t. a . u >= b for every (a, b): exact enumeration of active sets.
+
+    Returns (u, feasible); u = (0, 0) when no candidate is feasible (stop).
+    """
+    tol = [QP_TOLERANCE * max(1.0, math.hypot(a[0], a[1])) for a, _ in constraints]
+
+    def feasible(u):
+        for (a, b), t in zip(constraints, tol):
+            if a[0] * u[0] + a[1] * u[1] < b - t:
+                return False
+        return True
+
+    if feasible(u_nom):
+        return u_nom, True
+    best, best_cost = None, math.inf
+
+    def consider(u):
+        nonlocal best, best_cost
+        cost = (u[0] - u_nom[0]) ** 2 + (u[1] - u_nom[1]) ** 2
+        if cost < best_cost and feasible(u):
+            best, best_cost = u, cost
+
+    for a, b in constraints:  # one active constraint: project u_nom on its line
+        n2 = a[0] * a[0] + a[1] * a[1]
+        if n2 == 0.0:
+            continue
+        k = (b - (a[0] * u_nom[0] + a[1] * u_nom[1])) / n2
+        consider((u_nom[0] + k * a[0], u_nom[1] + k * a[1]))
+    m = len(constraints)
+    for i in range(m):  # two active constraints: the lines' intersection
+        (a1, b1) = constraints[i]
+        n1 = math.hypot(a1[0], a1[1])
+        for j in range(i + 1, m):
+            (a2, b2) = constraints[j]
+            det = a1[0] * a2[1] - a1[1] * a2[0]
+            if abs(det) <= 1e-12 * n1 * math.hypot(a2[0], a2[1]):
+                continue
+            consider(((b1 * a2[1] - b2 * a1[1]) / det, (a1[0] * b2 - a2[0] * b1) / det))
+    if best is None:
+        return (0.0, 0.0), False
+    return best, True
+
+
+class SafetyFilter:
+    """Decentralised barrier certificate of one robot plus the right-hand rule (vehicle.cc)."""
+
+    def __init__(self, arena):
+        self.arena = arena
+        self.infeasible = 0
+
+    def filter(self, u_nom, p_self, peer_points):
+        a = self.arena
+        gamma, ds2, c = a.gain, a.safety_distance ** 2, a.wall_clearance()
+        cons = []
+        for q in peer_points:  # half the responsibility: 2 d . u >= -gamma / 2 h
+            dx, dy = p_self[0] - q[0], p_self[1] - q[1]
+            cons.append(((2.0 * dx, 2.0 * dy), -gamma / 2.0 * (dx * dx + dy * dy - ds2)))
+        cons.append(((1.0, 0.0), -gamma * (p_self[0] - (a.x_min + c))))
+        cons.append(((-1.0, 0.0), -gamma * ((a.x_max - c) - p_self[0])))
+        cons.append(((0.0, 1.0), -gamma * (p_self[1] - (a.y_min + c))))
+        cons.append(((0.0, -1.0), -gamma * ((a.y_max - c) - p_self[1])))
+        u = self._solve(u_nom, cons)
+        norm_nom = math.hypot(*u_nom)
+        wanted = 0.5 * norm_nom
+        if math.hypot(*u) >= wanted or norm_nom < 1e-6:
+            return u
+        best = u
+        for k in range(1, 5):  # right-hand rule: turn clockwise by 20 degrees at a time
+            ang = -k * 20.0 * math.pi / 180.0
+            turned = (math.cos(ang) * u_nom[0] - math.sin(ang) * u_nom[1],
+                      math.sin(ang) * u_nom[0] + math.cos(ang) * u_nom[1])
+            v = self._solve(turned, cons)
+            if math.hypot(*v) >= wanted:
+                return v
+            if math.hypot(*v) > math.hypot(*best):
+                best = v
+        return best
+
+    def _solve(self, u_nom, cons):
+        u, ok = solve_qp2(u_nom, cons)
+        if not ok:
+            self.infeasible += 1
+        return u
+
+
+def si_to_unicycle(u, theta, offset):
+    """(v, omega) that moves the point `offset` ahead of the centre with velocity u."""
+    c, s = math.cos(theta), math.sin(theta)
+    return c * u[0] + s * u[1], (-s * u[0] + c * u[1]) / offset
+
+
+def scale_to_limits(v, omega, arena):
+    """(v, omega) scaled by one factor into |v|, |omega| and both wheel-speed limits."""
+    wheel = (abs(v) + abs(omega) * arena.base_length / 2) / arena.wheel_radius
+    max_wheel = arena.max_linear / arena.wheel_radius
+    scale = max(1.0, abs(v) / arena.max_linear, abs(omega) / arena.max_angular,
+                wheel / (max_wheel * (1 - 1e-6)))
+    return v / scale, omega / scale
+
+
+def control_point(pose, l):
+    return pose[0] + l * math.cos(pose[2]), pose[1] + l * math.sin(pose[2])
+
+
+def park_velocity(me, to_goal, l, park_heading):
+    """Polar pose controller near the goal (Aicardi et al. 1995), forwards or backwards."""
+    rho = math.hypot(*to_goal)
+    bearing = math.atan2(to_goal[1], to_goal[0])
+    heading, direction = me[2], 1.0
+    alpha = math.remainder(bearing - heading, 2 * math.pi)
+    target = park_heading
+    if abs(alpha) > math.pi / 2:  # closer backwards: the rear is the front
+        direction = -1.0
+        heading += math.pi
+        target += math.pi
+        alpha = math.remainder(bearing - heading, 2 * math.pi)
+    beta = math.remainder(target - heading - alpha, 2 * math.pi)
+    v = direction * PARK_RHO * rho
+    omega = PARK_ALPHA * alpha + PARK_BETA * beta
+    ex, ey = math.cos(me[2]), math.sin(me[2])
+    return v * ex - l * omega * ey, v * ey + l * omega * ex
+
+
+class UnicycleController:
+    """UnicycleVehicle::Tick without the plant: (v, omega) from a pose, a goal and the peers."""
+
+    def __init__(self, arena, self_id):
+        self.arena, self.id = arena, self_id
+        self.filter = SafetyFilter(arena)
+        self.park_heading = math.pi / 2
+
+    def command(self, me, goal, peer_points):
+        a = self.arena
+        l = a.offset
+        to_goal = (goal[0] - me[0], goal[1] - me[1])
+        distance = math.hypot(*to_goal)
+        if distance < ALIGN_RADIUS_M:
+            u_nom = park_velocity(me, to_goal, l, self.park_heading)
+        else:
+            u_nom = (GO_TO_GAIN * to_goal[0], GO_TO_GAIN * to_goal[1])
+        norm = math.hypot(*u_nom)
+        if norm > a.max_linear:
+            u_nom = (u_nom[0] * a.max_linear / norm, u_nom[1] * a.max_linear / norm)
+        cp = control_point(me, l)
+        u = self.filter.filter(u_nom, cp, peer_points)
+        if distance < ALIGN_RADIUS_M and math.hypot(*u) < 0.5 * math.hypot(*u_nom):
+            # Blocked next to the goal: turn on the spot towards the parking heading first.
+            error = math.remainder(self.park_heading - me[2], 2 * math.pi)
+            omega = min(max(PARK_ALPHA * error, -a.max_angular), a.max_angular)
+            turn = (-l * omega * math.sin(me[2]), l * omega * math.cos(me[2]))
+            if math.hypot(*turn) > 1e-6:
+                ut = self.filter.filter(turn, cp, peer_points)
+                if math.hypot(*ut) >= 0.5 * math.hypot(*turn):
+                    u = ut
+        v, omega = si_to_unicycle(u, me[2], l)
+        return scale_to_limits(v, omega, a)
+
+
+# ------------------------------------------------------------------------------------------------
+# The experiment file.
+# ------------------------------------------------------------------------------------------------
+
+# World keys of `firefleet sim`'s config this script plays, and keys it accepts only at the
+# value that leaves the world unchanged (newer options it does not implement).
+WORLD_KEYS = {"forest", "fires", "agents", "policy", "capacity", "refill", "p_spread", "beta",
+              "delta_beta", "u_limit", "station", "t_limit", "starts", "seed", "model", "bounds"}
+NEUTRAL_WORLD_KEYS = {"wind_speed": (0, 0.0), "ignitions": (1,), "terrain": (None, ""),
+                      "wind_direction": None}
+
+
+class ExperimentError(Exception):
+    """A bad or inconsistent experiment.json (one line for the user)."""
+
+
+def load_experiment(path):
+    """experiment.json as a dict, checked; the model path made absolute."""
+    try:
+        with open(path) as f:
+            exp = json.load(f)
+    except (OSError, ValueError) as e:
+        raise ExperimentError(f"{path}: {e}") from e
+    if exp.get("format") != 1:
+        raise ExperimentError(f"{path}: format {exp.get('format')!r}, this script reads format 1")
+    for key in ("world", "arena", "policy", "seed", "starts"):
+        if key not in exp:
+            raise ExperimentError(f"{path}: no '{key}'")
+    world = exp["world"]
+    for key, value in world.items():
+        if key in WORLD_KEYS:
+            continue
+        neutral = NEUTRAL_WORLD_KEYS.get(key, ())
+        if key not in NEUTRAL_WORLD_KEYS or (neutral is not None and value not in neutral):
+            raise ExperimentError(f"{path}: world option {key} = {value!r} is not supported here")
+    if exp["policy"] not in ("heuristic", "madqn"):
+        raise ExperimentError(f"{path}: policy '{exp['policy']}' (expected heuristic or madqn)")
+    if int(world["forest"]) < 1 or int(world["agents"]) < 1:
+        raise ExperimentError(f"{path}: the experiment needs a forest and at least one agent")
+    if exp["policy"] == "madqn":
+        if not exp.get("model"):
+            raise ExperimentError(f"{path}: policy madqn needs 'model'")
+        exp["model"] = os.path.join(os.path.dirname(os.path.abspath(path)), exp["model"])
+    return exp
+
+
+# ------------------------------------------------------------------------------------------------
+# The episode inside rps.
+# ------------------------------------------------------------------------------------------------
+
+STAGING_SPACING_M = 0.3  # rps's initial conditions: at least this far apart
+STAGING_INSET_M = 0.25   # the fallback grid's distance from the walls
+STAGING_GRID_M = 0.3
+
+
+def staging_points(arena, slots):
+    """rps's initial conditions (x, y per robot): each start slot, or the nearest free grid point.
+
+    In id order, robot k keeps its start slot if that is at least STAGING_SPACING_M from every
+    staging point chosen so far and from the start slots of every robot j > k; else it takes the
+    nearest point of the grid x_min + 0.25 + 0.3 i, y_min + 0.25 + 0.3 j (ties: the first in
+    order of i, then j) that is that far from them.
+    """
+    chosen = []
+    n = len(slots)
+    grid = []
+    i = 0
+    while arena.x_min + STAGING_INSET_M + STAGING_GRID_M * i <= arena.x_max - STAGING_INSET_M:
+        j = 0
+        while arena.y_min + STAGING_INSET_M + STAGING_GRID_M * j <= arena.y_max - STAGING_INSET_M:
+            grid.append((arena.x_min + STAGING_INSET_M + STAGING_GRID_M * i,
+                         arena.y_min + STAGING_INSET_M + STAGING_GRID_M * j))
+            j += 1
+        i += 1
+
+    for k in range(n):
+        others = chosen + slots[k + 1:]
+
+        def free(p):
+            return all(math.hypot(p[0] - q[0], p[1] - q[1]) >= STAGING_SPACING_M for q in others)
+
+        if free(slots[k]):
+            chosen.append(slots[k])
+            continue
+        best, best_d = None, math.inf
+        for g in grid:
+            d = math.hypot(g[0] - slots[k][0], g[1] - slots[k][1])
+            if d < best_d and free(g):
+                best, best_d = g, d
+        if best is None:
+            raise ExperimentError(f"no free staging point for robot {k}")
+        chosen.append(best)
+    return chosen
+
+
+class ForestView:
+    """The forest on rps's axes as the projector shows it: one mesh of the (N+2)^2 frame."""
+
+    COLOURS = {HEALTHY: (0.30, 0.65, 0.25, 0.85), ON_FIRE: (0.95, 0.35, 0.05, 0.95),
+               BURNT: (0.25, 0.25, 0.25, 0.85)}
+    RIM = (0.85, 0.80, 0.65, 0.5)  # the rim around the forest, where agents may stand
+
+    def __init__(self, axes, arena, station):
+        side = arena.side
+        self.side, self.axes = side, axes
+        n = side + 3  # corners of the (N + 2) x (N + 2) cells
+        xs = np.empty((n, n))
+        ys = np.empty((n, n))
+        for j in range(n):
+            for i in range(n):  # corner (i - 0.5, j - 0.5) of the agent frame, in metres
+                xs[j, i], ys[j, i] = arena.cell_centre((i - 0.5, j - 0.5))
+        self.mesh = axes.pcolormesh(xs, ys, np.zeros((n - 1, n - 1)), shading="flat",
+                                    zorder=0.5, edgecolors=(0, 0, 0, 0.15), linewidth=0.3)
+        self.mesh.set_array(None)
+        self.rgba = np.tile(np.array(self.RIM), ((n - 1) * (n - 1), 1))
+        sx, sy = arena.cell_centre(station)
+        axes.plot([sx], [sy], marker="s", markersize=14, markerfacecolor="none",
+                  markeredgecolor="b", markeredgewidth=2, zorder=1)
+        axes.text(sx, sy - 0.6 * arena.cell, "station", color="b", fontsize=7,
+                  horizontalalignment="center", verticalalignment="top", zorder=1)
+        x0, y1 = arena.cell_centre((-0.5, side + 1.5))
+        self.label = axes.text(x0, y1 + 0.02, "", fontsize=9, verticalalignment="bottom",
+                               zorder=3)
+
+    def update(self, forest, tau):
+        side = self.side
+        for row in range(side):
+            for col in range(side):
+                x, y = cell_to_agent(side, row, col)
+                self.rgba[y * (side + 2) + x] = self.COLOURS[forest.cells[row * side + col]]
+        self.mesh.set_facecolor(self.rgba)
+        f = forest.healthy / (side * side)
+        self.label.set_text(f"tau {tau}   t {forest.t}   f {f:.2f}   burning {len(forest.burning)}")
+
+
+def log(*args):
+    print(*args, file=sys.stderr, flush=True)
+
+
+def run_robotarium(exp, show_figure, real_time):
+    """Plays the experiment inside rps; returns the result dict (the JSON line)."""
+    import rps.robotarium  # only the replay needs rps (the world port is usable without it)
+
+    world, seed = exp["world"], int(exp["seed"])
+    policy = make_policy(exp["policy"], exp.get("model"))
+    sim = Simulation(world, seed, exp["starts"])
+    given = [tuple(p) for p in exp["starts"]]
+    if sim.poses != given:
+        raise ExperimentError(f"the start cells drawn here {sim.poses} differ from "
+                              f"experiment.json's {given}: the world options do not match")
+    arena = Arena(exp["arena"], sim.height)
+    n = sim.agents
+    for k, p in enumerate(sim.poses):
+        if not arena.cell_inside(p):
+            raise ExperimentError(f"agent {k} starts in cell {p}, outside the arena")
+    controllers = [UnicycleController(arena, k) for k in range(n)]
+
+    # Start slots: every robot's goal cell is its start cell, `from` its start cell's centre.
+    peers = [Peer(k, None, p, arena.cell_centre(p)) for k, p in enumerate(sim.poses)]
+    slot_of = slot_goals(arena, peers)
+    slots = [slot_of[k] for k in range(n)]
+    staging = staging_points(arena, slots)
+    initial = np.array([[p[0] for p in staging], [p[1] for p in staging], [math.pi / 2] * n])
+    log(f"firefleet: {n} robots, {exp['policy']}, seed {seed}: rps drives them to staging")
+    r = rps.robotarium.Robotarium(number_of_robots=n, show_figure=show_figure,
+                                  initial_conditions=initial, sim_in_real_time=real_time)
+    view = None
+    if show_figure:
+        view = ForestView(r._axes_handle, arena, sim.station)
+        view.update(sim.forest, sim.tau)
+    ids = np.arange(n)
+
+    def drive(targets, slots, t):
+        """One control step from poses x: StepGoal + controller for every robot, rps step."""
+        pts = [control_point(p.pose, arena.offset) for p in peers]
+        vel = np.zeros((2, n))
+        for k in range(n):
+            goal = step_goal(arena, targets[k], slots[k], peers[k].pose, k, peers, t)
+            vel[:, k] = controllers[k].command(peers[k].pose, goal, pts[:k] + pts[k + 1:])
+        r.set_velocities(ids, vel)
+        r.step()
+
+    def read_poses():
+        x = r.get_poses()
+        for k in range(n):
+            peers[k].pose = (float(x[0, k]), float(x[1, k]), float(x[2, k]))
+
+    # Placement: from where rps left them into their start cells.
+    for k in range(n):
+        controllers[k].park_heading = slot_heading(arena, sim.poses[k], slots[k])
+    targets = list(sim.poses)
+    t = 0.0
+    read_poses()
+    while not all(arena.arrived(peers[k].pose, targets[k]) for k in range(n)):
+        if t >= arena.timeout:
+            raise ExperimentError(f"placement: the robots did not reach their start cells in "
+                                  f"{arena.timeout} s")
+        drive(targets, slots, t)
+        t += arena.period
+        read_poses()
+    placement_s = t
+    log(f"firefleet: placed in {placement_s:.1f} s; the episode starts")
+
+    # The episode: one lattice step per move, driven until every robot has arrived.
+    episode_s, timeouts, steps = 0.0, 0, 0
+    while not sim.done():
+        sim.sense(policy.needs_interval_memory)
+        sim.commit(sim.choose(policy))
+        targets = [sim.target(k) for k in range(n)]
+        for k in range(n):
+            peers[k].goal_cell = targets[k]
+            peers[k].origin = peers[k].pose[:2]
+        slot_of = slot_goals(arena, peers)
+        slots = [slot_of[k] for k in range(n)]
+        for k in range(n):
+            controllers[k].park_heading = slot_heading(arena, targets[k], slots[k])
+        t = 0.0
+        while True:
+            arrived = [arena.arrived(peers[k].pose, targets[k]) for k in range(n)]
+            if all(arrived) or t >= arena.timeout:
+                break
+            drive(targets, slots, t)
+            t += arena.period
+            read_poses()
+        if not all(arrived):
+            timeouts += 1
+            log(f"firefleet: lattice step {steps} timed out after {t:.1f} s")
+        final = [targets[k] if arrived[k] else arena.cell_of(peers[k].pose) for k in range(n)]
+        sim.apply(final)
+        episode_s += t
+        steps += 1
+        if view is not None:
+            view.update(sim.forest, sim.tau)
+    r.debug()
+    errors = r._errors
+    out = sim.result()
+    out.update({
+        "policy": exp["policy"],
+        "robots_too_close": int(errors.get("robots_too_close", 0)),
+        "robots_outside_boundaries": int(errors.get("robots_outside_boundaries", 0)),
+        "exceeded_actuator_limits": int(errors.get("exceeded_actuator_limits", 0)),
+        "iterations": int(r._iteration),
+        "sim_time_s": r._iteration * r.TIME_STEP,
+        "placement_time_s": placement_s,
+        "episode_time_s": episode_s,
+        "arrival_timeouts": timeouts,
+        "lattice_steps": steps,
+        "infeasible_qp": sum(c.filter.infeasible for c in controllers),
+    })
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--experiment", default=os.path.join(
+        os.path.dirname(os.path.abspath(__file__)), "experiment.json"),
+        help="the experiment file (default: experiment.json beside this script)")
+    parser.add_argument("--no-figure", action="store_true", help="no window (tests)")
+    parser.add_argument("--fast", action="store_true",
+                        help="do not throttle the simulation to real time (tests)")
+    args = parser.parse_args(argv)
+    started = time.monotonic()
+    try:
+        exp = load_experiment(args.experiment)
+        result = run_robotarium(exp, show_figure=not args.no_figure, real_time=not args.fast)
+    except (ExperimentError, ValueError, OSError) as e:
+        print(f"main.py: {e}", file=sys.stderr)
+        return 1
+    result["wall_s"] = time.monotonic() - started
+    sys.stdout.flush()
+    print(json.dumps(result, sort_keys=True), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
