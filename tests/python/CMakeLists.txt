@@ -6,6 +6,7 @@ set(python_tests
   api_test
   digest_test
   model_test
+  robotarium_export_test
   torch_example_test
   vec_env_test
 )
