@@ -1470,9 +1470,9 @@ class ForestView:
                   markeredgecolor="b", markeredgewidth=2, zorder=1)
         axes.text(sx, sy - 0.6 * arena.cell, "station", color="b", fontsize=7,
                   horizontalalignment="center", verticalalignment="top", zorder=1)
-        x0, y1 = arena.cell_centre((-0.5, side + 1.5))
-        self.label = axes.text(x0, y1 + 0.02, "", fontsize=9, verticalalignment="bottom",
-                               zorder=3)
+        # The episode's clock and score on the free floor left of the frame.
+        self.label = axes.text(arena.x_min + 0.05, arena.y_max - 0.05, "", fontsize=10,
+                               verticalalignment="top", family="monospace", zorder=3)
 
     def update(self, forest, tau):
         side = self.side
@@ -1482,15 +1482,20 @@ class ForestView:
                 self.rgba[y * (side + 2) + x] = self.COLOURS[forest.cells[row * side + col]]
         self.mesh.set_facecolor(self.rgba)
         f = forest.healthy / (side * side)
-        self.label.set_text(f"tau {tau}   t {forest.t}   f {f:.2f}   burning {len(forest.burning)}")
+        self.label.set_text(f"tau     {tau}\nt       {forest.t}\nf       {f:.2f}\n"
+                            f"burning {len(forest.burning)}")
 
 
 def log(*args):
     print(*args, file=sys.stderr, flush=True)
 
 
-def run_robotarium(exp, show_figure, real_time):
-    """Plays the experiment inside rps; returns the result dict (the JSON line)."""
+def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
+    """Plays the experiment inside rps; returns the result dict (the JSON line).
+
+    With show_figure and `snapshot`, the figure is saved to that file (PNG) after lattice step
+    `snapshot_step` (or at the end, if the episode is shorter).
+    """
     import rps.robotarium  # only the replay needs rps (the world port is usable without it)
 
     world, seed = exp["world"], int(exp["seed"])
@@ -1583,6 +1588,11 @@ def run_robotarium(exp, show_figure, real_time):
         steps += 1
         if view is not None:
             view.update(sim.forest, sim.tau)
+            if snapshot and steps == snapshot_step:
+                r._fig.savefig(snapshot)
+                snapshot = None
+    if view is not None and snapshot:
+        r._fig.savefig(snapshot)
     r.debug()
     errors = r._errors
     out = sim.result()
@@ -1610,11 +1620,15 @@ def main(argv=None):
     parser.add_argument("--no-figure", action="store_true", help="no window (tests)")
     parser.add_argument("--fast", action="store_true",
                         help="do not throttle the simulation to real time (tests)")
+    parser.add_argument("--snapshot", metavar="FILE",
+                        help="save the figure (PNG) after lattice step --snapshot-step")
+    parser.add_argument("--snapshot-step", type=int, default=0, metavar="K")
     args = parser.parse_args(argv)
     started = time.monotonic()
     try:
         exp = load_experiment(args.experiment)
-        result = run_robotarium(exp, show_figure=not args.no_figure, real_time=not args.fast)
+        result = run_robotarium(exp, show_figure=not args.no_figure, real_time=not args.fast,
+                                snapshot=args.snapshot, snapshot_step=args.snapshot_step)
     except (ExperimentError, ValueError, OSError) as e:
         print(f"main.py: {e}", file=sys.stderr)
         return 1
