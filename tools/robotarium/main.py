@@ -478,9 +478,10 @@ def fnv1a64(data):
 
 
 class QModel:
-    """A trained Q-network (.ffm, docs/model_format.md): layout, camera, rule and float32 layers.
+    """A trained Q-network (.ffm, docs/model_format.md): layout, camera, rule and its layers.
 
-    weights[l] is W_l (n_{l+1} x n_l), biases[l] is b_l (n_{l+1} x 1), both float32.
+    weights[l] is W_l (n_{l+1} x n_l), biases[l] is b_l (n_{l+1} x 1): the file's float32
+    values, held as float64 (exactly). The forward pass accumulates in float64 (see forward).
     """
 
     def __init__(self, path):
@@ -558,17 +559,24 @@ class QModel:
             offset += n_in * n_out
             b = params[offset:offset + n_out].reshape(n_out, 1)
             offset += n_out
-            self.weights.append(np.ascontiguousarray(w, dtype=np.float32))
-            self.biases.append(b.astype(np.float32))
+            self.weights.append(np.ascontiguousarray(w, dtype=np.float64))
+            self.biases.append(b.astype(np.float64))
 
     def forward(self, x):
-        """Q-values (9 x batch, float32) of the features x (n_0 x batch, float32)."""
-        a = x
+        """Q-values (9 x batch, float64) of the features x (n_0 x batch, float32 values).
+
+        The C++ runs Eigen's float32 products; numpy's float32 products sum in another order,
+        and the two disagree on near-ties (measured: default model, 10 agents, seed 51: a top-2
+        gap of 5.3e-6 flipped, one digest in 100 differed). The network's exact value (float64
+        over the same float32 weights and features) carries only Eigen's own rounding error:
+        400 + 400 episodes (default and robotarium models) gave sim's digest every time.
+        """
+        a = x.astype(np.float64)
         last = len(self.weights) - 1
         for l, (w, b) in enumerate(zip(self.weights, self.biases)):
             a = w @ a + b
             if l < last:
-                np.maximum(a, np.float32(0.0), out=a)
+                np.maximum(a, 0.0, out=a)
         return a
 
 
@@ -773,7 +781,6 @@ class Simulation:
     def sense(self, interval_memory):
         """Every agent's observation of this step (camera, alert, nearest beacon, memories)."""
         beacons = list(enumerate(self.poses))
-        memory_step = interval_memory and self.tau % self.u_limit != 0
         self.obs = []
         for k, p in enumerate(self.poses):
             o = Observation()
@@ -789,8 +796,6 @@ class Simulation:
             o.allowed = allowed_mask(p, self.frame)
             heard = beacons if interval_memory else None
             self.brains[k].sense(o, heard)
-            if interval_memory and not memory_step:
-                pass  # the brain cleared its memory at the interval's start
             self.obs.append(o)
         return self.obs
 
@@ -1522,8 +1527,9 @@ def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
     r = rps.robotarium.Robotarium(number_of_robots=n, show_figure=show_figure,
                                   initial_conditions=initial, sim_in_real_time=real_time)
     view = None
-    if show_figure:
-        view = ForestView(r._axes_handle, arena, sim.station)
+    axes = getattr(r, "_axes_handle", None)  # rps's axes (absent on a figure-less testbed)
+    if show_figure and axes is not None:
+        view = ForestView(axes, arena, sim.station)
         view.update(sim.forest, sim.tau)
     ids = np.arange(n)
 
@@ -1594,15 +1600,16 @@ def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
     if view is not None and snapshot:
         r._fig.savefig(snapshot)
     r.debug()
-    errors = r._errors
+    errors = getattr(r, "_errors", {})
+    iterations = int(getattr(r, "_iteration", 0))
     out = sim.result()
     out.update({
         "policy": exp["policy"],
         "robots_too_close": int(errors.get("robots_too_close", 0)),
         "robots_outside_boundaries": int(errors.get("robots_outside_boundaries", 0)),
         "exceeded_actuator_limits": int(errors.get("exceeded_actuator_limits", 0)),
-        "iterations": int(r._iteration),
-        "sim_time_s": r._iteration * r.TIME_STEP,
+        "iterations": iterations,
+        "sim_time_s": iterations * r.TIME_STEP,
         "placement_time_s": placement_s,
         "episode_time_s": episode_s,
         "arrival_timeouts": timeouts,
