@@ -59,7 +59,8 @@ WORLD_CASES = [
     ("capacity 10, station", {"capacity": 10, "refill": "station"}, range(12)),
     ("capacity 10, legacy", {"capacity": 10, "refill": "legacy"}, range(12)),
     ("capacity 3, never", {"capacity": 3, "refill": "never", "station": (20, 30)}, range(12)),
-    ("madqn default model", {"policy": "madqn"}, range(8)),
+    # Seed 51 has a near-tie (top-2 Q gap 5.3e-6) that float32 numpy sums decide otherwise.
+    ("madqn default model", {"policy": "madqn"}, [*range(6), 51]),
     ("madqn default, capacity 10 legacy", {"policy": "madqn", "capacity": 10,
                                            "refill": "legacy"}, range(6)),
     ("madqn robotarium model", dict(HARDWARE, policy="madqn",

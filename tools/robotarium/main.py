@@ -569,7 +569,8 @@ class QModel:
         and the two disagree on near-ties (measured: default model, 10 agents, seed 51: a top-2
         gap of 5.3e-6 flipped, one digest in 100 differed). The network's exact value (float64
         over the same float32 weights and features) carries only Eigen's own rounding error:
-        400 + 400 episodes (default and robotarium models) gave sim's digest every time.
+        seeds 0-199 of the default model (unlimited and capacity 10) and of the robotarium model
+        in the hardware configuration gave sim's digest every time, seed 51 included.
         """
         a = x.astype(np.float64)
         last = len(self.weights) - 1
