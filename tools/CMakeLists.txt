@@ -5,6 +5,15 @@ add_subdirectory(viz)
 add_library(firefleet_tools_common INTERFACE)
 target_link_libraries(firefleet_tools_common INTERFACE firefleet_cli)
 
+# tools/robotarium/main.py, the exported Robotarium experiment, compiled into `firefleet
+# robotarium export` (an installed binary needs no source tree to write it).
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/robotarium_main_py.cc
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/robotarium/main.py
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/robotarium_main_py.cc -DNAME=kRobotariumMainPy
+          -DNAMESPACE=firefleet::tools -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/robotarium/main.py ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "embedding tools/robotarium/main.py")
 add_executable(firefleet
   eval_command.cc
   main.cc
@@ -13,6 +22,8 @@ add_executable(firefleet
   render_command.cc
   robots_eval_command.cc
   robots_options.cc
+  robotarium_command.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/robotarium_main_py.cc
   sim_command.cc
   table2_command.cc
   train_command.cc

@@ -21,5 +21,6 @@ int RunBridge(int argc, char** argv);
 int RunTrain(int argc, char** argv);
 int RunRobotsEval(int argc, char** argv);
 int RunOccupancy(int argc, char** argv);
+int RunRobotarium(int argc, char** argv);
 
 }  // namespace firefleet::tools

@@ -38,13 +38,15 @@ constexpr Command kCommands[] = {
     {"robots-eval", "tracked episodes: step times, distance, separation", firefleet::tools::RunRobotsEval},
     {"occupancy", "how often agents share a cell or leave a window (in-process)",
      firefleet::tools::RunOccupancy},
+    {"robotarium", "export the episode as a Robotarium experiment (main.py + data)",
+     firefleet::tools::RunRobotarium},
 };
 
 void PrintUsage(std::FILE* out) {
   std::fprintf(out,
                "usage: firefleet <command> [options]   (firefleet <command> --help for more)\n\n"
                "commands:\n");
-  for (const Command& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  for (const Command& c : kCommands) std::fprintf(out, "  %-11s %s\n", c.name, c.summary);
 }
 
 }  // namespace
