@@ -7,6 +7,7 @@ set(python_tests
   digest_test
   model_test
   robotarium_export_test
+  robotarium_launch_test
   robotarium_test
   torch_example_test
   vec_env_test

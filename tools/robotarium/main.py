@@ -7,7 +7,7 @@ this file into DIR beside `experiment.json` (and, for madqn, `model.ffm`); then
 
 replays the episode of `firefleet sim` with the same options inside an unmodified
 `rps.robotarium.Robotarium`: the lattice forest, the agents' brains (approach rule, heuristic or
-the MADQN network in float32), the slot rule, the unicycle controller and the barrier
+the MADQN network: float32 weights, float64 sums), the slot rule, the unicycle controller and the barrier
 certificate are ports of firefleet's C++ core (runtime/core/{rng.h, forest.cc, world.cc,
 agent.cc, simulator.cc}, runtime/core/learning/{features.cc, madqn_policy.cc, model_file.cc,
 mlp.cc}, runtime/core/robots/{arena.cc, fleet.cc, vehicle.cc, qp.cc, tracked_episode.cc}). rps
@@ -702,7 +702,7 @@ class HeuristicPolicy:
 
 
 class MadqnPolicy:
-    """Greedy moves of the shared Q-network: one batched float32 forward pass per step."""
+    """Greedy moves of the shared Q-network: one batched forward pass per step (float64 sums)."""
 
     def __init__(self, model):
         self.model = model

@@ -1,0 +1,117 @@
+"""The tracked hardware launch judged as an outside check judges it: every `firefleet/robot/pose`
+sample the robots publish (read with `firefleet topic echo`) goes, control step by control
+step, to the Robotarium simulator's own `ARobotarium._validate` (rps 2.1.0 from
+../shared/thirdparty/); it must find no error, and the launch's digest must be `sim`'s.
+
+Each launch runs inside a private network namespace (tests/dds/in_netns.sh) on its own DDS
+domain (160-163).
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import BIN, cli
+
+ROOT = os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "../.."))
+RPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "thirdparty", "robotarium_python_simulator"))
+if not os.path.isdir(os.path.join(RPS, "rps")):
+    pytest.skip(f"the Robotarium simulator is not at {RPS} (../shared/thirdparty of the checkout)",
+                allow_module_level=True)
+for needed in ("matplotlib", "cvxopt"):
+    try:
+        __import__(needed)
+    except ImportError:
+        pytest.skip(f"rps needs {needed} (apt-get install python3-{needed})", allow_module_level=True)
+if not os.path.exists(os.path.join(BIN, "fire_server")):
+    pytest.skip("built without DDS (no fire_server)", allow_module_level=True)
+sys.path.insert(0, RPS)
+os.environ.setdefault("MPLBACKEND", "Agg")
+from rps.robotarium_abc import ARobotarium  # noqa: E402
+
+AGENTS = 4
+HARDWARE = ["--agents", str(AGENTS), "--forest", "10", "--fires", "2", "--u-limit", "2",
+            "--starts", "uniform"]
+MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
+
+# Echo the pose topic, then the launch; the echo stops a second after the launch has ended.
+_SCRIPT = """
+"$1" topic echo firefleet/robot/pose --domain "$2" --duration 240 > "$3" 2>/dev/null &
+echo_pid=$!
+sleep 1.5
+shift 3
+"$@"
+status=$?
+sleep 1
+kill $echo_pid 2>/dev/null
+wait $echo_pid 2>/dev/null
+exit $status
+"""
+
+
+class _Judge(ARobotarium):
+    """rps's validity check on the poses and velocities of the samples."""
+
+    def get_poses(self):
+        return self._poses
+
+    def initialize(self, initial_conditions):
+        pass
+
+    def step(self):
+        pass
+
+    def debug(self):
+        pass
+
+
+def _judge(samples_path):
+    steps = {}
+    with open(samples_path) as f:
+        for line in f:
+            s = json.loads(line)
+            steps.setdefault((s["episode"], s["step"]), {})[s["agent_id"]] = s
+    judge = _Judge(number_of_robots=AGENTS)
+    judge.initializing = False
+    errors = {}
+    complete = 0
+    for key in sorted(steps):
+        group = steps[key]
+        if len(group) < AGENTS:  # best effort: a sample the echo missed
+            continue
+        complete += 1
+        ordered = [group[k] for k in range(AGENTS)]
+        judge._poses = np.array([[s["x"] for s in ordered], [s["y"] for s in ordered],
+                                 [s["theta"] for s in ordered]])
+        judge._velocities = np.array([[s["v"] for s in ordered], [s["omega"] for s in ordered]])
+        errors = judge._validate(errors)
+    return len(steps), complete, errors
+
+
+@pytest.mark.parametrize("policy, seed, domain", [
+    ("heuristic", 1, 160), ("heuristic", 2, 161), ("madqn", 1, 162), ("madqn", 2, 163)])
+def test_rps_finds_no_error_on_the_poses_of_a_tracked_launch(tmp_path, policy, seed, domain):
+    world = [*HARDWARE, "--policy", policy, "--model", MODEL, "--seed", str(seed)]
+    samples = tmp_path / "poses.jsonl"
+    result = tmp_path / "launch.json"
+    exe = os.path.join(BIN, "firefleet")
+    launch = [exe, "launch", *world, "--arena", os.path.join(ROOT, "deploy", "arenas", "robotarium.ini"),
+              "--vehicle", "unicycle", "--time-scale", "20", "--domain", str(domain), "--quiet",
+              "--json", str(result)]
+    run = subprocess.run(["sh", os.path.join(ROOT, "tests", "dds", "in_netns.sh"), "sh", "-c", _SCRIPT,
+                          "sh", exe, str(domain), str(samples), *launch],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    doc = json.loads(result.read_text())
+    assert doc["forest_digest"] == cli("sim", *world)["forest_digest"]
+    seen, complete, errors = _judge(samples)
+    # The launch's own counters (firefleet's, over every control step) say the same as rps.
+    assert doc["collisions"] == doc["boundary_violations"] == doc["actuator_violations"] == 0
+    assert errors == {}, errors
+    # The echo (best effort, like the pose topic) saw most control steps of all four robots:
+    # 77-100 % in the runs measured.
+    assert complete >= 0.5 * doc["checked_control_steps"], (seen, complete, doc["checked_control_steps"])
