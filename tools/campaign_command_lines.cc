@@ -40,17 +40,7 @@ CellCommandLines MakeCellCommandLines(const cli::CommonOptions& world,
   station.events = events_file("base_station");
 
   for (int k = 0; k < config.agents; ++k) {
-    cli::UavAgentCommandLine a;
-    a.id = k;
-    a.agents = config.agents;
-    a.policy = world.policy;
-    a.model = world.model;
-    a.capacity = config.capacity;
-    a.u_limit = config.u_limit;
-    a.refill = world.refill;
-    a.forest = config.forest.height;
-    a.station_x = world.station_x;
-    a.station_y = world.station_y;
+    cli::UavAgentCommandLine a = cli::AgentCommandLine(server.world, k);
     a.radio = s.radio;
     a.beacon_wait_ms = s.beacon_wait_ms;
     a.peer_timeout_ms = 12000;

@@ -37,7 +37,7 @@ struct CellCommandLines {
 core::WorldConfig CellWorld(const cli::CommonOptions& world, int capacity);
 
 // Every process of the cell gets the whole world of `world` (forest, fires, agents, policy,
-// capacity, refill, p_spread, beta, delta_beta, u_limit, station, t_limit, starts) and
+// capacity, refill, p_spread, beta, delta_beta, u_limit, station, t_limit, starts, bounds) and
 // `settings.seed`; `world` is the campaign's, after FinishWorldOptions.
 CellCommandLines MakeCellCommandLines(const cli::CommonOptions& world,
                                       const CellProcessSettings& settings);

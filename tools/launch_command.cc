@@ -366,14 +366,7 @@ int RunLaunch(int argc, char** argv) {
                  {.log = work + "/base_station.log"},
                  station_policy});
     for (int k = 0; k < agents; ++k) {
-      cli::UavAgentCommandLine a;
-      a.id = k;
-      a.agents = agents;
-      a.policy = o.policy;
-      a.model = o.model;
-      a.capacity = o.world.capacity;
-      a.u_limit = o.world.u_limit;
-      a.refill = o.refill;
+      cli::UavAgentCommandLine a = cli::AgentCommandLine(o, k);
       a.radio = l.radio;
       a.beacon_wait_ms = beacon_wait;
       a.resend_ms = resend;
@@ -382,9 +375,6 @@ int RunLaunch(int argc, char** argv) {
       a.join_timeout_ms = l.join_timeout_ms;
       a.vehicle = l.vehicle;
       if (tracked) a.arena = l.arena;
-      a.forest = o.world.forest.height;
-      a.station_x = o.world.station.x;
-      a.station_y = o.world.station.y;
       a.time_scale = l.time_scale;
       a.pose_noise = l.pose_noise;
       a.heading_noise = l.heading_noise;

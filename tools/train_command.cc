@@ -76,6 +76,8 @@ int RunTrain(int argc, char** argv) {
       ("u-limit", po::value<int>(), "agent steps per model update (training and validation)")
       ("starts", po::value<std::string>(),
        "agent starts of training and validation episodes: reference | uniform")
+      ("bounds", po::value<std::string>(),
+       "where agents of training and validation episodes may go: none | rim | forest")
       ("t-limit", po::value<int>(), "model updates per training episode")
       ("lr", po::value<float>(), "Adam learning rate")
       ("gamma", po::value<float>(), "discount")
@@ -145,6 +147,7 @@ int RunTrain(int argc, char** argv) {
                            starts, "' (training takes reference or uniform)");
     c.start_mode = core::ParseStartMode(starts);
   }
+  if (vm.count("bounds")) c.bounds = core::ParseBounds(vm["bounds"].as<std::string>());
   if (vm.count("episodes")) c.episodes = vm["episodes"].as<int>();
   if (vm.count("runs")) c.runs = vm["runs"].as<int>();
   if (vm.count("seed")) {

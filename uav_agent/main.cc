@@ -41,6 +41,7 @@ int Main(int argc, char** argv) {
   o.capacity = c.capacity;
   o.u_limit = c.u_limit;
   o.refill = firefleet::core::ParseRefillMode(c.refill);
+  o.bounds = firefleet::core::ParseBounds(c.bounds);
   o.radio = firefleet::dds::ParseRadio(c.radio);
   o.beacon_wait_ms = c.beacon_wait_ms;
   o.peer_timeout_ms = c.peer_timeout_ms;

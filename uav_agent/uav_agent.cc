@@ -610,7 +610,8 @@ struct UavAgent::Impl {
     if (!in_episode || cam.episode() != episode) {
       in_episode = true;
       episode = cam.episode();
-      brain.emplace(options.id, options.capacity, options.refill, options.u_limit);
+      brain.emplace(options.id, options.capacity, options.refill, options.u_limit,
+                    core::AllowedFrame(options.bounds, options.forest_side, options.forest_side));
       refill.Reset();
       peers.StartEpisode(episode, now);
       snapshots.Clear();
@@ -732,6 +733,9 @@ UavAgent::UavAgent(const UavAgentOptions& options) {
                          options.agents, "), got ", options.id);
   FIREFLEET_THROW_UNLESS(options.capacity >= 0, "--capacity must be >= 0, got ", options.capacity);
   FIREFLEET_THROW_UNLESS(options.u_limit >= 1, "--u-limit must be >= 1, got ", options.u_limit);
+  FIREFLEET_THROW_UNLESS(options.bounds == core::Bounds::kNone || options.forest_side >= 1,
+                         "--bounds ", core::BoundsName(options.bounds),
+                         " needs the world's --forest (>= 1), got ", options.forest_side);
   FIREFLEET_THROW_UNLESS(options.beacon_wait_ms >= 0 && options.peer_timeout_ms >= 0 &&
                              options.refill_wait_ms >= 0 && options.resend_ms >= 1 &&
                              options.join_timeout_ms >= 0 && options.idle_timeout_ms >= 0,

@@ -24,6 +24,9 @@ struct UavAgentOptions {
   // treated trees starts over. Must match fire_server's --u-limit.
   int u_limit = core::kDefaultULimit;
   core::RefillMode refill = core::RefillMode::kStation;
+  // Where the agent may go (the world's --bounds, placed by forest_side): the brain keeps every
+  // move in core::AllowedFrame(bounds, forest_side, forest_side). Must match fire_server's.
+  core::Bounds bounds = core::Bounds::kNone;
   std::string policy = "heuristic";  // heuristic | madqn
   std::string model;           // madqn model file; empty = shipped default
   int camera_h = 3;

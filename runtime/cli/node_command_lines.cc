@@ -111,7 +111,8 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
 
 bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
   const auto fields = [](const UavAgentCommandLine& x) {
-    return std::tie(x.id, x.agents, x.policy, x.model, x.capacity, x.u_limit, x.refill, x.radio,
+    return std::tie(x.id, x.agents, x.policy, x.model, x.capacity, x.u_limit, x.refill, x.bounds,
+                    x.radio,
                     x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.resend_ms,
                     x.join_timeout_ms, x.idle_timeout_ms, x.verbose, x.vehicle, x.arena,
                     x.forest, x.station_x, x.station_y, x.time_scale, x.pose_wait_ms,
@@ -134,6 +135,9 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
       ("u-limit", po::value(&o.u_limit)->default_value(d.u_limit),
        "agent steps per model update (the world's; must match fire_server --u-limit)")
       ("refill", po::value(&o.refill)->default_value(d.refill), "station | never | legacy")
+      ("bounds", po::value(&o.bounds)->default_value(d.bounds),
+       "where this agent may go: none | rim | forest (the world's; must match fire_server "
+       "--bounds, with --forest)")
       ("radio", po::value(&o.radio)->default_value(d.radio),
        "relay: peers' beacons arrive in fire_server's radio frame (fire_server --radio relay); "
        "fused: the frame comes with the camera image in one sample and no beacon is sent "
@@ -182,6 +186,23 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
   dds::AddDdsOptions(desc, o.dds);
 }
 
+UavAgentCommandLine AgentCommandLine(const CommonOptions& world, int id) {
+  const core::WorldConfig& w = world.world;
+  UavAgentCommandLine a;
+  a.id = id;
+  a.agents = w.agents;
+  a.policy = world.policy;
+  a.model = world.model;
+  a.capacity = w.capacity;
+  a.u_limit = w.u_limit;
+  a.refill = world.refill;
+  a.bounds = world.bounds;
+  a.forest = w.forest.height;
+  a.station_x = world.station_x;
+  a.station_y = world.station_y;
+  return a;
+}
+
 std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
   std::vector<std::string> a = {
       "--id",           std::to_string(x.id),
@@ -190,6 +211,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
       "--capacity",     std::to_string(x.capacity),
       "--u-limit",      std::to_string(x.u_limit),
       "--refill",       x.refill,
+      "--bounds",       x.bounds,
       "--radio",        x.radio,
       "--beacon-wait",  std::to_string(x.beacon_wait_ms),
       "--peer-timeout", std::to_string(x.peer_timeout_ms),

@@ -51,6 +51,7 @@ struct UavAgentCommandLine {
   int capacity = 0;                  // retardant capacity d (0 = unlimited)
   int u_limit = core::kDefaultULimit;
   std::string refill = "station";  // station | never | legacy
+  std::string bounds = "none";     // none | rim | forest (the world's --bounds)
   std::string radio = "fused";     // fused | relay | direct
   int beacon_wait_ms = 500;
   int peer_timeout_ms = 2000;
@@ -90,6 +91,11 @@ struct BaseStationCommandLine {
 
   bool operator==(const BaseStationCommandLine& other) const;
 };
+
+// The world side of agent `id`'s command line, from the world options fire_server runs
+// (`world` after FinishWorldOptions): agents, policy, model, capacity, u_limit, refill, bounds,
+// forest and station. The rest keeps its defaults.
+UavAgentCommandLine AgentCommandLine(const CommonOptions& world, int id);
 
 // The node's whole option table (its main's), bound to `out`; defaults are the struct's.
 void AddOptions(po::options_description& desc, FireServerCommandLine& out);

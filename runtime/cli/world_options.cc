@@ -40,6 +40,9 @@ void AddWorldOptions(po::options_description& desc, CommonOptions& o) {
       ("starts", po::value(&o.starts)->default_value("reference"),
        "agent starts: reference (SPEC, for 50 x 50) | uniform (on the forest) | FILE of 'x y' "
        "lines (agent frame, one per agent)")
+      ("bounds", po::value(&o.bounds)->default_value("none"),
+       "where agents may go: none (anywhere, SPEC) | rim (the forest and its one-cell rim) | "
+       "forest (the forest cells); a move that would leave is replaced by the best allowed one")
       ("seed", po::value(&o.seed)->default_value(0), "world seed S")
       ("json", po::value(&o.json), "write the result as JSON to FILE ('-' = stdout)");
   // clang-format on
@@ -52,7 +55,7 @@ auto CommandLineFields(const CommonOptions& o) {
   const core::WorldConfig& w = o.world;
   return std::tie(w.forest.height, w.fires, w.agents, o.policy, o.model, w.capacity, o.refill,
                   w.forest.p_spread, w.forest.beta, w.forest.delta_beta, w.u_limit, o.station_x,
-                  o.station_y, w.t_limit, o.starts, o.seed, o.json);
+                  o.station_y, w.t_limit, o.starts, o.bounds, o.seed, o.json);
 }
 
 }  // namespace
@@ -83,6 +86,7 @@ std::vector<std::string> ToArgs(const CommonOptions& o) {
                                 "--station-y",  std::to_string(o.station_y),
                                 "--t-limit",    std::to_string(w.t_limit),
                                 "--starts",     o.starts,
+                                "--bounds",     o.bounds,
                                 "--seed",       std::to_string(o.seed)};
   if (!o.model.empty()) a.insert(a.end(), {"--model", o.model});
   if (!o.json.empty()) a.insert(a.end(), {"--json", o.json});
@@ -241,6 +245,7 @@ void FinishWorldOptions(CommonOptions& o) {
   w.forest.width = w.forest.height;
   FIREFLEET_THROW_UNLESS(o.seed >= 0, "--seed must be >= 0, got ", o.seed);
   w.refill = core::ParseRefillMode(o.refill);
+  w.bounds = core::ParseBounds(o.bounds);
   w.station = {o.station_x, o.station_y};
   FIREFLEET_THROW_UNLESS(o.policy == "none" || o.policy == "heuristic" || o.policy == "madqn",
                          "unknown --policy '", o.policy, "' (expected none, heuristic or madqn)");
@@ -318,7 +323,7 @@ nlohmann::json WorldToJson(const CommonOptions& o) {
           {"p_spread", w.forest.p_spread}, {"beta", w.forest.beta},
           {"delta_beta", w.forest.delta_beta}, {"u_limit", w.u_limit},
           {"station", {w.station.x, w.station.y}}, {"t_limit", w.t_limit},
-          {"starts", o.starts}, {"seed", o.seed}};
+          {"starts", o.starts}, {"bounds", core::BoundsName(w.bounds)}, {"seed", o.seed}};
   if (!o.model.empty()) j["model"] = o.model;
   return j;
 }

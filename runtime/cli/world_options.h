@@ -29,6 +29,7 @@ struct CommonOptions {
   int station_x = 5;
   int station_y = 5;
   std::string starts = "reference";  // reference | uniform | FILE of "x y" lines
+  std::string bounds = "none";       // none | rim | forest (core::Bounds)
 };
 
 // Equal when every field the command line sets is equal (world.forest.height, not .width, which
@@ -36,8 +37,8 @@ struct CommonOptions {
 bool operator==(const CommonOptions& a, const CommonOptions& b);
 
 // Adds --forest --fires --agents --policy --model --capacity --refill --p-spread --beta
-// --delta-beta --u-limit --station-x --station-y --t-limit --starts --seed --json, bound to
-// `out`.
+// --delta-beta --u-limit --station-x --station-y --t-limit --starts --bounds --seed --json,
+// bound to `out`.
 void AddWorldOptions(po::options_description& desc, CommonOptions& out);
 
 // The options of AddWorldOptions as argv words (every option written out, doubles exactly;

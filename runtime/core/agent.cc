@@ -383,8 +383,60 @@ RefillMode ParseRefillMode(const std::string& name) {
   FIREFLEET_THROW("unknown refill mode '", name, "' (expected station, never or legacy)");
 }
 
-AgentBrain::AgentBrain(int id, int capacity, RefillMode mode, int u_limit)
-    : id_(id), capacity_(capacity), mode_(mode), u_limit_(u_limit), tank_(capacity) {
+namespace {
+// Bounds and their option names, in one table for both directions.
+constexpr struct {
+  Bounds bounds;
+  const char* name;
+} kBoundsNames[] = {{Bounds::kNone, "none"}, {Bounds::kRim, "rim"}, {Bounds::kForest, "forest"}};
+}  // namespace
+
+const char* BoundsName(Bounds bounds) {
+  for (const auto& b : kBoundsNames) {
+    if (b.bounds == bounds) return b.name;
+  }
+  return "?";
+}
+
+Bounds ParseBounds(const std::string& name) {
+  for (const auto& b : kBoundsNames) {
+    if (name == b.name) return b.bounds;
+  }
+  FIREFLEET_THROW("unknown --bounds '", name, "' (expected none, rim or forest)");
+}
+
+Frame AllowedFrame(Bounds bounds, int height, int width) {
+  switch (bounds) {
+    case Bounds::kNone: break;
+    case Bounds::kRim: return {true, {0, 0}, {width + 1, height + 1}};
+    case Bounds::kForest: return {true, {1, 1}, {width, height}};
+  }
+  return {};
+}
+
+std::uint16_t AllowedMoves(const Frame& frame, Vec2i p) {
+  if (!frame.bounded) return kAllMovesMask;
+  std::uint16_t allowed = 0;
+  for (int m = 0; m < kNumMoves; ++m) {
+    if (frame.Contains(p + Delta(static_cast<Move>(m)))) allowed |= 1u << m;
+  }
+  return allowed;
+}
+
+Move BoundedMove(const Frame& frame, Vec2i p, Move m) {
+  const Vec2i t = p + Delta(m);
+  if (frame.Contains(t)) return m;
+  const Vec2i d = frame.Clamp(t) - p;
+  return MoveFromDelta(std::clamp(d.x, -1, 1), std::clamp(d.y, -1, 1));
+}
+
+AgentBrain::AgentBrain(int id, int capacity, RefillMode mode, int u_limit, Frame frame)
+    : id_(id),
+      capacity_(capacity),
+      mode_(mode),
+      u_limit_(u_limit),
+      frame_(frame),
+      tank_(capacity) {
   FIREFLEET_THROW_UNLESS(capacity >= 0, "capacity must be >= 0 (0 = unlimited), got ", capacity);
   FIREFLEET_THROW_UNLESS(u_limit >= 1, "u_limit must be >= 1, got ", u_limit);
 }
@@ -430,6 +482,7 @@ void AgentBrain::SenseInPlace(Observation& obs) {
   obs.memory = memory_;
   obs.tank = unlimited() ? -1 : tank_;
   obs.capacity = capacity_;
+  obs.allowed = AllowedMoves(frame_, obs.p);
 }
 
 bool CellSet::Contains(Vec2i c) const {
@@ -467,8 +520,8 @@ void CellSet::Grow() {
 Decision AgentBrain::Commit(const Observation& obs, Move move) {
   if (parked_ || needs_refill_) return {};  // hover / stay parked
   Decision dec;
-  dec.move = move;
-  const Vec2i d = Delta(move);
+  dec.move = BoundedMove(frame_, obs.p, move);
+  const Vec2i d = Delta(dec.move);
   if (obs.image.AtOffset(d.x, d.y) == Tree::kOnFire) {
     dec.drop = true;
     if (capacity_ == 0) return dec;

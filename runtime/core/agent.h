@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "runtime/core/forest.h"
@@ -48,6 +49,27 @@ struct Beacon {
   Vec2i p;
 };
 
+// Observation::allowed with every move allowed.
+inline constexpr std::uint16_t kAllMovesMask = (1u << kNumMoves) - 1;
+
+// Where agents may go (world option --bounds; docs/design.md), in the agent frame of SPEC §2:
+//   kNone   anywhere (SPEC §2: agents may leave the forest);
+//   kRim    x in [0, W + 1], y in [0, H + 1]: the forest and its one-cell rim (the frame the
+//           Robotarium lattice shows);
+//   kForest x in [1, W], y in [1, H]: the forest cells.
+enum class Bounds { kNone, kRim, kForest };
+const char* BoundsName(Bounds bounds);
+// Parses "none", "rim" or "forest"; throws firefleet::Error otherwise.
+Bounds ParseBounds(const std::string& name);
+// The allowed frame of `bounds` for a height x width forest (unbounded for kNone).
+Frame AllowedFrame(Bounds bounds, int height, int width);
+// Bit m set when p + Delta(m) lies in `frame` (kAllMovesMask when unbounded).
+std::uint16_t AllowedMoves(const Frame& frame, Vec2i p);
+// The move an agent at `p` makes instead of `m` to stay in `frame`: the target t = p + m is
+// clamped into the frame (t'), and the move is t' - p with each component clamped to [-1, 1].
+// `m` itself when its target is inside; from outside the frame, one step towards it.
+Move BoundedMove(const Frame& frame, Vec2i p, Move m);
+
 // Everything one agent knows when it decides at step tau.
 struct Observation {
   int id = 0;
@@ -70,6 +92,10 @@ struct Observation {
   // burning target with its bit set is already treated until the next update. Read by the MADQN
   // beacon-economy action rule; the features never use it.
   std::uint16_t treated = 0;
+  // Filled by AgentBrain::Sense: bit m set when the target p + Delta(m) of move m (index of
+  // geometry.h's order) lies in the allowed frame the brain was built with (--bounds); all nine
+  // bits when the world is unbounded. Read by the MADQN policy (disallowed moves get Q = -inf).
+  std::uint16_t allowed = kAllMovesMask;
 };
 
 // The nearest other agent (Euclidean; ties to the lower id), or nullopt if there is none.
@@ -261,8 +287,10 @@ inline constexpr int kDefaultULimit = 6;
 // uav_agent process.
 class AgentBrain {
  public:
-  // capacity 0 = unlimited; u_limit = agent steps per model update (the world's, SPEC §2).
-  AgentBrain(int id, int capacity, RefillMode mode, int u_limit = kDefaultULimit);
+  // capacity 0 = unlimited; u_limit = agent steps per model update (the world's, SPEC §2);
+  // frame = where the agent may go (AllowedFrame of the world's --bounds; default unbounded).
+  AgentBrain(int id, int capacity, RefillMode mode, int u_limit = kDefaultULimit,
+             Frame frame = {});
 
   int id() const { return id_; }
   bool memory() const { return memory_; }
@@ -272,8 +300,10 @@ class AgentBrain {
   // True when the agent waits at the station for a refill (station mode, tank empty).
   bool needs_refill() const { return needs_refill_; }
 
+  const Frame& frame() const { return frame_; }
+
   // Updates memory c from the image of `obs` (the image taken before moving) and returns obs
-  // with its `memory` field set.
+  // with its `memory`, tank and `allowed` fields set.
   Observation Sense(Observation obs);
   // Sense() plus the interval memory: when obs.tau >= 0, forgets the remembered cells at the
   // start of a model-update interval (tau % u_limit == 0), else remembers obs.p and every heard
@@ -289,8 +319,9 @@ class AgentBrain {
   // Cells remembered as treated in the current interval (agent frame), for tests.
   std::span<const Vec2i> treated_cells() const { return treated_.cells(); }
 
-  // Turns the policy's move into the step's decision: retardant, tank accounting and refill.
-  // `obs` is the one returned by Sense() this step.
+  // Turns the policy's move into the step's decision: first the move is kept in the frame
+  // (BoundedMove; the decision's move is the one executed), then retardant, tank accounting and
+  // refill. `obs` is the one returned by Sense() this step.
   Decision Commit(const Observation& obs, Move move);
 
   // Station mode: the base station granted a refill; the tank is full again.
@@ -301,6 +332,7 @@ class AgentBrain {
   int capacity_;
   RefillMode mode_;
   int u_limit_;
+  Frame frame_;
   CellSet treated_;  // cells stood on since the interval began
   int tank_;
   bool memory_ = false;

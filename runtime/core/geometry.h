@@ -66,6 +66,24 @@ constexpr Move MoveFromDelta(int dx, int dy) {
 
 constexpr int Index(Move m) { return static_cast<int>(m); }
 
+// A rectangle of lattice points in the agent frame, edges included (lo <= hi), or the whole
+// plane when `bounded` is false (the default).
+struct Frame {
+  bool bounded = false;
+  Vec2i lo;
+  Vec2i hi;
+
+  constexpr bool Contains(Vec2i p) const {
+    return !bounded || (p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y);
+  }
+  // The point of the frame nearest `p` (each coordinate clamped); `p` when unbounded.
+  constexpr Vec2i Clamp(Vec2i p) const {
+    if (!bounded) return p;
+    return {p.x < lo.x ? lo.x : (p.x > hi.x ? hi.x : p.x),
+            p.y < lo.y ? lo.y : (p.y > hi.y ? hi.y : p.y)};
+  }
+};
+
 std::string_view MoveName(Move m);
 
 }  // namespace firefleet::core

@@ -23,7 +23,10 @@ EpisodeResult ResultOf(const World& world, std::uint64_t seed) {
 Simulation::Simulation(const WorldConfig& config, std::uint64_t seed)
     : seed_(seed), world_(config, seed) {
   brains_.reserve(config.agents);
-  for (int k = 0; k < config.agents; ++k) brains_.emplace_back(k, config.capacity, config.refill, config.u_limit);
+  const Frame frame = config.AllowedFrame();
+  for (int k = 0; k < config.agents; ++k) {
+    brains_.emplace_back(k, config.capacity, config.refill, config.u_limit, frame);
+  }
   obs_.resize(config.agents);
   beacons_.resize(config.agents);
   decisions_.resize(config.agents);

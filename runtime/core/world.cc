@@ -33,6 +33,10 @@ std::vector<Cell> WorldConfig::InitialFire() const {
   return CenteredBlock(forest.height, forest.width, fires);
 }
 
+Frame WorldConfig::AllowedFrame() const {
+  return core::AllowedFrame(bounds, forest.height, forest.width);
+}
+
 Vec2i ReferenceStart(Rng& rng) {
   static constexpr int kCentres[3] = {8, 24, 40};
   Vec2i p;

@@ -37,11 +37,14 @@ struct WorldConfig {
   int t_max = 100000;              // hard safety cap on model updates (e.g. beta = 1)
   std::vector<Vec2i> starts;       // explicit initial agent positions; empty = drawn (start_mode)
   StartMode start_mode = StartMode::kReference;
+  Bounds bounds = Bounds::kNone;   // where the agents may go (AllowedFrame); kNone = SPEC §2
 
   // Throws firefleet::Error naming the first bad value.
   void Validate() const;
   // The initial fire cells this config describes.
   std::vector<Cell> InitialFire() const;
+  // The frame the agents' brains keep them in: AllowedFrame(bounds, height, width).
+  Frame AllowedFrame() const;
 };
 
 // Reference random start (SPEC §2): x and y each s + p, s uniform in {8, 24, 40}, p in {-8..8}.

@@ -172,6 +172,7 @@ std::string Describe(const TrainConfig& c) {
   if (c.start_mode != core::StartMode::kReference) {
     o << "starts = " << core::StartModeName(c.start_mode) << "\n";
   }
+  if (c.bounds != core::Bounds::kNone) o << "bounds = " << core::BoundsName(c.bounds) << "\n";
   o
     << "t_limit = " << c.t_limit << "\n"
     << "team_sizes = " << Join(c.team_sizes) << "\n"
@@ -398,6 +399,7 @@ class Run {
     wc.t_limit = config_.t_limit;
     wc.u_limit = config_.u_limit;
     wc.start_mode = config_.start_mode;
+    wc.bounds = config_.bounds;
     core::Simulation sim(wc, rng_());
     const int agents = wc.agents;
     const int f = features_;
@@ -457,15 +459,21 @@ class Run {
                            : core::HeuristicMove(obs[k]);
           } else {
             moves[k] = static_cast<core::Move>(
-                ChooseMove(config_.train_action_rule, obs[k], q.col(i).data()));
+                ChooseAllowedMove(config_.train_action_rule, obs[k], q.col(i).data()));
           }
-          const double r = TrainingReward(obs[k], moves[k], sim.world().forest());
-          reward_sum += r;
-          chains[k].Push(feature_span(k), core::Index(moves[k]), static_cast<float>(r));
         }
       }
+      // The brains keep every move in the world's frame (--bounds): the transitions store the
+      // executed move, with its reward, not the one asked for.
+      const std::vector<core::Decision>& decisions = sim.Commit(moves);
+      for (const int k : active) {
+        const core::Move executed = decisions[k].move;
+        const double r = TrainingReward(obs[k], executed, sim.world().forest());
+        reward_sum += r;
+        chains[k].Push(feature_span(k), core::Index(executed), static_cast<float>(r));
+      }
       const int healthy_before = sim.world().forest().healthy();
-      const bool updated = sim.Act(moves);
+      const bool updated = sim.Apply({});
       if (updated && config_.ignition_penalty > 0.0) {
         const int ignited = healthy_before - sim.world().forest().healthy();
         const auto r = static_cast<float>(-config_.ignition_penalty * ignited);
@@ -574,6 +582,7 @@ core::WorldConfig ValidationWorld(const TrainConfig& c, const ValidationCell& v)
   wc.refill = v.refill;
   wc.u_limit = c.u_limit;
   wc.start_mode = c.start_mode;
+  wc.bounds = c.bounds;
   return wc;
 }
 

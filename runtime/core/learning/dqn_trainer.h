@@ -39,6 +39,7 @@ struct TrainConfig {
   int t_limit = 100;                     // model updates per training episode
   int u_limit = 6;                       // agent steps per model update (training and validation)
   core::StartMode start_mode = core::StartMode::kReference;  // agent starts (ditto)
+  core::Bounds bounds = core::Bounds::kNone;  // where agents may go (ditto; world --bounds)
   std::vector<int> team_sizes = {10};    // each episode draws its team size uniformly from these
   std::vector<int> fire_sizes = {4};     // ... and its F x F initial fire from these
   std::vector<int> capacities = {0};     // ... and its tank capacity d (0 = unlimited)

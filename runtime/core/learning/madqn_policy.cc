@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 
 #include "runtime/core/check.h"
 #include "runtime/core/learning/float_env.h"
@@ -109,6 +110,15 @@ int ChooseMove(ActionRule rule, const core::Observation& obs, const float* q) {
   return best >= 0 ? best : argmax;
 }
 
+int ChooseAllowedMove(ActionRule rule, const core::Observation& obs, const float* q) {
+  if (obs.allowed == core::kAllMovesMask || obs.allowed == 0) return ChooseMove(rule, obs, q);
+  float masked[core::kNumMoves];
+  for (int m = 0; m < core::kNumMoves; ++m) {
+    masked[m] = (obs.allowed >> m & 1u) ? q[m] : -std::numeric_limits<float>::infinity();
+  }
+  return ChooseMove(rule, obs, masked);
+}
+
 MadqnPolicy::MadqnPolicy(std::shared_ptr<const QModel> model)
     : model_(std::move(model)), workspace_(model_->net, 128) {}
 
@@ -133,7 +143,7 @@ void MadqnPolicy::Act(std::span<const core::Observation> obs, std::span<core::Mo
   }
   const auto q = workspace_.output(n);
   for (int i = 0; i < n; ++i) {
-    out[i] = static_cast<core::Move>(ChooseMove(m.action_rule, obs[i], q.col(i).data()));
+    out[i] = static_cast<core::Move>(ChooseAllowedMove(m.action_rule, obs[i], q.col(i).data()));
   }
   last_batch_ = n;
 }

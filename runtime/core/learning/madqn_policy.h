@@ -19,9 +19,10 @@ class MadqnPolicy final : public core::Policy {
   std::string name() const override { return "madqn"; }
 
   // All observations of a step are packed into one feature matrix (features x n) and answered
-  // by one batched forward pass; each agent then takes its argmax move (ties to the lower
-  // index; the model's ActionRule may exclude moves first). Throws firefleet::Error when an image is not the model's camera size. Allocates only
-  // when n exceeds every earlier batch.
+  // by one batched forward pass; each agent then takes its argmax move over the moves its frame
+  // allows (ties to the lower index; the model's ActionRule may exclude moves first;
+  // ChooseAllowedMove). Throws firefleet::Error when an image is not the model's camera size.
+  // Allocates only when n exceeds every earlier batch.
   void Act(std::span<const core::Observation> obs, std::span<core::Move> out) override;
 
   // Q-values of the last Act() call, 9 x n (column i belongs to obs[i]).
@@ -72,5 +73,10 @@ std::uint32_t FireFirstAllows(const core::Observation& obs);
 // FireFirstAllows allows if there is one, else beacon-economy's steps over FireFirstAllows. When every move is
 // excluded, the argmax.
 int ChooseMove(ActionRule rule, const core::Observation& obs, const float* q);
+// ChooseMove over the moves the frame allows (obs.allowed, --bounds): the Q-values of the moves
+// whose target lies outside are -infinity before `rule` chooses, so it takes its best allowed
+// move. With every move allowed this is ChooseMove; with none (an agent outside the frame) it
+// is ChooseMove on the plain Q-values, and AgentBrain::Commit keeps the move in the frame.
+int ChooseAllowedMove(ActionRule rule, const core::Observation& obs, const float* q);
 
 }  // namespace firefleet::learning

@@ -22,6 +22,7 @@ DEFAULTS = {
     "t_limit": 0,  # end (truncate) after this many model updates; 0 = when no tree burns
     "t_max": 100000,  # hard cap on model updates (truncates), as the core's
     "starts": "reference",  # reference | uniform | a list of (x, y) start cells, one per agent
+    "bounds": "none",  # none | rim | forest: where agents may go (the CLI's --bounds)
     "camera": (3, 3),  # camera image h x w (odd)
     "features": "paper",  # observation layout: paper | extended | extended-tank
     "approach": "rule",  # agents with c = false: rule (SPEC's approach rule) | actions (yours)
@@ -30,6 +31,7 @@ DEFAULTS = {
 
 _CHOICES = {
     "refill": ("station", "never", "legacy"),
+    "bounds": ("none", "rim", "forest"),
     "features": ("paper", "extended", "extended-tank"),
     "approach": ("rule", "actions"),
 }

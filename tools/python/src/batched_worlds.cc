@@ -188,15 +188,16 @@ void BatchedWorlds::StepOne(int i, std::span<const std::int64_t> actions, const 
   for (int k = 0; k < agents; ++k) {
     const core::Observation& o = obs[k];
     const auto a = static_cast<core::Move>(actions[static_cast<size_t>(i) * agents + k]);
-    if (o.memory) {
-      s.moves[k] = a;
-      rewards[k] = static_cast<float>(core::Reward(o, a, forest));
-    } else {
-      s.moves[k] = options_.approach == Approach::kRule ? core::ApproachMove(o.p, o.q_fire) : a;
-      rewards[k] = 0.0f;
-    }
+    const bool own = o.memory || options_.approach == Approach::kActions;
+    s.moves[k] = own ? a : core::ApproachMove(o.p, o.q_fire);
   }
-  s.sim->Act(s.moves);
+  // The brains keep the moves in the world's frame (--bounds): the reward is the executed move's.
+  const std::vector<core::Decision>& decisions = s.sim->Commit(s.moves);
+  for (int k = 0; k < agents; ++k) {
+    const core::Observation& o = obs[k];
+    rewards[k] = o.memory ? static_cast<float>(core::Reward(o, decisions[k].move, forest)) : 0.0f;
+  }
+  s.sim->Apply({});
   Sense(s);
   s.ended_in_last_step = s.sim->Done();
   out.terminated[i] = 0;

@@ -67,6 +67,7 @@ EnvOptions OptionsFromDict(const py::dict& d) {
       w.starts.push_back({p.first, p.second});
     }
   }
+  w.bounds = core::ParseBounds(d["bounds"].cast<std::string>());
   const auto camera = d["camera"].cast<std::pair<int, int>>();
   w.camera_h = camera.first;
   w.camera_w = camera.second;
