@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# The hardware configuration (4 agents, 10 x 10, u_limit 2, uniform starts; docs/results.md):
+# The hardware configuration (4 agents, 10 x 10, u_limit 2, uniform starts, --bounds rim: no
+# agent leaves the forest and its rim, the lattice the Robotarium arena shows; docs/results.md):
 # the heuristic, the shipped default model and the robotarium model side by side on the same
 # seeds, 1,000 episodes per cell, then the occupancy counts (shared cells, leaving 0..11).
-# usage: deploy/hardware_eval.sh [FIREFLEET_BINARY] [OUT_DIR] [FIRST_SEED]
+# usage: deploy/hardware_eval.sh [FIREFLEET_BINARY] [OUT_DIR] [FIRST_SEED] [BOUNDS]
+#   BOUNDS: rim (default) | forest | none (SPEC §2's unbounded agents, for comparison)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-$root/build/bin/firefleet}"
 out="${2:-out/hardware}"
 seed="${3:-0}"
+bounds="${4:-rim}"
 mkdir -p "$out"
-hw=(--agents 4 --forest 10 --u-limit 2 --starts uniform --seed "$seed")
+hw=(--agents 4 --forest 10 --u-limit 2 --starts uniform --bounds "$bounds" --seed "$seed")
 declare -A model=([heuristic]="" [default]="$root/models/madqn_default.ffm"
                   [robotarium]="$root/models/madqn_robotarium.ffm")
 printf '| fire | policy | loss / limited / win %% | mean f | 2 in a cell (steps) | 3 | 4 | steps with an agent outside 0..11 |\n'

@@ -55,6 +55,7 @@ std::vector<FieldCase<X>> WorldCases() {
       {"world.station_y", [](X& x) { x.world.station_y = 9; }},
       {"world.t_limit", [](X& x) { x.world.world.t_limit = 12; }},
       {"world.starts", [](X& x) { x.world.starts = "uniform"; }},
+      {"world.bounds", [](X& x) { x.world.bounds = "rim"; }},
       {"world.seed", [](X& x) { x.world.seed = 1234567890123LL; }},
       {"world.json", [](X& x) { x.world.json = "-"; }},
   };
@@ -94,6 +95,7 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"capacity", [](X& x) { x.capacity = 10; }},
       {"u_limit", [](X& x) { x.u_limit = 3; }},
       {"refill", [](X& x) { x.refill = "never"; }},
+      {"bounds", [](X& x) { x.bounds = "forest"; }},
       {"radio", [](X& x) { x.radio = "direct"; }},
       {"beacon_wait_ms", [](X& x) { x.beacon_wait_ms = 40; }},
       {"peer_timeout_ms", [](X& x) { x.peer_timeout_ms = 12000; }},
@@ -257,6 +259,48 @@ TEST(NodeCommandLines, DoublesAreWrittenExactly) {
   EXPECT_EQ(std::stod(*(beta + 1)), 0.95);
 }
 
+// What fire_server runs is what every agent gets: the world side of its command line, --bounds
+// with the forest that places the frame included.
+TEST(NodeCommandLines, AnAgentGetsTheWorldSideOfTheWorldOptions) {
+  CommonOptions o;
+  po::options_description desc;
+  AddWorldOptions(desc, o);
+  ParseArgs({"--agents", "4", "--forest", "10", "--u-limit", "2", "--capacity", "3", "--refill",
+             "legacy", "--bounds", "rim", "--station-x", "2", "--station-y", "3", "--policy",
+             "madqn", "--model", "/tmp/m.ffm"},
+            desc);
+  FinishWorldOptions(o);
+  const UavAgentCommandLine a = AgentCommandLine(o, 3);
+  EXPECT_EQ(a.id, 3);
+  EXPECT_EQ(a.agents, 4);
+  EXPECT_EQ(a.forest, 10);
+  EXPECT_EQ(a.u_limit, 2);
+  EXPECT_EQ(a.capacity, 3);
+  EXPECT_EQ(a.refill, "legacy");
+  EXPECT_EQ(a.bounds, "rim");
+  EXPECT_EQ(a.station_x, 2);
+  EXPECT_EQ(a.station_y, 3);
+  EXPECT_EQ(a.policy, "madqn");
+  EXPECT_EQ(a.model, "/tmp/m.ffm");
+  EXPECT_EQ(o.world.bounds, core::Bounds::kRim);
+}
+
+TEST(NodeCommandLines, AnUnknownBoundsIsOneLineNamingTheOption) {
+  CommonOptions o;
+  po::options_description desc;
+  AddWorldOptions(desc, o);
+  ParseArgs({"--bounds", "foo"}, desc);
+  try {
+    FinishWorldOptions(o);
+    FAIL() << "no error for --bounds foo";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--bounds 'foo'"), std::string::npos) << what;
+    EXPECT_NE(what.find("none, rim or forest"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
 TEST(NodeCommandLines, ArgvStartsWithTheBinary) {
   const std::vector<std::string> argv = Argv("/bin/base_station", BaseStationCommandLine{});
   ASSERT_FALSE(argv.empty());
@@ -308,7 +352,8 @@ TEST(ConfigFile, ADumpedConfigurationReadsBackToTheSameOptions) {
   AddWorldOptions(da, a);
   po::variables_map va;
   Argv args({"sim", "--agents", "7", "--beta", "0.91234567890123", "--starts", "uniform",
-             "--seed", "3", "--forest", "20", "--refill", "legacy", "--capacity", "4"});
+             "--seed", "3", "--forest", "20", "--refill", "legacy", "--capacity", "4", "--bounds",
+             "forest"});
   ASSERT_TRUE(ParseCommandLine(args.argc(), args.argv(), da, "usage", va));
   const std::string dumped = DumpConfig(da, va);
   EXPECT_NE(dumped.find("beta = 0.912345678901"), std::string::npos) << dumped;
@@ -318,6 +363,7 @@ TEST(ConfigFile, ADumpedConfigurationReadsBackToTheSameOptions) {
   EXPECT_EQ(b.world.agents, 7);
   EXPECT_EQ(b.world.forest.beta, 0.91234567890123);
   EXPECT_EQ(b.starts, "uniform");
+  EXPECT_EQ(b.bounds, "forest");
 }
 
 TEST(ConfigFile, TheCommandLineWinsAndUnknownKeysAreErrors) {
@@ -361,7 +407,7 @@ TEST(ConfigFile, AJsonResultsConfigBlockReadsBackToTheSameOptions) {
   po::variables_map va;
   Argv args({"sim", "--agents", "6", "--p-spread", "0.31415926535897931", "--station-x", "9",
              "--station-y", "2", "--seed", "77", "--forest", "30", "--fires", "2", "--capacity",
-             "5", "--refill", "never", "--t-limit", "40", "--policy", "madqn"});
+             "5", "--refill", "never", "--t-limit", "40", "--policy", "madqn", "--bounds", "rim"});
   ASSERT_TRUE(ParseCommandLine(args.argc(), args.argv(), da, "usage", va));
   FinishWorldOptions(a);
   // A result as the commands write it: the outcome fields, then the config block.
@@ -374,6 +420,8 @@ TEST(ConfigFile, AJsonResultsConfigBlockReadsBackToTheSameOptions) {
   EXPECT_EQ(b.station_y, 2);
   EXPECT_EQ(b.seed, 77);
   EXPECT_EQ(b.refill, "never");
+  EXPECT_EQ(b.world.bounds, core::Bounds::kRim);
+  EXPECT_EQ(WorldToJson(a).at("bounds"), "rim");
   EXPECT_EQ(WorldToJson(b), WorldToJson(a));
 }
 

@@ -172,6 +172,91 @@ Observation FireAhead() {
   return obs;
 }
 
+TEST(Bounds, FramesAreTheForestWithItsRimTheForestOrThePlane) {
+  // A 10 high, 8 wide forest: x in 1..8, y in 1..10 (SPEC §2's agent frame).
+  const Frame rim = AllowedFrame(Bounds::kRim, 10, 8);
+  EXPECT_TRUE(rim.bounded);
+  EXPECT_EQ(rim.lo, (Vec2i{0, 0}));
+  EXPECT_EQ(rim.hi, (Vec2i{9, 11}));
+  const Frame forest = AllowedFrame(Bounds::kForest, 10, 8);
+  EXPECT_EQ(forest.lo, (Vec2i{1, 1}));
+  EXPECT_EQ(forest.hi, (Vec2i{8, 10}));
+  EXPECT_TRUE(forest.Contains({8, 10}));
+  EXPECT_FALSE(forest.Contains({0, 5}));
+  EXPECT_TRUE(rim.Contains({0, 5}));
+  EXPECT_FALSE(rim.Contains({-1, 5}));
+  const Frame none = AllowedFrame(Bounds::kNone, 10, 8);
+  EXPECT_FALSE(none.bounded);
+  EXPECT_TRUE(none.Contains({-1000, 1000}));
+  for (const Bounds b : {Bounds::kNone, Bounds::kRim, Bounds::kForest}) {
+    EXPECT_EQ(ParseBounds(BoundsName(b)), b);
+  }
+  EXPECT_THROW(ParseBounds("foo"), Error);
+}
+
+TEST(Bounds, AMoveThatLeavesIsClampedComponentByComponent) {
+  const Frame f = AllowedFrame(Bounds::kForest, 10, 10);
+  // Inside, away from the edge: every move is kept.
+  for (int m = 0; m < kNumMoves; ++m) {
+    EXPECT_EQ(BoundedMove(f, {5, 5}, static_cast<Move>(m)), static_cast<Move>(m));
+  }
+  // On the left edge: left goes nowhere, up-left goes up, down-left goes down.
+  EXPECT_EQ(BoundedMove(f, {1, 5}, Move::kLeft), Move::kStay);
+  EXPECT_EQ(BoundedMove(f, {1, 5}, Move::kUpLeft), Move::kUp);
+  EXPECT_EQ(BoundedMove(f, {1, 5}, Move::kDownLeft), Move::kDown);
+  EXPECT_EQ(BoundedMove(f, {1, 5}, Move::kRight), Move::kRight);
+  // In the top-right corner: up-right stays, up goes nowhere, right goes nowhere.
+  EXPECT_EQ(BoundedMove(f, {10, 10}, Move::kUpRight), Move::kStay);
+  EXPECT_EQ(BoundedMove(f, {10, 10}, Move::kDownRight), Move::kDown);
+  EXPECT_EQ(BoundedMove(f, {10, 10}, Move::kUpLeft), Move::kLeft);
+  // Far outside (a start outside the frame): one step towards it, whatever was asked.
+  EXPECT_EQ(BoundedMove(f, {-5, 20}, Move::kUpLeft), Move::kDownRight);
+  EXPECT_EQ(BoundedMove(f, {-5, 5}, Move::kUp), Move::kUpRight);
+  EXPECT_EQ(BoundedMove(f, {-5, 5}, Move::kStay), Move::kRight);
+  // Unbounded: nothing changes.
+  EXPECT_EQ(BoundedMove(Frame{}, {0, 0}, Move::kDownLeft), Move::kDownLeft);
+}
+
+TEST(Bounds, SenseMarksTheAllowedMovesOfTheBrainsFrame) {
+  const auto bit = [](Move m) { return static_cast<std::uint16_t>(1u << Index(m)); };
+  AgentBrain rim(0, 0, RefillMode::kStation, 6, AllowedFrame(Bounds::kRim, 10, 10));
+  Observation obs;
+  obs.p = {0, 0};  // the rim's bottom-left corner
+  EXPECT_EQ(rim.Sense(obs).allowed,
+            bit(Move::kStay) | bit(Move::kUp) | bit(Move::kRight) | bit(Move::kUpRight));
+  obs.p = {5, 5};
+  EXPECT_EQ(rim.Sense(obs).allowed, kAllMovesMask);
+  obs.p = {-3, 5};  // three cells outside: no target is inside
+  EXPECT_EQ(rim.Sense(obs).allowed, 0);
+  AgentBrain free(0, 0, RefillMode::kStation);
+  obs.p = {-3, 5};
+  EXPECT_EQ(free.Sense(obs).allowed, kAllMovesMask);
+}
+
+TEST(Bounds, CommitExecutesTheBoundedMoveAndDropsWhereItLands) {
+  // On the forest's top edge (y = H = 10) with fire straight up in the image (the rim, which
+  // never burns in a real world; here it shows the drop follows the executed move).
+  AgentBrain brain(0, 3, RefillMode::kStation, 6, AllowedFrame(Bounds::kForest, 10, 10));
+  Observation obs = FireAhead();
+  obs.p = {5, 10};
+  Decision d = brain.Commit(obs, Move::kUp);
+  EXPECT_EQ(d.move, Move::kStay);
+  EXPECT_FALSE(d.drop);  // its own cell is healthy
+  EXPECT_EQ(brain.tank(), 3);
+  // Fire on its own cell: the clamped move (stay) drops there and spends a unit.
+  obs.image = ImageFromRows({"...", ".F.", "..."});
+  d = brain.Commit(obs, Move::kUpRight);
+  EXPECT_EQ(d.move, Move::kRight);
+  EXPECT_FALSE(d.drop);
+  d = brain.Commit(obs, Move::kUp);
+  EXPECT_EQ(d.move, Move::kStay);
+  EXPECT_TRUE(d.drop);
+  EXPECT_EQ(brain.tank(), 2);
+  // Unbounded, the same command flies up.
+  AgentBrain free(0, 3, RefillMode::kStation);
+  EXPECT_EQ(free.Commit(FireAhead(), Move::kUp).move, Move::kUp);
+}
+
 TEST(Tank, UnlimitedCapacityNeverEmpties) {
   AgentBrain brain(0, 0, RefillMode::kStation);
   for (int i = 0; i < 100; ++i) {

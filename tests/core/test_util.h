@@ -6,6 +6,9 @@
 
 #include "runtime/core/agent.h"
 #include "runtime/core/forest.h"
+#include "runtime/core/policy.h"
+#include "runtime/core/simulator.h"
+#include "runtime/core/world.h"
 
 namespace firefleet::core::testing {
 
@@ -43,6 +46,64 @@ inline Image ImageFromRows(const std::vector<std::string>& rows) {
     }
   }
   return img;
+}
+
+// The paper's hardware configuration (docs/results.md): 4 agents on a 10 x 10 forest with an
+// F x F fire, u_limit 2, uniform starts, and the given bounds.
+inline WorldConfig HardwareWorld(int fires, Bounds bounds = Bounds::kNone) {
+  WorldConfig c;
+  c.forest.height = c.forest.width = 10;
+  c.agents = 4;
+  c.u_limit = 2;
+  c.start_mode = StartMode::kUniform;
+  c.fires = fires;
+  c.bounds = bounds;
+  return c;
+}
+
+// One episode of `config` stepped as RunEpisode steps it: its result, and how many agent-steps
+// ended with the agent outside `frame`.
+struct FrameCount {
+  EpisodeResult result;
+  int outside = 0;
+};
+inline FrameCount CountOutside(const WorldConfig& config, std::uint64_t seed, Policy& policy,
+                               const Frame& frame) {
+  Simulation sim(config, seed);
+  MoveChooser chooser;
+  std::vector<Move> moves;
+  FrameCount count;
+  while (!sim.Done()) {
+    chooser.Choose(sim.Sense(policy.needs_interval_memory()), policy, moves);
+    sim.Act(moves);
+    for (const Vec2i p : sim.world().poses()) count.outside += frame.Contains(p) ? 0 : 1;
+  }
+  count.result = sim.Result();
+  return count;
+}
+
+// Over seeds [0, episodes): the agent-steps outside config.AllowedFrame() with config's bounds,
+// and (as `unbounded`) the agent-steps outside that same frame with bounds none. Every bounded
+// episode must equal RunEpisode's (a failure is added to `mismatches`).
+struct BoundsCheck {
+  int outside = 0;
+  int unbounded = 0;
+  int mismatches = 0;
+};
+inline BoundsCheck CheckBounds(const WorldConfig& config, int episodes, Policy& policy) {
+  WorldConfig free = config;
+  free.bounds = Bounds::kNone;
+  const Frame frame = config.AllowedFrame();
+  BoundsCheck check;
+  for (int seed = 0; seed < episodes; ++seed) {
+    const FrameCount bounded = CountOutside(config, seed, policy, frame);
+    check.outside += bounded.outside;
+    check.unbounded += CountOutside(free, seed, policy, frame).outside;
+    if (bounded.result.forest_digest != RunEpisode(config, seed, &policy).forest_digest) {
+      ++check.mismatches;
+    }
+  }
+  return check;
 }
 
 }  // namespace firefleet::core::testing

@@ -7,6 +7,7 @@
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
 #include "runtime/core/world.h"
+#include "tests/core/test_util.h"
 
 namespace firefleet::core {
 namespace {
@@ -174,6 +175,37 @@ TEST(Simulation, TLimitCapsTheEpisode) {
   const EpisodeResult r = RunEpisode(config, 1, nullptr);
   EXPECT_EQ(r.t_final, 10);
   EXPECT_TRUE(r.truncated);
+}
+
+// --bounds rim and forest: no heuristic agent ever stands outside the frame, where without
+// bounds some do (so the bounds change those episodes).
+TEST(Bounds, HeuristicAgentsNeverLeaveTheFrame) {
+  HeuristicPolicy heuristic;
+  for (const Bounds bounds : {Bounds::kRim, Bounds::kForest}) {
+    for (const int fires : {1, 2, 3}) {
+      const testing::BoundsCheck check =
+          testing::CheckBounds(testing::HardwareWorld(fires, bounds), 150, heuristic);
+      EXPECT_EQ(check.outside, 0) << BoundsName(bounds) << " fires " << fires;
+      EXPECT_EQ(check.mismatches, 0) << BoundsName(bounds) << " fires " << fires;
+      if (bounds == Bounds::kForest) EXPECT_GT(check.unbounded, 0) << "fires " << fires;
+    }
+  }
+}
+
+// Bounds none is SPEC §2 bit for bit: agents still leave the forest and the rim, and a world
+// with the default bounds plays the episodes of a config that never heard of them.
+TEST(Bounds, NoneLetsAgentsLeaveAsBefore) {
+  HeuristicPolicy heuristic;
+  WorldConfig c;
+  c.agents = 20;
+  EXPECT_EQ(c.bounds, Bounds::kNone);
+  EXPECT_FALSE(c.AllowedFrame().bounded);
+  const Frame rim = AllowedFrame(Bounds::kRim, 50, 50);
+  int outside = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    outside += testing::CountOutside(c, seed, heuristic, rim).outside;
+  }
+  EXPECT_GT(outside, 0);
 }
 
 TEST(WorldConfig, RejectsBadValues) {

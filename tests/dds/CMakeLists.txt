@@ -65,6 +65,7 @@ endforeach()
 # One ctest entry per test, each inside its own network namespace.
 set(dds_multiprocess_tests
   BaseStationKilledWhileAgentsWaitThenRestarted
+  BoundedLaunchMatchesSim
   DirectRadioEpisodeMatchesInProcessDigest
   FusedRadioEpisodeMatchesInProcessDigest
   FusedRadioLimitedCapacityEpisodeMatchesInProcessDigest

@@ -234,27 +234,51 @@ TEST(DdsRuntime, LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt) {
   }
 }
 
-// MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
-// trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
-// the launched fleet plays exactly `firefleet sim`.
-TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
-  const std::string dir = testing::TestDir("launch-madqn-ulimit");
-  const std::vector<std::string> world = {"--forest", "20", "--fires", "2", "--agents", "4",
-                                          "--policy", "madqn", "--u-limit", "3", "--seed", "4"};
+// `firefleet sim` and `firefleet launch` (on `domain`) of the same world options; returns both
+// JSON results after checking that they played the same episode.
+std::pair<nlohmann::json, nlohmann::json> ExpectLaunchEqualsSim(const std::string& name, int domain,
+                                                               const std::vector<std::string>& world) {
+  const std::string dir = testing::TestDir(name);
   std::vector<std::string> sim = {BinDir() + "/firefleet", "sim", "--json", dir + "/sim.json"};
-  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain", "208",
-                                     "--quiet", "--logs", dir, "--json", dir + "/launch.json"};
+  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain",
+                                     std::to_string(domain), "--quiet", "--logs", dir, "--json",
+                                     dir + "/launch.json"};
   sim.insert(sim.end(), world.begin(), world.end());
   launch.insert(launch.end(), world.begin(), world.end());
   Process in_process(sim, dir + "/sim.log");
-  ASSERT_TRUE(in_process.Wait(60000) && in_process.exited_ok()) << in_process.log();
+  EXPECT_TRUE(in_process.Wait(60000) && in_process.exited_ok()) << in_process.log();
   Process launched(launch, dir + "/launch.log");
-  ASSERT_TRUE(launched.Wait(120000)) << "launch did not finish";
-  ASSERT_TRUE(launched.exited_ok()) << launched.log();
+  EXPECT_TRUE(launched.Wait(120000)) << "launch did not finish";
+  EXPECT_TRUE(launched.exited_ok()) << launched.log();
   const nlohmann::json a = ReadJson(dir + "/sim.json");
   const nlohmann::json b = ReadJson(dir + "/launch.json");
   EXPECT_EQ(b.at("forest_digest").get<std::string>(), a.at("forest_digest").get<std::string>());
   EXPECT_EQ(b.at("tau_final").get<long long>(), a.at("tau_final").get<long long>());
+  return {a, b};
+}
+
+// MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
+// trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
+// the launched fleet plays exactly `firefleet sim`.
+TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
+  ExpectLaunchEqualsSim("launch-madqn-ulimit", 208,
+                        {"--forest", "20", "--fires", "2", "--agents", "4", "--policy", "madqn",
+                         "--u-limit", "3", "--seed", "4"});
+}
+
+// --bounds rim in the hardware configuration with the robotarium model: every uav_agent keeps
+// its moves in the frame (uav_agent --bounds and --forest, passed by launch), as `sim` does. The
+// seed is one whose unbounded episode leaves the frame, so the bounds change the episode.
+TEST(DdsRuntime, BoundedLaunchMatchesSim) {
+  std::vector<std::string> world = {
+      "--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform",
+      "--policy", "madqn", "--model", std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm",
+      "--seed", "BOUNDED_SEED"};
+  const auto [unbounded, unused] = ExpectLaunchEqualsSim("launch-unbounded", 233, world);
+  world.insert(world.end(), {"--bounds", "rim"});
+  const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 233, world);
+  EXPECT_EQ(launch.at("config").at("bounds"), "rim");
+  EXPECT_NE(sim.at("forest_digest"), unbounded.at("forest_digest"));
 }
 
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {

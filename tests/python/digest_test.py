@@ -18,7 +18,15 @@ CASES = [
     ({"forest": 20, "fires": 2, "agents": 4, "u_limit": 2, "starts": "uniform"}, 9),
     ({"forest": 30, "fires": 3, "agents": 6, "delta_beta": 0.7, "t_limit": 12}, 2),
     ({"agents": 3, "starts": [(1, 1), (50, 50), (25, 0)]}, 4),
+    ({"forest": 10, "fires": 2, "agents": 4, "u_limit": 2, "starts": "uniform", "bounds": "rim"}, 9),
+    ({"forest": 10, "fires": 1, "agents": 4, "u_limit": 2, "starts": "uniform",
+      "bounds": "forest"}, 3),
 ]
+
+HARDWARE = {"forest": 10, "fires": 2, "agents": 4, "u_limit": 2, "starts": "uniform"}
+ROBOTARIUM_MODEL = os.path.join(
+    os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "../..")),
+    "models", "madqn_robotarium.ffm")
 
 
 def cli_args(options, seed, tmp):
@@ -82,3 +90,27 @@ def test_run_episode_is_firefleet_sim():
     r = firefleet.run_episode(seed=3, agents=7, capacity=4)
     assert r["forest_digest"] == cli("sim", "--seed", 3, "--agents", 7, "--capacity",
                                      4)["forest_digest"]
+
+
+@pytest.mark.parametrize("bounds", ["rim", "forest"])
+def test_bounded_robotarium_madqn_rollout_digest_equals_firefleet_sim(bounds):
+    # The robotarium model drives out of the frame without bounds; with them the brains keep
+    # every move inside, in Python as in `firefleet sim`.
+    options = dict(HARDWARE, bounds=bounds)
+    policy = firefleet.Madqn(ROBOTARIUM_MODEL)
+    changed = 0
+    for seed in range(6):
+        info, _ = rollout(firefleet.ParallelEnv(interval_memory=True, **options), seed, policy)
+        with tempfile.TemporaryDirectory() as tmp:
+            args = cli_args(options, seed, tmp) + ["--policy", "madqn", "--model", ROBOTARIUM_MODEL]
+            sim = cli(*args)
+            free = cli(*cli_args(HARDWARE, seed, tmp), "--policy", "madqn", "--model",
+                       ROBOTARIUM_MODEL)
+        assert info["forest_digest"] == sim["forest_digest"], seed
+        changed += free["forest_digest"] != sim["forest_digest"]
+    assert changed > 0, "the bounds changed no episode"
+
+
+def test_bounds_must_be_none_rim_or_forest():
+    with pytest.raises(ValueError, match="bounds must be one of none, rim, forest"):
+        firefleet.ParallelEnv(bounds="foo")

@@ -26,7 +26,7 @@ const std::vector<std::string> kEveryWorldOption = {
     "--capacity", "4",       "--refill",  "legacy", "--p-spread",   "0.3",
     "--beta", "0.95",        "--delta-beta", "0.4", "--u-limit",    "3",
     "--station-x", "2",      "--station-y", "7",    "--t-limit",    "9",
-    "--starts", "uniform",   "--seed",    "11"};
+    "--starts", "uniform",   "--seed",    "11",     "--bounds",     "rim"};
 
 // fire_server's command line as fire_server parses and finishes it.
 cli::FireServerCommandLine AsFireServerSeesIt(const cli::FireServerCommandLine& server) {
@@ -56,6 +56,8 @@ TEST(CampaignCommandLines, FireServerRunsTheReferenceWorld) {
   EXPECT_EQ(w.station.y, ref.station.y);
   EXPECT_EQ(w.t_limit, ref.t_limit);
   EXPECT_EQ(w.start_mode, ref.start_mode);
+  EXPECT_EQ(w.bounds, core::Bounds::kRim);
+  EXPECT_EQ(w.bounds, ref.bounds);
   EXPECT_EQ(server.world.policy, world.policy);
   EXPECT_EQ(server.world.seed, 3);  // the cell's seed, not the campaign's --seed
 }
@@ -72,6 +74,7 @@ TEST(CampaignCommandLines, AgentsGetTheWorldTheyNeed) {
     EXPECT_EQ(a.capacity, 4);
     EXPECT_EQ(a.u_limit, 3);
     EXPECT_EQ(a.refill, "legacy");
+    EXPECT_EQ(a.bounds, "rim");
     EXPECT_EQ(a.forest, 20);
     EXPECT_EQ(a.station_x, 2);
     EXPECT_EQ(a.station_y, 7);

@@ -12,6 +12,7 @@
 #include "runtime/core/learning/policy_factory.h"
 #include "runtime/core/evaluator.h"
 #include "runtime/core/simulator.h"
+#include "tests/core/test_util.h"
 
 namespace firefleet::learning {
 namespace {
@@ -440,16 +441,7 @@ TEST(MadqnPolicy, ShippedNetworkWinsMoreWithTheBeaconMemoryThanWithTheNearestBea
       << "beacon-economy " << with_memory.win << " tank-economy " << nearest_only.win;
 }
 
-// The hardware configuration (the paper's Robotarium demo, docs/results.md).
-core::WorldConfig HardwareWorld(int fires) {
-  core::WorldConfig wc;
-  wc.forest.height = wc.forest.width = 10;
-  wc.agents = 4;
-  wc.u_limit = 2;
-  wc.start_mode = core::StartMode::kUniform;
-  wc.fires = fires;
-  return wc;
-}
+using core::testing::HardwareWorld;
 
 std::string RobotariumModelPath() {
   return std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm";
@@ -499,6 +491,63 @@ TEST(MadqnPolicy, ShippedRobotariumModelBeatsTheHeuristicInTheHardwareConfigurat
   }
   EXPECT_GT(madqn_wins, heuristic_wins + 0.06)
       << "pooled: madqn " << madqn_wins << " heuristic " << heuristic_wins;
+}
+
+TEST(Bounds, ChooseAllowedMoveTakesTheRulesBestAllowedMove) {
+  core::Observation o = ObsWithImage("000000000");
+  const float q[9] = {5, 9, 1, 0, 2, 0, 0, 0, 3};  // up (1) best, then up-left (0)
+  for (const ActionRule rule : {ActionRule::kArgmax, ActionRule::kTankEconomy,
+                                ActionRule::kBeaconEconomy, ActionRule::kFireFirst}) {
+    EXPECT_EQ(ChooseAllowedMove(rule, o, q), 1) << ActionRuleName(rule);
+    o.allowed = core::kAllMovesMask & ~(1u << 1);  // up leaves the frame
+    EXPECT_EQ(ChooseAllowedMove(rule, o, q), 0) << ActionRuleName(rule);
+    o.allowed = (1u << 4) | (1u << 7) | (1u << 8);  // in a corner: stay, down, down-right
+    EXPECT_EQ(ChooseAllowedMove(rule, o, q), 8) << ActionRuleName(rule);
+    o.allowed = 0;  // outside the frame: the plain choice (AgentBrain::Commit clamps it)
+    EXPECT_EQ(ChooseAllowedMove(rule, o, q), ChooseMove(rule, o, q)) << ActionRuleName(rule);
+    o.allowed = core::kAllMovesMask;
+  }
+  // Fire first keeps going for an allowed burning tree, and never for one outside the frame.
+  o = ObsWithImage("000001100");  // burning right (5) and down-left (6)
+  EXPECT_EQ(ChooseAllowedMove(ActionRule::kFireFirst, o, q), 5);
+  o.allowed = core::kAllMovesMask & ~(1u << 5);
+  EXPECT_EQ(ChooseAllowedMove(ActionRule::kFireFirst, o, q), 6);
+}
+
+TEST(Bounds, MadqnPolicyTakesTheBestAllowedQ) {
+  // A network that prefers down (7), then up-right (2), whatever it sees.
+  auto m = std::make_shared<QModel>();
+  m->net = Mlp({14, 4, 9});
+  m->net.bias(1)(7) = 1.0f;
+  m->net.bias(1)(2) = 0.5f;
+  MadqnPolicy policy(m);
+  std::vector<core::Observation> obs = SomeObservations();
+  obs.resize(3);
+  obs[1].allowed = core::kAllMovesMask & ~(1u << 7);  // on the bottom edge
+  obs[2].allowed = (1u << 3) | (1u << 4);             // only left and stay
+  std::vector<core::Move> moves(obs.size());
+  policy.Act(obs, moves);
+  EXPECT_EQ(moves[0], core::Move::kDown);
+  EXPECT_EQ(moves[1], core::Move::kUpRight);
+  EXPECT_EQ(moves[2], core::Move::kLeft);  // left and stay tie at Q = 0: the lower index
+}
+
+// Both shipped models with --bounds rim and forest: no agent ever stands outside the frame (the
+// robotarium model drives out of it without bounds: issue 20's goals_outside).
+TEST(Bounds, ShippedModelsNeverLeaveTheFrame) {
+  const std::string default_model = DefaultModelPath();
+  for (const std::string& path : {default_model, RobotariumModelPath()}) {
+    MadqnPolicy policy(std::make_shared<const QModel>(LoadModel(path)));
+    for (const core::Bounds bounds : {core::Bounds::kRim, core::Bounds::kForest}) {
+      for (const int fires : {1, 2}) {
+        const core::testing::BoundsCheck check =
+            core::testing::CheckBounds(HardwareWorld(fires, bounds), 100, policy);
+        EXPECT_EQ(check.outside, 0) << path << " " << core::BoundsName(bounds);
+        EXPECT_EQ(check.mismatches, 0) << path << " " << core::BoundsName(bounds);
+        EXPECT_GT(check.unbounded, 0) << path << " " << core::BoundsName(bounds);
+      }
+    }
+  }
 }
 
 TEST(MadqnPolicy, InferenceRunsUnderFlushToZero) {

@@ -1,6 +1,7 @@
 #include "runtime/core/robots/tracked_episode.h"
 
 #include <memory>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +78,39 @@ TEST(RunTrackedEpisode, EveryEpisodeOfFortySeedsEndsWithTheLatticeDigest) {
             << name << " fires " << fires << " seed " << seed;
       }
     }
+  }
+}
+
+// --bounds rim is the lattice the arena shows: with it no robot is sent off the floor (the
+// robotarium model sends some without it), every step arrives and the digest is the lattice
+// episode's with the same bounds.
+TEST(RunTrackedEpisode, WithRimBoundsNoGoalIsOutsideTheArena) {
+  TrackedOptions options;
+  options.arena = LoadArenaFile(kPreset);
+  const std::string robotarium = FIREFLEET_SOURCE_ROOT "/models/madqn_robotarium.ffm";
+  for (const char* name : {"heuristic", "madqn"}) {
+    std::unique_ptr<Policy> policy = MakePolicy(name, name == std::string("madqn") ? robotarium : "");
+    std::int64_t unbounded_outside = 0;
+    for (const int fires : {1, 2}) {
+      WorldConfig config = SmallWorld();
+      config.fires = fires;
+      for (std::uint64_t seed = 101; seed < 121; ++seed) {
+        TrackedStats free;
+        RunTrackedEpisode(config, seed, policy.get(), options, &free);
+        unbounded_outside += free.goals_outside;
+        WorldConfig bounded = config;
+        bounded.bounds = Bounds::kRim;
+        TrackedStats stats;
+        const EpisodeResult tracked =
+            RunTrackedEpisode(bounded, seed, policy.get(), options, &stats);
+        EXPECT_EQ(stats.goals_outside, 0) << name << " fires " << fires << " seed " << seed;
+        EXPECT_EQ(stats.arrival_timeouts, 0) << name << " fires " << fires << " seed " << seed;
+        ExpectNoViolations(stats);
+        EXPECT_EQ(tracked.forest_digest, RunEpisode(bounded, seed, policy.get()).forest_digest)
+            << name << " fires " << fires << " seed " << seed;
+      }
+    }
+    if (name == std::string("madqn")) EXPECT_GT(unbounded_outside, 0);
   }
 }
 
