@@ -65,6 +65,7 @@ int RunTable2(int argc, char** argv) {
   std::string policy = "heuristic";
   std::string model;
   std::string json;
+  std::string bounds = "none";
   bool skip_station = false;
   bool quiet = false;
   po::options_description desc("table2 options");
@@ -76,6 +77,8 @@ int RunTable2(int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(0), "first seed of every cell")
       ("threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")
       ("no-station-rows", po::bool_switch(&skip_station), "skip the extra refill: station rows")
+      ("bounds", po::value(&bounds)->default_value("none"),
+       "where agents may go: none (SPEC, the paper's cells) | rim | forest (world --bounds)")
       ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)");
   // clang-format on
   AddQuietOption(desc, quiet);
@@ -89,6 +92,7 @@ int RunTable2(int argc, char** argv) {
   }
   FIREFLEET_THROW_UNLESS(episodes >= 1, "--episodes must be >= 1, got ", episodes);
   FIREFLEET_THROW_UNLESS(seed >= 0, "--seed must be >= 0, got ", seed);
+  const core::Bounds frame = core::ParseBounds(bounds);
   FIREFLEET_THROW_UNLESS(policy == "heuristic" || policy == "madqn" || policy == "both",
                          "unknown --policy '", policy, "' (expected heuristic, madqn or both)");
   std::vector<std::string> policies;
@@ -127,6 +131,7 @@ int RunTable2(int argc, char** argv) {
     w.agents = c.agents;
     w.capacity = c.capacity;
     w.refill = row.refill;
+    w.bounds = frame;
     for (size_t p = 0; p < policies.size(); ++p) {
       const core::EvalSummary s = core::Evaluate(
           w, factories[p], static_cast<std::uint64_t>(seed), episodes, threads,
@@ -167,8 +172,8 @@ int RunTable2(int argc, char** argv) {
     }
   }
   progress.Finish();
-  WriteJson({{"episodes", episodes}, {"seed", seed}, {"wall_s", NowSeconds() - start},
-             {"cells", cells}},
+  WriteJson({{"episodes", episodes}, {"seed", seed}, {"bounds", core::BoundsName(frame)},
+             {"wall_s", NowSeconds() - start}, {"cells", cells}},
             json);
   return 0;
 }

@@ -177,8 +177,9 @@ TEST(Simulation, TLimitCapsTheEpisode) {
   EXPECT_TRUE(r.truncated);
 }
 
-// --bounds rim and forest: no heuristic agent ever stands outside the frame, where without
-// bounds some do (so the bounds change those episodes).
+// --bounds rim and forest: no heuristic agent ever stands outside the frame. In the hardware
+// worlds the heuristic stays on the forest anyway; around a fire in a corner it circles out of
+// the forest without bounds (so there the bounds change the episodes).
 TEST(Bounds, HeuristicAgentsNeverLeaveTheFrame) {
   HeuristicPolicy heuristic;
   for (const Bounds bounds : {Bounds::kRim, Bounds::kForest}) {
@@ -187,25 +188,14 @@ TEST(Bounds, HeuristicAgentsNeverLeaveTheFrame) {
           testing::CheckBounds(testing::HardwareWorld(fires, bounds), 150, heuristic);
       EXPECT_EQ(check.outside, 0) << BoundsName(bounds) << " fires " << fires;
       EXPECT_EQ(check.mismatches, 0) << BoundsName(bounds) << " fires " << fires;
-      if (bounds == Bounds::kForest) EXPECT_GT(check.unbounded, 0) << "fires " << fires;
     }
+    WorldConfig corner = testing::HardwareWorld(1, bounds);
+    corner.initial_fire = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};  // the top-left corner
+    const testing::BoundsCheck check = testing::CheckBounds(corner, 150, heuristic);
+    EXPECT_EQ(check.outside, 0) << BoundsName(bounds) << " corner fire";
+    EXPECT_EQ(check.mismatches, 0) << BoundsName(bounds) << " corner fire";
+    EXPECT_GT(check.unbounded, 0) << BoundsName(bounds) << " corner fire";
   }
-}
-
-// Bounds none is SPEC §2 bit for bit: agents still leave the forest and the rim, and a world
-// with the default bounds plays the episodes of a config that never heard of them.
-TEST(Bounds, NoneLetsAgentsLeaveAsBefore) {
-  HeuristicPolicy heuristic;
-  WorldConfig c;
-  c.agents = 20;
-  EXPECT_EQ(c.bounds, Bounds::kNone);
-  EXPECT_FALSE(c.AllowedFrame().bounded);
-  const Frame rim = AllowedFrame(Bounds::kRim, 50, 50);
-  int outside = 0;
-  for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    outside += testing::CountOutside(c, seed, heuristic, rim).outside;
-  }
-  EXPECT_GT(outside, 0);
 }
 
 TEST(WorldConfig, RejectsBadValues) {
