@@ -273,7 +273,7 @@ TEST(DdsRuntime, BoundedLaunchMatchesSim) {
   std::vector<std::string> world = {
       "--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform",
       "--policy", "madqn", "--model", std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm",
-      "--seed", "BOUNDED_SEED"};
+      "--seed", "11"};
   const auto [unbounded, unused] = ExpectLaunchEqualsSim("launch-unbounded", 233, world);
   world.insert(world.end(), {"--bounds", "rim"});
   const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 233, world);

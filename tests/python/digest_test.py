@@ -99,7 +99,7 @@ def test_bounded_robotarium_madqn_rollout_digest_equals_firefleet_sim(bounds):
     options = dict(HARDWARE, bounds=bounds)
     policy = firefleet.Madqn(ROBOTARIUM_MODEL)
     changed = 0
-    for seed in range(6):
+    for seed in (11, 19, 23):  # seeds whose unbounded episode leaves the rim
         info, _ = rollout(firefleet.ParallelEnv(interval_memory=True, **options), seed, policy)
         with tempfile.TemporaryDirectory() as tmp:
             args = cli_args(options, seed, tmp) + ["--policy", "madqn", "--model", ROBOTARIUM_MODEL]
