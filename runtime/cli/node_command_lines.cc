@@ -112,12 +112,10 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
 bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
   const auto fields = [](const UavAgentCommandLine& x) {
     return std::tie(x.id, x.agents, x.policy, x.model, x.capacity, x.u_limit, x.refill, x.bounds,
-                    x.radio,
-                    x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.resend_ms,
-                    x.join_timeout_ms, x.idle_timeout_ms, x.verbose, x.vehicle, x.arena,
-                    x.forest, x.station_x, x.station_y, x.time_scale, x.pose_wait_ms,
-                    x.pose_noise, x.heading_noise, x.actuation_noise, x.noise_seed, x.events,
-                    x.log_level);
+                    x.radio, x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.resend_ms,
+                    x.join_timeout_ms, x.idle_timeout_ms, x.verbose, x.vehicle, x.arena, x.forest,
+                    x.station_x, x.station_y, x.time_scale, x.pose_wait_ms, x.pose_noise,
+                    x.heading_noise, x.actuation_noise, x.noise_seed, x.events, x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
 }

@@ -431,12 +431,7 @@ Move BoundedMove(const Frame& frame, Vec2i p, Move m) {
 }
 
 AgentBrain::AgentBrain(int id, int capacity, RefillMode mode, int u_limit, Frame frame)
-    : id_(id),
-      capacity_(capacity),
-      mode_(mode),
-      u_limit_(u_limit),
-      frame_(frame),
-      tank_(capacity) {
+    : id_(id), capacity_(capacity), mode_(mode), u_limit_(u_limit), frame_(frame), tank_(capacity) {
   FIREFLEET_THROW_UNLESS(capacity >= 0, "capacity must be >= 0 (0 = unlimited), got ", capacity);
   FIREFLEET_THROW_UNLESS(u_limit >= 1, "u_limit must be >= 1, got ", u_limit);
 }

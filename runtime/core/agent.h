@@ -289,8 +289,7 @@ class AgentBrain {
  public:
   // capacity 0 = unlimited; u_limit = agent steps per model update (the world's, SPEC §2);
   // frame = where the agent may go (AllowedFrame of the world's --bounds; default unbounded).
-  AgentBrain(int id, int capacity, RefillMode mode, int u_limit = kDefaultULimit,
-             Frame frame = {});
+  AgentBrain(int id, int capacity, RefillMode mode, int u_limit = kDefaultULimit, Frame frame = {});
 
   int id() const { return id_; }
   bool memory() const { return memory_; }

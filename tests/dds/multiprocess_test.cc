@@ -39,6 +39,7 @@ struct World {
   int agents = 4;
   int capacity = 0;
   long long seed = 1;
+  std::string bounds = "none";  // --bounds
 };
 
 core::EpisodeResult InProcess(const World& w) {
@@ -47,6 +48,7 @@ core::EpisodeResult InProcess(const World& w) {
   c.fires = 2;
   c.agents = w.agents;
   c.capacity = w.capacity;
+  c.bounds = core::ParseBounds(w.bounds);
   core::HeuristicPolicy policy;
   return core::RunEpisode(c, static_cast<std::uint64_t>(w.seed), &policy);
 }
@@ -71,6 +73,7 @@ std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& 
   s.world.world.fires = 2;
   s.world.world.agents = w.agents;
   s.world.world.capacity = w.capacity;
+  s.world.bounds = w.bounds;
   s.world.seed = w.seed;
   s.world.json = json;
   s.dds.domain_id = domain;
@@ -90,6 +93,8 @@ std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Tim
   a.id = id;
   a.agents = w.agents;
   a.capacity = w.capacity;
+  a.forest = 20;
+  a.bounds = w.bounds;
   a.dds.domain_id = domain;
   a.beacon_wait_ms = t.beacon_wait;
   a.peer_timeout_ms = t.peer_timeout;
@@ -236,8 +241,8 @@ TEST(DdsRuntime, LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt) {
 
 // `firefleet sim` and `firefleet launch` (on `domain`) of the same world options; returns both
 // JSON results after checking that they played the same episode.
-std::pair<nlohmann::json, nlohmann::json> ExpectLaunchEqualsSim(const std::string& name, int domain,
-                                                               const std::vector<std::string>& world) {
+std::pair<nlohmann::json, nlohmann::json> ExpectLaunchEqualsSim(
+    const std::string& name, int domain, const std::vector<std::string>& world) {
   const std::string dir = testing::TestDir(name);
   std::vector<std::string> sim = {BinDir() + "/firefleet", "sim", "--json", dir + "/sim.json"};
   std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain",
@@ -270,11 +275,11 @@ TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
 // its moves in the frame (uav_agent --bounds and --forest, passed by launch), as `sim` does. The
 // seed is one whose unbounded episode leaves the frame, so the bounds change the episode.
 TEST(DdsRuntime, BoundedLaunchMatchesSim) {
-  std::vector<std::string> world = {
-      "--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform",
-      "--policy", "madqn", "--model", std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm",
-      "--seed", "11"};
-  const auto [unbounded, unused] = ExpectLaunchEqualsSim("launch-unbounded", 233, world);
+  const std::string model = std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm";
+  std::vector<std::string> world = {"--agents",  "4",  "--forest", "10",      "--fires",  "2",
+                                    "--u-limit", "2",  "--starts", "uniform", "--policy", "madqn",
+                                    "--model",   model, "--seed",  "11"};
+  const nlohmann::json unbounded = ExpectLaunchEqualsSim("launch-unbounded", 233, world).first;
   world.insert(world.end(), {"--bounds", "rim"});
   const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 233, world);
   EXPECT_EQ(launch.at("config").at("bounds"), "rim");

@@ -89,7 +89,8 @@ TEST(RunTrackedEpisode, WithRimBoundsNoGoalIsOutsideTheArena) {
   options.arena = LoadArenaFile(kPreset);
   const std::string robotarium = FIREFLEET_SOURCE_ROOT "/models/madqn_robotarium.ffm";
   for (const char* name : {"heuristic", "madqn"}) {
-    std::unique_ptr<Policy> policy = MakePolicy(name, name == std::string("madqn") ? robotarium : "");
+    std::unique_ptr<Policy> policy =
+        MakePolicy(name, name == std::string("madqn") ? robotarium : "");
     std::int64_t unbounded_outside = 0;
     for (const int fires : {1, 2}) {
       WorldConfig config = SmallWorld();
