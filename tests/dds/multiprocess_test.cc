@@ -1,7 +1,7 @@
 // Multi-process tests: the real fire_server, uav_agent and base_station binaries (and
 // `firefleet launch`) on a private DDS domain per test, inside a private network namespace
 // when the machine allows it (see in_netns.sh). They assert on what the processes publish and
-// report, against the in-process reference core::RunEpisode. Domains 201..206 (tests/viz uses
+// report, against the in-process reference core::RunEpisode. Domains 201..210 (tests/viz uses
 // 100..199); in_netns.sh also gives each test a private /dev/shm where it can.
 #include <gtest/gtest.h>
 
@@ -279,9 +279,9 @@ TEST(DdsRuntime, BoundedLaunchMatchesSim) {
   std::vector<std::string> world = {"--agents",  "4",  "--forest", "10",      "--fires",  "2",
                                     "--u-limit", "2",  "--starts", "uniform", "--policy", "madqn",
                                     "--model",   model, "--seed",  "11"};
-  const nlohmann::json unbounded = ExpectLaunchEqualsSim("launch-unbounded", 233, world).first;
+  const nlohmann::json unbounded = ExpectLaunchEqualsSim("launch-unbounded", 210, world).first;
   world.insert(world.end(), {"--bounds", "rim"});
-  const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 233, world);
+  const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 210, world);
   EXPECT_EQ(launch.at("config").at("bounds"), "rim");
   EXPECT_NE(sim.at("forest_digest"), unbounded.at("forest_digest"));
 }

@@ -111,7 +111,9 @@ TEST(RunTrackedEpisode, WithRimBoundsNoGoalIsOutsideTheArena) {
             << name << " fires " << fires << " seed " << seed;
       }
     }
-    if (name == std::string("madqn")) EXPECT_GT(unbounded_outside, 0);
+    if (name == std::string("madqn")) {
+      EXPECT_GT(unbounded_outside, 0);
+    }
   }
 }
 
