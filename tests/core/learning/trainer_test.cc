@@ -313,5 +313,25 @@ TEST(Train, WorldOptionsReachTrainingEpisodes) {
   EXPECT_THROW(c.Validate(), Error);
 }
 
+TEST(Train, BoundsReachTrainingEpisodesAndTheNotes) {
+  // A tiny hardware-sized training with --bounds forest: the brains keep every move (greedy,
+  // exploring or approaching) on the forest, so the transitions differ from an unbounded run,
+  // and the notes record the bounds; unbounded notes have no bounds line (older models' bytes).
+  TrainConfig c = Tiny();
+  c.forest = 10;
+  c.u_limit = 2;
+  c.start_mode = core::StartMode::kUniform;
+  c.fire_sizes = {1, 2};
+  c.random_explore = 0.5;  // random moves leave the forest often without bounds
+  for (ValidationCell& v : c.validation_cells) v.fires = 2;
+  const TrainResult free = Train(c);
+  EXPECT_EQ(free.model.notes.find("bounds"), std::string::npos);
+  c.bounds = core::Bounds::kForest;
+  const TrainResult bounded = Train(c);
+  EXPECT_NE(bounded.model.notes.find("\nstarts = uniform\nbounds = forest\n"), std::string::npos)
+      << bounded.model.notes;
+  EXPECT_NE(Params(bounded), Params(free));
+}
+
 }  // namespace
 }  // namespace firefleet::learning
