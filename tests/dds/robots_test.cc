@@ -124,14 +124,11 @@ struct TrackedFleet {
     st.dds.domain_id = domain;
     station = std::make_unique<Process>(cli::Argv(BinDir() + "/base_station", st),
                                         dir + "/station.log");
-    for (int k = 0; k < 4; ++k) {
-      cli::UavAgentCommandLine a;
-      a.id = k;
-      a.agents = 4;
-      a.u_limit = 2;
+    const cli::CommonOptions world = HardwareWorldOptions("heuristic", seed);
+    for (int k = 0; k < world.world.agents; ++k) {
+      cli::UavAgentCommandLine a = cli::AgentCommandLine(world, k);
       a.vehicle = "unicycle";
       a.arena = kArena;
-      a.forest = 10;
       a.time_scale = 0.0;
       a.beacon_wait_ms = 300;
       a.peer_timeout_ms = 1000;
@@ -141,7 +138,7 @@ struct TrackedFleet {
                                                  dir + "/agent" + std::to_string(k) + ".log"));
     }
     cli::FireServerCommandLine s;
-    s.world = HardwareWorldOptions("heuristic", seed);
+    s.world = world;
     s.world.json = dir + "/server.json";
     s.poses = "tracked";
     s.arena = kArena;
