@@ -7,6 +7,7 @@
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
 #include "runtime/core/world.h"
+#include "tests/core/test_util.h"
 
 namespace firefleet::core {
 namespace {
@@ -174,6 +175,27 @@ TEST(Simulation, TLimitCapsTheEpisode) {
   const EpisodeResult r = RunEpisode(config, 1, nullptr);
   EXPECT_EQ(r.t_final, 10);
   EXPECT_TRUE(r.truncated);
+}
+
+// --bounds rim and forest: no heuristic agent ever stands outside the frame. In the hardware
+// worlds the heuristic stays on the forest anyway; around a fire in a corner it circles out of
+// the forest without bounds (so there the bounds change the episodes).
+TEST(Bounds, HeuristicAgentsNeverLeaveTheFrame) {
+  HeuristicPolicy heuristic;
+  for (const Bounds bounds : {Bounds::kRim, Bounds::kForest}) {
+    for (const int fires : {1, 2, 3}) {
+      const testing::BoundsCheck check =
+          testing::CheckBounds(testing::HardwareWorld(fires, bounds), 150, heuristic);
+      EXPECT_EQ(check.outside, 0) << BoundsName(bounds) << " fires " << fires;
+      EXPECT_EQ(check.mismatches, 0) << BoundsName(bounds) << " fires " << fires;
+    }
+    WorldConfig corner = testing::HardwareWorld(1, bounds);
+    corner.initial_fire = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};  // the top-left corner
+    const testing::BoundsCheck check = testing::CheckBounds(corner, 150, heuristic);
+    EXPECT_EQ(check.outside, 0) << BoundsName(bounds) << " corner fire";
+    EXPECT_EQ(check.mismatches, 0) << BoundsName(bounds) << " corner fire";
+    EXPECT_GT(check.unbounded, 0) << BoundsName(bounds) << " corner fire";
+  }
 }
 
 TEST(WorldConfig, RejectsBadValues) {

@@ -1,7 +1,7 @@
 // Multi-process tests: the real fire_server, uav_agent and base_station binaries (and
 // `firefleet launch`) on a private DDS domain per test, inside a private network namespace
 // when the machine allows it (see in_netns.sh). They assert on what the processes publish and
-// report, against the in-process reference core::RunEpisode. Domains 201..206 (tests/viz uses
+// report, against the in-process reference core::RunEpisode. Domains 201..210 (tests/viz uses
 // 100..199); in_netns.sh also gives each test a private /dev/shm where it can.
 #include <gtest/gtest.h>
 
@@ -39,6 +39,7 @@ struct World {
   int agents = 4;
   int capacity = 0;
   long long seed = 1;
+  std::string bounds = "none";  // --bounds
 };
 
 core::EpisodeResult InProcess(const World& w) {
@@ -47,6 +48,7 @@ core::EpisodeResult InProcess(const World& w) {
   c.fires = 2;
   c.agents = w.agents;
   c.capacity = w.capacity;
+  c.bounds = core::ParseBounds(w.bounds);
   core::HeuristicPolicy policy;
   return core::RunEpisode(c, static_cast<std::uint64_t>(w.seed), &policy);
 }
@@ -71,6 +73,7 @@ std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& 
   s.world.world.fires = 2;
   s.world.world.agents = w.agents;
   s.world.world.capacity = w.capacity;
+  s.world.bounds = w.bounds;
   s.world.seed = w.seed;
   s.world.json = json;
   s.dds.domain_id = domain;
@@ -90,6 +93,8 @@ std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Tim
   a.id = id;
   a.agents = w.agents;
   a.capacity = w.capacity;
+  a.forest = 20;
+  a.bounds = w.bounds;
   a.dds.domain_id = domain;
   a.beacon_wait_ms = t.beacon_wait;
   a.peer_timeout_ms = t.peer_timeout;
@@ -234,27 +239,51 @@ TEST(DdsRuntime, LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt) {
   }
 }
 
-// MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
-// trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
-// the launched fleet plays exactly `firefleet sim`.
-TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
-  const std::string dir = testing::TestDir("launch-madqn-ulimit");
-  const std::vector<std::string> world = {"--forest", "20", "--fires", "2", "--agents", "4",
-                                          "--policy", "madqn", "--u-limit", "3", "--seed", "4"};
+// `firefleet sim` and `firefleet launch` (on `domain`) of the same world options; returns both
+// JSON results after checking that they played the same episode.
+std::pair<nlohmann::json, nlohmann::json> ExpectLaunchEqualsSim(
+    const std::string& name, int domain, const std::vector<std::string>& world) {
+  const std::string dir = testing::TestDir(name);
   std::vector<std::string> sim = {BinDir() + "/firefleet", "sim", "--json", dir + "/sim.json"};
-  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain", "208",
-                                     "--quiet", "--logs", dir, "--json", dir + "/launch.json"};
+  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain",
+                                     std::to_string(domain), "--quiet", "--logs", dir, "--json",
+                                     dir + "/launch.json"};
   sim.insert(sim.end(), world.begin(), world.end());
   launch.insert(launch.end(), world.begin(), world.end());
   Process in_process(sim, dir + "/sim.log");
-  ASSERT_TRUE(in_process.Wait(60000) && in_process.exited_ok()) << in_process.log();
+  EXPECT_TRUE(in_process.Wait(60000) && in_process.exited_ok()) << in_process.log();
   Process launched(launch, dir + "/launch.log");
-  ASSERT_TRUE(launched.Wait(120000)) << "launch did not finish";
-  ASSERT_TRUE(launched.exited_ok()) << launched.log();
+  EXPECT_TRUE(launched.Wait(120000)) << "launch did not finish";
+  EXPECT_TRUE(launched.exited_ok()) << launched.log();
   const nlohmann::json a = ReadJson(dir + "/sim.json");
   const nlohmann::json b = ReadJson(dir + "/launch.json");
   EXPECT_EQ(b.at("forest_digest").get<std::string>(), a.at("forest_digest").get<std::string>());
   EXPECT_EQ(b.at("tau_final").get<long long>(), a.at("tau_final").get<long long>());
+  return {a, b};
+}
+
+// MADQN onboard with a model update every 3 steps instead of 6: the agents' memory of treated
+// trees starts over with the world's model updates (uav_agent --u-limit, passed by launch), so
+// the launched fleet plays exactly `firefleet sim`.
+TEST(DdsRuntime, MadqnLaunchWithAnotherULimitMatchesSim) {
+  ExpectLaunchEqualsSim("launch-madqn-ulimit", 208,
+                        {"--forest", "20", "--fires", "2", "--agents", "4", "--policy", "madqn",
+                         "--u-limit", "3", "--seed", "4"});
+}
+
+// --bounds rim in the hardware configuration with the robotarium model: every uav_agent keeps
+// its moves in the frame (uav_agent --bounds and --forest, passed by launch), as `sim` does. The
+// seed is one whose unbounded episode leaves the frame, so the bounds change the episode.
+TEST(DdsRuntime, BoundedLaunchMatchesSim) {
+  const std::string model = std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_robotarium.ffm";
+  std::vector<std::string> world = {"--agents",  "4",  "--forest", "10",      "--fires",  "2",
+                                    "--u-limit", "2",  "--starts", "uniform", "--policy", "madqn",
+                                    "--model",   model, "--seed",  "11"};
+  const nlohmann::json unbounded = ExpectLaunchEqualsSim("launch-unbounded", 210, world).first;
+  world.insert(world.end(), {"--bounds", "rim"});
+  const auto [sim, launch] = ExpectLaunchEqualsSim("launch-bounds-rim", 210, world);
+  EXPECT_EQ(launch.at("config").at("bounds"), "rim");
+  EXPECT_NE(sim.at("forest_digest"), unbounded.at("forest_digest"));
 }
 
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
