@@ -38,6 +38,7 @@ cli::CommonOptions HardwareWorldOptions(const std::string& policy, int seed) {
   o.world.u_limit = 2;
   o.policy = policy;
   o.starts = "uniform";
+  o.bounds = "rim";  // the hardware commands keep every robot on the floor's frame
   o.seed = seed;
   return o;
 }

@@ -66,6 +66,12 @@ WORLD_CASES = [
     ("madqn robotarium model", dict(HARDWARE, policy="madqn",
                                     model=os.path.join(MODELS, "madqn_robotarium.ffm")),
      range(60)),
+    # --bounds against the C++ (the hardware commands use rim).
+    ("madqn robotarium model, rim", dict(HARDWARE, policy="madqn", bounds="rim",
+                                         model=os.path.join(MODELS, "madqn_robotarium.ffm")),
+     range(60)),
+    ("madqn default model, forest", {"policy": "madqn", "bounds": "forest"}, range(6)),
+    ("hardware heuristic, forest", dict(HARDWARE, bounds="forest"), range(30)),
 ]
 
 
@@ -199,9 +205,9 @@ def run_script(out_dir, *args):
     return run.stdout, run.stderr, json.loads(last)
 
 
-RPS_CASES = [("heuristic", {}, 1), ("heuristic", {}, 2),
-             ("madqn", {"model": os.path.join(MODELS, "madqn_robotarium.ffm")}, 1),
-             ("madqn", {"model": os.path.join(MODELS, "madqn_robotarium.ffm")}, 2)]
+RPS_CASES = [("heuristic", {"bounds": "rim"}, 1), ("heuristic", {"bounds": "rim"}, 2),
+             ("madqn", {"model": os.path.join(MODELS, "madqn_robotarium.ffm"), "bounds": "rim"}, 1),
+             ("madqn", {"model": os.path.join(MODELS, "madqn_robotarium.ffm"), "bounds": "rim"}, 2)]
 
 
 @needs_rps

@@ -35,7 +35,7 @@ from rps.robotarium_abc import ARobotarium  # noqa: E402
 
 AGENTS = 4
 HARDWARE = ["--agents", str(AGENTS), "--forest", "10", "--fires", "2", "--u-limit", "2",
-            "--starts", "uniform"]
+            "--starts", "uniform", "--bounds", "rim"]
 MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
 
 # Echo the pose topic, then the launch; the echo stops a second after the launch has ended.

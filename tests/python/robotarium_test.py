@@ -31,7 +31,8 @@ from rps.robotarium_abc import ARobotarium  # noqa: E402
 import firefleet  # noqa: E402,F401  (build/python on PYTHONPATH)
 from firefleet import _core  # noqa: E402
 
-HARDWARE = ["--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform"]
+HARDWARE = ["--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform",
+            "--bounds", "rim"]
 ROBOTARIUM_MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
 
 
