@@ -101,6 +101,10 @@ class Supervisor {
     int quick_failures = 0;            // in a row
     double started_s = 0.0;
     std::optional<double> respawn_at;  // seconds since start
+    // Poll has looked at this process's end (recorded its failure, or seen it finish). Not
+    // ChildProcess::exited(): Running() and Alive() reap the process too, and an end they
+    // reaped must still be recorded.
+    bool end_seen = false;
     bool given_up = false;
     long max_rss_kb = 0;
   };

@@ -125,6 +125,20 @@ TEST(Supervisor, GivesUpAfterMaxRespawns) {
   EXPECT_EQ(s.exits().back().action, "give_up");
 }
 
+// Alive() reaps a child that has ended (waitpid); Poll must still record that end. Before the
+// fix about half of the runs of GivesUpAfterMaxRespawns saw only two of its three exits.
+TEST(Supervisor, AnEndThatAliveReapedIsStillRecorded) {
+  for (int round = 0; round < 20; ++round) {
+    Supervisor s({.backoff_initial_s = 0.0, .backoff_max_s = 0.0, .max_respawns = 0});
+    const int i = s.Start({"uav_agent", 0, {"/bin/sh", "-c", "exit 9"}, {}, ExitPolicy::kRespawn});
+    while (s.Alive(i)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    s.Poll();
+    ASSERT_EQ(s.exits().size(), 1u) << "round " << round;
+    EXPECT_EQ(s.exits()[0].code, 9);
+    EXPECT_EQ(s.exits()[0].action, "give_up");
+  }
+}
+
 TEST(Supervisor, AChildThatKeepsFailingAtStartIsGivenUpSoon) {
   Supervisor s({.backoff_initial_s = 0.01, .backoff_max_s = 0.01, .max_respawns = 50});
   const int i = s.Start({"fire_server", -1, {"/bin/sh", "-c", "echo bad option >&2; exit 1"}, {},
