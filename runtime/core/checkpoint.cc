@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
 
 namespace firefleet::core {
@@ -19,49 +20,6 @@ constexpr std::uint32_t kVersion = 1;
 // Largest lattice / team a checkpoint may describe (matches the config limits).
 constexpr std::int64_t kMaxCells = 4'000'000;
 constexpr std::int64_t kMaxAgents = 10000;
-
-std::uint64_t Fnv1a(std::span<const std::uint8_t> bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const std::uint8_t b : bytes) {
-    h ^= b;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-class Writer {
- public:
-  template <typename T>
-  void Put(T value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const size_t at = bytes_.size();
-    bytes_.resize(at + sizeof(T));
-    std::memcpy(bytes_.data() + at, &value, sizeof(T));  // little-endian hosts (x86-64, aarch64)
-  }
-  std::vector<std::uint8_t>& bytes() { return bytes_; }
-
- private:
-  std::vector<std::uint8_t> bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::span<const std::uint8_t> bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get(const char* what) {
-    FIREFLEET_THROW_UNLESS(pos_ + sizeof(T) <= bytes_.size(), "checkpoint truncated while reading ",
-                           what, " (", bytes_.size(), " bytes)");
-    T value;
-    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  size_t pos() const { return pos_; }
-
- private:
-  std::span<const std::uint8_t> bytes_;
-  size_t pos_ = 0;
-};
 
 }  // namespace
 
@@ -92,7 +50,7 @@ void RestoreCheckpoint(const WorldCheckpoint& c, World& world) {
 }
 
 std::vector<std::uint8_t> SerializeCheckpoint(const WorldCheckpoint& c) {
-  Writer w;
+  ByteWriter w;
   for (const char ch : kMagic) w.Put(ch);
   w.Put(kVersion);
   w.Put(c.episode);
@@ -109,7 +67,7 @@ std::vector<std::uint8_t> SerializeCheckpoint(const WorldCheckpoint& c) {
     w.Put(static_cast<std::int32_t>(p.y));
   }
   for (const Tree t : c.cells) w.Put(static_cast<std::uint8_t>(t));
-  w.Put(Fnv1a(w.bytes()));
+  w.Put(Fnv1a64(w.bytes()));
   return std::move(w.bytes());
 }
 
@@ -120,9 +78,9 @@ WorldCheckpoint DeserializeCheckpoint(std::span<const std::uint8_t> bytes) {
                          "not a firefleet world checkpoint (bad magic)");
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - sizeof(stored), sizeof(stored));
-  FIREFLEET_THROW_UNLESS(Fnv1a(bytes.first(bytes.size() - sizeof(stored))) == stored,
+  FIREFLEET_THROW_UNLESS(Fnv1a64(bytes.first(bytes.size() - sizeof(stored))) == stored,
                          "checkpoint checksum mismatch (file corrupted)");
-  Reader r(bytes.first(bytes.size() - sizeof(stored)));
+  ByteReader r(bytes.first(bytes.size() - sizeof(stored)), "checkpoint");
   for (int i = 0; i < 4; ++i) r.Get<char>("magic");
   const auto version = r.Get<std::uint32_t>("version");
   FIREFLEET_THROW_UNLESS(version == kVersion, "checkpoint version ", version,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
 
 namespace firefleet::core {
@@ -130,11 +131,8 @@ void Forest::Update(Rng& rng) {
 }
 
 std::uint64_t Forest::Digest() const {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  auto mix = [&hash](std::uint8_t byte) {
-    hash ^= byte;
-    hash *= 0x100000001b3ULL;
-  };
+  std::uint64_t hash = kFnv1a64Basis;
+  auto mix = [&hash](std::uint8_t byte) { hash = Fnv1a64Mix(hash, byte); };
   for (int shift = 0; shift < 32; shift += 8) mix(static_cast<std::uint8_t>(height() >> shift));
   for (int shift = 0; shift < 32; shift += 8) mix(static_cast<std::uint8_t>(width() >> shift));
   for (const Tree t : cells_) mix(static_cast<std::uint8_t>(t));

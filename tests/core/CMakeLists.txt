@@ -1,5 +1,6 @@
 add_executable(core_tests
   agent_test.cc
+  bytes_test.cc
   checkpoint_test.cc
   data_paths_test.cc
   evaluator_test.cc

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
 #include "runtime/core/evaluator.h"
 #include "runtime/core/learning/dqn_learner.h"
@@ -227,51 +228,6 @@ namespace {
 // Checkpoint files: everything needed to continue a training bit for bit.
 
 constexpr char kCheckpointMagic[8] = {'F', 'F', 'C', 'K', 'P', 'T', '0', '2'};
-
-class Bytes {
- public:
-  template <typename T>
-  void Put(const T& v) {
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-    data.insert(data.end(), p, p + sizeof(T));
-  }
-  void PutRaw(const void* p, size_t n) {
-    const auto* b = static_cast<const std::uint8_t*>(p);
-    data.insert(data.end(), b, b + n);
-  }
-  void PutFloats(std::span<const float> v) {
-    Put<std::uint64_t>(v.size());
-    PutRaw(v.data(), v.size_bytes());
-  }
-  std::vector<std::uint8_t> data;
-};
-
-class Cursor {
- public:
-  Cursor(std::span<const std::uint8_t> b, const std::string& path) : b_(b), path_(path) {}
-  template <typename T>
-  T Get() {
-    T v;
-    GetRaw(&v, sizeof(T));
-    return v;
-  }
-  void GetRaw(void* p, size_t n) {
-    FIREFLEET_THROW_UNLESS(pos_ + n <= b_.size(), "checkpoint ", path_, ": truncated");
-    std::memcpy(p, b_.data() + pos_, n);
-    pos_ += n;
-  }
-  void GetFloats(std::span<float> v) {
-    const auto n = Get<std::uint64_t>();
-    FIREFLEET_THROW_UNLESS(n == v.size(), "checkpoint ", path_, ": ", n, " floats where ",
-                           v.size(), " were expected (different configuration?)");
-    GetRaw(v.data(), v.size_bytes());
-  }
-
- private:
-  std::span<const std::uint8_t> b_;
-  const std::string& path_;
-  size_t pos_ = 0;
-};
 
 // ---------------------------------------------------------------------------------------------
 // One agent's pending n-step transitions (a ring of at most n (s, a, r) triples).
@@ -516,7 +472,7 @@ class Run {
     return s;
   }
 
-  void Save(Bytes& b) {
+  void Save(core::ByteWriter& b) {
     b.Put<std::int32_t>(episode_);
     b.Put<std::int64_t>(learner_.updates());
     b.Put(rng_.state());
@@ -538,7 +494,7 @@ class Run {
     }
   }
 
-  void Load(Cursor& c) {
+  void Load(core::ByteReader& c) {
     episode_ = c.Get<std::int32_t>();
     learner_.set_updates(c.Get<std::int64_t>());
     rng_.set_state(c.Get<std::array<std::uint64_t, 4>>());
@@ -631,7 +587,7 @@ struct RunRecord {
   std::vector<Candidate> snapshot_pool;
 };
 
-void PutPool(Bytes& b, const std::vector<Candidate>& pool) {
+void PutPool(core::ByteWriter& b, const std::vector<Candidate>& pool) {
   b.Put<std::uint32_t>(static_cast<std::uint32_t>(pool.size()));
   for (const Candidate& cand : pool) {
     b.Put<double>(cand.score);
@@ -641,7 +597,7 @@ void PutPool(Bytes& b, const std::vector<Candidate>& pool) {
   }
 }
 
-std::vector<Candidate> GetPool(Cursor& c) {
+std::vector<Candidate> GetPool(core::ByteReader& c) {
   std::vector<Candidate> pool(c.Get<std::uint32_t>());
   for (Candidate& cand : pool) {
     cand.score = c.Get<double>();
@@ -675,7 +631,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t config_hash = [&] {
     const std::string d = Describe(config);
-    return Fnv1a64({reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
+    return core::Fnv1a64({reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
   }();
   const int threads = config.threads > 0
                           ? config.threads
@@ -695,9 +651,10 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       std::uint64_t stored = 0;
       std::memcpy(&stored, blob.data() + blob.size() - 8, 8);
       FIREFLEET_THROW_UNLESS(
-          stored == Fnv1a64(std::span<const std::uint8_t>(blob).first(blob.size() - 8)),
+          stored == core::Fnv1a64(std::span<const std::uint8_t>(blob).first(blob.size() - 8)),
           "checkpoint ", hooks.checkpoint_path, ": checksum mismatch");
-      Cursor c(std::span<const std::uint8_t>(blob).first(blob.size() - 8), hooks.checkpoint_path);
+      core::ByteReader c(std::span<const std::uint8_t>(blob).first(blob.size() - 8),
+                         "checkpoint " + hooks.checkpoint_path);
       char magic[8];
       c.GetRaw(magic, 8);
       FIREFLEET_THROW_UNLESS(std::memcmp(magic, kCheckpointMagic, 8) == 0, "checkpoint ",
@@ -744,7 +701,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
   // Writes the checkpoint from every record (mutex held). A running run is stored as of its last
   // snapshot; one without a snapshot yet starts over on resume.
   auto save_checkpoint = [&] {
-    Bytes b;
+    core::ByteWriter b;
     b.PutRaw(kCheckpointMagic, 8);
     b.Put<std::uint64_t>(config_hash);
     b.Put<double>(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -766,12 +723,13 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
         PutPool(b, {});
       }
     }
-    b.Put<std::uint64_t>(Fnv1a64(b.data));
+    b.Put<std::uint64_t>(core::Fnv1a64(b.bytes()));
     const std::string tmp = hooks.checkpoint_path + ".tmp";
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       FIREFLEET_THROW_UNLESS(out.good(), "cannot write checkpoint ", tmp);
-      out.write(reinterpret_cast<const char*>(b.data.data()), static_cast<std::streamsize>(b.data.size()));
+      out.write(reinterpret_cast<const char*>(b.bytes().data()),
+                static_cast<std::streamsize>(b.bytes().size()));
       FIREFLEET_THROW_UNLESS(out.good(), "error writing checkpoint ", tmp);
     }
     FIREFLEET_THROW_UNLESS(std::rename(tmp.c_str(), hooks.checkpoint_path.c_str()) == 0,
@@ -809,7 +767,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
     {
       std::lock_guard lock(mutex);
       if (rec.state == RunRecord::kRunning) {
-        Cursor c(rec.snapshot, hooks.checkpoint_path);
+        core::ByteReader c(rec.snapshot, "checkpoint " + hooks.checkpoint_path);
         run->Load(c);
         pool = rec.pool;
         rec.snapshot_pool = rec.pool;
@@ -833,7 +791,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       }
       const bool checkpoint = !hooks.checkpoint_path.empty() && hooks.checkpoint_every > 0 &&
                               s.episode % hooks.checkpoint_every == 0;
-      Bytes snapshot;
+      core::ByteWriter snapshot;
       if (checkpoint) run->Save(snapshot);  // outside the lock: the replay buffer is large
       std::lock_guard lock(mutex);
       if (stop) return;
@@ -845,7 +803,7 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
       }
       if (hooks.on_episode) hooks.on_episode(s);
       if (checkpoint) {
-        rec.snapshot = std::move(snapshot.data);
+        rec.snapshot = std::move(snapshot.bytes());
         rec.snapshot_pool = pool;
         save_checkpoint();
       }

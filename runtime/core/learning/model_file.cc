@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
 
@@ -21,54 +22,8 @@ constexpr std::uint32_t kMaxLayers = 16;
 constexpr std::uint32_t kMaxWidth = 1 << 16;
 constexpr std::uint32_t kMaxNotes = 1 << 16;
 
-class Writer {
- public:
-  void U32(std::uint32_t v) { Raw(&v, sizeof v); }
-  void U64(std::uint64_t v) { Raw(&v, sizeof v); }
-  void Raw(const void* p, size_t n) {
-    const auto* b = static_cast<const std::uint8_t*>(p);
-    bytes.insert(bytes.end(), b, b + n);
-  }
-  std::vector<std::uint8_t> bytes;
-};
-
-class Reader {
- public:
-  Reader(std::span<const std::uint8_t> bytes, const std::string& name) : bytes_(bytes), name_(name) {}
-  void Raw(void* p, size_t n, const char* what) {
-    FIREFLEET_THROW_UNLESS(pos_ + n <= bytes_.size(), "model file ", name_, ": truncated (",
-                           bytes_.size(), " bytes) while reading ", what, " at byte ", pos_);
-    std::memcpy(p, bytes_.data() + pos_, n);
-    pos_ += n;
-  }
-  std::uint32_t U32(const char* what) {
-    std::uint32_t v;
-    Raw(&v, sizeof v, what);
-    return v;
-  }
-  std::uint64_t U64(const char* what) {
-    std::uint64_t v;
-    Raw(&v, sizeof v, what);
-    return v;
-  }
-  size_t pos() const { return pos_; }
-
- private:
-  std::span<const std::uint8_t> bytes_;
-  const std::string& name_;
-  size_t pos_ = 0;
-};
-
 }  // namespace
 
-std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const std::uint8_t b : bytes) {
-    h ^= b;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 const char* ActionRuleName(ActionRule rule) {
   switch (rule) {
@@ -107,56 +62,56 @@ std::vector<std::uint8_t> SerializeModel(const QModel& model) {
                                 : model.action_rule == ActionRule::kTankEconomy ? 2
                                                                                 : 3;
   const bool v2 = version >= 2;
-  Writer w;
-  w.Raw(kModelMagic, sizeof kModelMagic);
-  w.U32(version);
-  w.U32(static_cast<std::uint32_t>(model.layout));
-  w.U32(static_cast<std::uint32_t>(features));
-  w.U32(static_cast<std::uint32_t>(model.camera_h));
-  w.U32(static_cast<std::uint32_t>(model.camera_w));
-  w.U32(static_cast<std::uint32_t>(core::kNumMoves));
-  w.U32(kActivationRelu);
-  if (v2) w.U32(static_cast<std::uint32_t>(model.action_rule));
-  w.U32(static_cast<std::uint32_t>(sizes.size()));
-  for (const int s : sizes) w.U32(static_cast<std::uint32_t>(s));
-  w.U64(static_cast<std::uint64_t>(model.net.num_params()));
-  w.U32(static_cast<std::uint32_t>(model.notes.size()));
-  w.Raw(model.notes.data(), model.notes.size());
+  core::ByteWriter w;
+  w.PutRaw(kModelMagic, sizeof kModelMagic);
+  w.Put<std::uint32_t>(version);
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(model.layout));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(features));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(model.camera_h));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(model.camera_w));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(core::kNumMoves));
+  w.Put<std::uint32_t>(kActivationRelu);
+  if (v2) w.Put<std::uint32_t>(static_cast<std::uint32_t>(model.action_rule));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(sizes.size()));
+  for (const int s : sizes) w.Put<std::uint32_t>(static_cast<std::uint32_t>(s));
+  w.Put<std::uint64_t>(static_cast<std::uint64_t>(model.net.num_params()));
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(model.notes.size()));
+  w.PutRaw(model.notes.data(), model.notes.size());
   const std::span<const float> params = model.net.params();
-  w.Raw(params.data(), params.size_bytes());
-  w.U64(Fnv1a64(w.bytes));
-  return std::move(w.bytes);
+  w.PutRaw(params.data(), params.size_bytes());
+  w.Put<std::uint64_t>(core::Fnv1a64(w.bytes()));
+  return std::move(w.bytes());
 }
 
 QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) {
-  Reader r(bytes, name);
+  core::ByteReader r(bytes, "model file " + name);
   char magic[sizeof kModelMagic];
-  r.Raw(magic, sizeof magic, "the magic number");
+  r.GetRaw(magic, sizeof magic, "the magic number");
   FIREFLEET_THROW_UNLESS(std::memcmp(magic, kModelMagic, sizeof magic) == 0, "model file ", name,
                          ": not a firefleet model (bad magic number)");
-  const std::uint32_t version = r.U32("the version");
+  const std::uint32_t version = r.Get<std::uint32_t>("the version");
   FIREFLEET_THROW_UNLESS(version >= 1 && version <= kModelVersion, "model file ", name,
                          ": format version ", version,
                          " is not supported (this build reads versions 1 to ", kModelVersion, ")");
-  const std::uint32_t layout_id = r.U32("the feature layout");
-  const std::uint32_t features = r.U32("the feature size");
-  const std::uint32_t camera_h = r.U32("the camera height");
-  const std::uint32_t camera_w = r.U32("the camera width");
-  const std::uint32_t actions = r.U32("the action count");
-  const std::uint32_t activation = r.U32("the activation");
-  const std::uint32_t rule = version >= 2 ? r.U32("the action rule") : 0;
-  const std::uint32_t num_sizes = r.U32("the layer count");
+  const std::uint32_t layout_id = r.Get<std::uint32_t>("the feature layout");
+  const std::uint32_t features = r.Get<std::uint32_t>("the feature size");
+  const std::uint32_t camera_h = r.Get<std::uint32_t>("the camera height");
+  const std::uint32_t camera_w = r.Get<std::uint32_t>("the camera width");
+  const std::uint32_t actions = r.Get<std::uint32_t>("the action count");
+  const std::uint32_t activation = r.Get<std::uint32_t>("the activation");
+  const std::uint32_t rule = version >= 2 ? r.Get<std::uint32_t>("the action rule") : 0;
+  const std::uint32_t num_sizes = r.Get<std::uint32_t>("the layer count");
   FIREFLEET_THROW_UNLESS(num_sizes >= 2 && num_sizes <= kMaxLayers + 1, "model file ", name,
                          ": bad layer count ", num_sizes);
   std::vector<int> sizes(num_sizes);
   for (std::uint32_t i = 0; i < num_sizes; ++i) {
-    const std::uint32_t s = r.U32("the layer sizes");
+    const std::uint32_t s = r.Get<std::uint32_t>("the layer sizes");
     FIREFLEET_THROW_UNLESS(s >= 1 && s <= kMaxWidth, "model file ", name, ": layer ", i,
                            " has bad size ", s);
     sizes[i] = static_cast<int>(s);
   }
-  const std::uint64_t num_params = r.U64("the parameter count");
-  const std::uint32_t notes_size = r.U32("the notes length");
+  const std::uint64_t num_params = r.Get<std::uint64_t>("the parameter count");
+  const std::uint32_t notes_size = r.Get<std::uint32_t>("the notes length");
   FIREFLEET_THROW_UNLESS(notes_size <= kMaxNotes, "model file ", name, ": notes length ",
                          notes_size, " exceeds ", kMaxNotes);
   // Total size the header announces; check it before touching the payload.
@@ -168,7 +123,7 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
                          bytes.size() - expected, " unexpected bytes after the checksum");
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + expected - 8, 8);
-  const std::uint64_t actual = Fnv1a64(bytes.first(expected - 8));
+  const std::uint64_t actual = core::Fnv1a64(bytes.first(expected - 8));
   FIREFLEET_THROW_UNLESS(stored == actual, "model file ", name,
                          ": checksum mismatch (the file is corrupted)");
 
@@ -209,9 +164,9 @@ QModel ParseModel(std::span<const std::uint8_t> bytes, const std::string& name) 
                          "model file ", name, ": ", num_params,
                          " parameters stored, the architecture needs ", model.net.num_params());
   model.notes.resize(notes_size);
-  r.Raw(model.notes.data(), notes_size, "the notes");
+  r.GetRaw(model.notes.data(), notes_size, "the notes");
   std::span<float> params = model.net.params();
-  r.Raw(params.data(), params.size_bytes(), "the weights");
+  r.GetRaw(params.data(), params.size_bytes(), "the weights");
   for (const float p : params) {
     FIREFLEET_THROW_UNLESS(std::isfinite(p), "model file ", name, ": non-finite weight");
   }

@@ -68,9 +68,6 @@ void SaveModel(const std::string& path, const QModel& model);
 // cannot be read.
 QModel LoadModel(const std::string& path);
 
-// FNV-1a 64 of `bytes` (the model file checksum).
-std::uint64_t Fnv1a64(std::span<const std::uint8_t> bytes);
-
 // Path of the shipped default model: <share>/models/madqn_default.ffm when installed, else
 // <source root>/models/madqn_default.ffm (runtime/core/data_paths.h).
 std::string DefaultModelPath();

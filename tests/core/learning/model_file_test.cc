@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
 
 namespace firefleet::learning {
@@ -46,7 +47,7 @@ std::string ErrorOfLoad(const std::string& path) {
 
 // Rewrites the trailing checksum so that a deliberate header edit is not caught as corruption.
 void Reseal(std::vector<std::uint8_t>& b) {
-  const std::uint64_t h = Fnv1a64(std::span<const std::uint8_t>(b).first(b.size() - 8));
+  const std::uint64_t h = core::Fnv1a64(std::span<const std::uint8_t>(b).first(b.size() - 8));
   std::memcpy(b.data() + b.size() - 8, &h, 8);
 }
 
