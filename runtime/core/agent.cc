@@ -6,6 +6,7 @@
 #include <string>
 
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 
 namespace firefleet::core {
 
@@ -367,42 +368,23 @@ double Reward(const Observation& obs, Move move, const Forest& forest) {
   return reward;
 }
 
-const char* RefillModeName(RefillMode mode) {
-  switch (mode) {
-    case RefillMode::kStation: return "station";
-    case RefillMode::kNever: return "never";
-    case RefillMode::kLegacy: return "legacy";
-  }
-  return "?";
-}
-
-RefillMode ParseRefillMode(const std::string& name) {
-  if (name == "station") return RefillMode::kStation;
-  if (name == "never") return RefillMode::kNever;
-  if (name == "legacy") return RefillMode::kLegacy;
-  FIREFLEET_THROW("unknown refill mode '", name, "' (expected station, never or legacy)");
-}
-
 namespace {
-// Bounds and their option names, in one table for both directions.
-constexpr struct {
-  Bounds bounds;
-  const char* name;
-} kBoundsNames[] = {{Bounds::kNone, "none"}, {Bounds::kRim, "rim"}, {Bounds::kForest, "forest"}};
+constexpr EnumName<RefillMode> kRefillModes[] = {
+    {RefillMode::kStation, "station"}, {RefillMode::kNever, "never"}, {RefillMode::kLegacy, "legacy"}};
+constexpr EnumName<Bounds> kBoundsNames[] = {
+    {Bounds::kNone, "none"}, {Bounds::kRim, "rim"}, {Bounds::kForest, "forest"}};
 }  // namespace
 
-const char* BoundsName(Bounds bounds) {
-  for (const auto& b : kBoundsNames) {
-    if (b.bounds == bounds) return b.name;
-  }
-  return "?";
+const char* RefillModeName(RefillMode mode) { return NameOf<RefillMode>(kRefillModes, mode); }
+
+RefillMode ParseRefillMode(const std::string& name) {
+  return ParseName<RefillMode>(kRefillModes, name, "refill mode");
 }
 
+const char* BoundsName(Bounds bounds) { return NameOf<Bounds>(kBoundsNames, bounds); }
+
 Bounds ParseBounds(const std::string& name) {
-  for (const auto& b : kBoundsNames) {
-    if (name == b.name) return b.bounds;
-  }
-  FIREFLEET_THROW("unknown --bounds '", name, "' (expected none, rim or forest)");
+  return ParseName<Bounds>(kBoundsNames, name, "--bounds");
 }
 
 Frame AllowedFrame(Bounds bounds, int height, int width) {

@@ -1,6 +1,7 @@
 #include "runtime/core/world.h"
 
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 
 namespace firefleet::core {
 
@@ -52,16 +53,16 @@ Vec2i UniformStart(Rng& rng, int height, int width) {
   return p;
 }
 
+namespace {
+constexpr EnumName<StartMode> kStartModes[] = {{StartMode::kReference, "reference"},
+                                               {StartMode::kUniform, "uniform"}};
+}  // namespace
+
 StartMode ParseStartMode(const std::string& name) {
-  if (name == "reference") return StartMode::kReference;
-  if (name == "uniform") return StartMode::kUniform;
-  FIREFLEET_THROW("unknown --starts '", name,
-                  "' (expected reference, uniform or a file of 'x y' lines)");
+  return ParseName<StartMode>(kStartModes, name, "--starts", "a file of 'x y' lines");
 }
 
-const char* StartModeName(StartMode mode) {
-  return mode == StartMode::kUniform ? "uniform" : "reference";
-}
+const char* StartModeName(StartMode mode) { return NameOf<StartMode>(kStartModes, mode); }
 
 Vec2d FireCentre(int height, std::span<const Cell> fire) {
   if (fire.empty()) return {0.0, 0.0};

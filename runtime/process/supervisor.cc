@@ -9,23 +9,22 @@
 #include <signal.h>
 
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 
 namespace firefleet::process {
 
+namespace {
+constexpr core::EnumName<ExitPolicy> kExitPolicies[] = {{ExitPolicy::kRespawn, "respawn"},
+                                                        {ExitPolicy::kContinue, "continue"},
+                                                        {ExitPolicy::kStop, "stop"}};
+}  // namespace
+
 ExitPolicy ParseExitPolicy(const std::string& name) {
-  if (name == "respawn") return ExitPolicy::kRespawn;
-  if (name == "continue") return ExitPolicy::kContinue;
-  if (name == "stop") return ExitPolicy::kStop;
-  throw Error("unknown exit policy '" + name + "' (expected respawn, continue or stop)");
+  return core::ParseName<ExitPolicy>(kExitPolicies, name, "exit policy");
 }
 
 const char* ExitPolicyName(ExitPolicy policy) {
-  switch (policy) {
-    case ExitPolicy::kRespawn: return "respawn";
-    case ExitPolicy::kContinue: return "continue";
-    case ExitPolicy::kStop: return "stop";
-  }
-  return "?";
+  return core::NameOf<ExitPolicy>(kExitPolicies, policy);
 }
 
 namespace {

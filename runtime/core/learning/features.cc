@@ -4,24 +4,22 @@
 #include <cmath>
 
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 
 namespace firefleet::learning {
 
+namespace {
+constexpr core::EnumName<FeatureLayout> kLayouts[] = {{FeatureLayout::kPaper, "paper"},
+                                                      {FeatureLayout::kExtended, "extended"},
+                                                      {FeatureLayout::kExtendedTank, "extended-tank"}};
+}  // namespace
+
 const char* FeatureLayoutName(FeatureLayout layout) {
-  switch (layout) {
-    case FeatureLayout::kPaper: return "paper";
-    case FeatureLayout::kExtended: return "extended";
-    case FeatureLayout::kExtendedTank: return "extended-tank";
-  }
-  return "?";
+  return core::NameOf<FeatureLayout>(kLayouts, layout);
 }
 
 FeatureLayout ParseFeatureLayout(const std::string& name) {
-  if (name == "paper") return FeatureLayout::kPaper;
-  if (name == "extended") return FeatureLayout::kExtended;
-  if (name == "extended-tank") return FeatureLayout::kExtendedTank;
-  FIREFLEET_THROW("unknown feature layout '", name,
-                  "' (expected paper, extended or extended-tank)");
+  return core::ParseName<FeatureLayout>(kLayouts, name, "feature layout");
 }
 
 bool IsKnownFeatureLayout(std::uint32_t id) {

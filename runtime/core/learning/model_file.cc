@@ -9,6 +9,7 @@
 
 #include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 #include "runtime/core/data_paths.h"
 
 namespace firefleet::learning {
@@ -25,23 +26,18 @@ constexpr std::uint32_t kMaxNotes = 1 << 16;
 }  // namespace
 
 
-const char* ActionRuleName(ActionRule rule) {
-  switch (rule) {
-    case ActionRule::kArgmax: return "argmax";
-    case ActionRule::kTankEconomy: return "tank-economy";
-    case ActionRule::kBeaconEconomy: return "beacon-economy";
-    case ActionRule::kFireFirst: return "fire-first";
-  }
-  return "?";
-}
+namespace {
+constexpr core::EnumName<ActionRule> kActionRules[] = {
+    {ActionRule::kArgmax, "argmax"},
+    {ActionRule::kTankEconomy, "tank-economy"},
+    {ActionRule::kBeaconEconomy, "beacon-economy"},
+    {ActionRule::kFireFirst, "fire-first"}};
+}  // namespace
+
+const char* ActionRuleName(ActionRule rule) { return core::NameOf<ActionRule>(kActionRules, rule); }
 
 ActionRule ParseActionRule(const std::string& name) {
-  if (name == "argmax") return ActionRule::kArgmax;
-  if (name == "tank-economy") return ActionRule::kTankEconomy;
-  if (name == "beacon-economy") return ActionRule::kBeaconEconomy;
-  if (name == "fire-first") return ActionRule::kFireFirst;
-  FIREFLEET_THROW("unknown action rule '", name,
-                  "' (expected argmax, tank-economy, beacon-economy or fire-first)");
+  return core::ParseName<ActionRule>(kActionRules, name, "action rule");
 }
 
 std::string DefaultModelPath() {
