@@ -21,6 +21,8 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest
   # the Robotarium's simulator (rps, kept in ../shared/thirdparty for the tests) needs these
   python3-matplotlib python3-cvxopt
+  # PettingZoo (kept in ../shared/thirdparty for the RL conformance tests) imports this
+  python3-typing-extensions
   # network namespaces, fault injection, terminal tests
   iproute2 nftables util-linux procps tmux
   # Debian packages (cpack: file finds the ELF files for dpkg-shlibdeps); man pages from --help

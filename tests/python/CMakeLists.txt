@@ -1,11 +1,16 @@
 # Python API tests (pytest), one ctest per file so they run in parallel. Each runs the module
 # from build/python and the CLI from build/bin, as a user after the README's set-up would.
+# gymnasium_vector_test and pettingzoo_test run those libraries' own checks from the unmodified
+# copies in ../shared/thirdparty (found from FIREFLEET_SOURCE_ROOT) and skip without them.
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
                 RESULT_VARIABLE _python_test_deps OUTPUT_QUIET ERROR_QUIET)
 set(python_tests
   api_test
   digest_test
+  gymnasium_vector_test
   model_test
+  pettingzoo_test
+  render_rgb_test
   robotarium_export_test
   robotarium_launch_test
   robotarium_test

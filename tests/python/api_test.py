@@ -190,7 +190,7 @@ def test_bad_options_raise_value_error_naming_the_option(options, message):
         firefleet.ParallelEnv(**options)
     env = firefleet.ParallelEnv(agents=3, seed=1)
     with pytest.raises(ValueError, match=message):
-        env.reset(seed=2, options=options)
+        env.reset(seed=2, options={"world": options})
     assert env.max_num_agents == 3 and env.seed == 1  # unchanged and still usable
     env.step(firefleet.heuristic_actions(env))
     assert env.clock == (0, 1)
@@ -198,7 +198,7 @@ def test_bad_options_raise_value_error_naming_the_option(options, message):
 
 def test_reset_options_change_the_world():
     env = firefleet.ParallelEnv(agents=3)
-    obs, _ = env.reset(seed=0, options={"agents": 5, "features": "extended"})
+    obs, _ = env.reset(seed=0, options={"world": {"agents": 5, "features": "extended"}})
     assert env.possible_agents == [f"uav_{k}" for k in range(5)] and obs["uav_4"].shape == (35,)
 
 

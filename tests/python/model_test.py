@@ -96,8 +96,8 @@ def test_firefleet_eval_scores_a_saved_model(tmp_path):
     f = [None] * 4
     while any(x is None for x in f):
         _, _, _, _, infos = venv.step(policy(venv))
-        for i in np.flatnonzero(infos["_final"]):
-            f[i] = infos["final_f"][i] if f[i] is None else f[i]
+        for i in np.flatnonzero(infos.get("_outcome", [])):  # next_step: f is the final f
+            f[i] = infos["f"][i] if f[i] is None else f[i]
     np.testing.assert_allclose(f, ev["f"], rtol=0, atol=1e-12)
 
 

@@ -51,7 +51,8 @@ def test_vec_env_equals_separate_parallel_envs_across_auto_resets(options, threa
     want_obs, want_rew, want_end, want_digest = run_parallel_envs(
         n, seed, steps, options, lambda t, envs: plan[t])
 
-    venv = firefleet.VecEnv(num_envs=n, seed=seed, threads=threads, **options)
+    venv = firefleet.VecEnv(num_envs=n, seed=seed, threads=threads, autoreset_mode="same_step",
+                            **options)
     obs, _ = venv.reset(seed=seed)
     assert obs.shape == (n, options["agents"], venv.feature_size) and obs.dtype == np.float32
     assert np.array_equal(obs, want_obs[0])
@@ -61,22 +62,25 @@ def test_vec_env_equals_separate_parallel_envs_across_auto_resets(options, threa
         assert np.array_equal(obs, want_obs[t + 1]), f"step {t}"
         assert np.array_equal(rew, want_rew[t])
         assert np.array_equal(term | trunc, want_end[t])
-        assert np.array_equal(infos["_final"], want_end[t])
-        assert infos["final_forest_digest"] == want_digest[t]
+        mask = infos.get("_final_info", np.zeros(n, dtype=bool))
+        assert np.array_equal(mask, want_end[t])
+        digests = infos["final_info"]["forest_digest"].tolist() if mask.any() else [None] * n
+        assert digests == want_digest[t]
         episodes_ended += int(want_end[t].sum())
     assert episodes_ended >= n  # the plan crossed episode boundaries in every world
 
 
 def test_heuristic_vec_env_ends_each_world_with_the_parallel_env_digest():
     n, seed = 4, 30
-    venv = firefleet.VecEnv(num_envs=n, seed=seed, threads=2, agents=10)
+    venv = firefleet.VecEnv(num_envs=n, seed=seed, threads=2, agents=10,
+                            autoreset_mode="same_step")
     first = [None] * n
     while any(d is None for d in first):
         _, _, term, trunc, infos = venv.step(firefleet.heuristic_actions(venv))
-        for i in np.flatnonzero(infos["_final"]):
+        for i in np.flatnonzero(infos.get("_final_obs", [])):
             if first[i] is None:
-                first[i] = infos["final_forest_digest"][i]
-                assert infos["final_observation"][i].any()
+                first[i] = infos["final_info"]["forest_digest"][i]
+                assert infos["final_obs"][i].any()
     for i in range(n):
         want = firefleet.run_episode(seed=seed + i, agents=10)["forest_digest"]
         assert first[i] == want

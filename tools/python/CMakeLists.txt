@@ -12,7 +12,8 @@ target_link_libraries(firefleet_batched_worlds
 
 set(FIREFLEET_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/firefleet)
 pybind11_add_module(firefleet_py MODULE src/module.cc src/robots_binding.cc)
-target_link_libraries(firefleet_py PRIVATE firefleet_batched_worlds firefleet_cli firefleet_robots)
+target_link_libraries(firefleet_py
+  PRIVATE firefleet_batched_worlds firefleet_cli firefleet_robots firefleet_viz)
 target_compile_definitions(firefleet_py PRIVATE FIREFLEET_VERSION="${PROJECT_VERSION}")
 set_target_properties(firefleet_py PROPERTIES
   OUTPUT_NAME _core

@@ -143,6 +143,29 @@ inline void DrawToPng(int width, int height, const std::string& path,
                          "': ", cairo_status_to_string(st));
 }
 
+// Draws one picture with `draw` on a width x height RGB image and returns its pixels, height x
+// width x 3 bytes (r, g, b), row 0 at the top: the pixels DrawToPng would write.
+inline std::vector<std::uint8_t> DrawToRgb(int width, int height,
+                                           const std::function<void(cairo_t*)>& draw) {
+  SurfacePtr surface = MakeRgbSurface(width, height);
+  ContextPtr cr(cairo_create(surface.get()));
+  draw(cr.get());
+  cairo_surface_flush(surface.get());
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  std::vector<std::uint8_t> out(static_cast<size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<size_t>(y) * stride);
+    std::uint8_t* dst = out.data() + static_cast<size_t>(y) * width * 3;
+    for (int x = 0; x < width; ++x) {
+      dst[3 * x] = static_cast<std::uint8_t>(row[x] >> 16);
+      dst[3 * x + 1] = static_cast<std::uint8_t>(row[x] >> 8);
+      dst[3 * x + 2] = static_cast<std::uint8_t>(row[x]);
+    }
+  }
+  return out;
+}
+
 // Writes an animated GIF of `frames` pictures to `path`: `draw(cr, i)` draws frame i on one
 // width x height image (each frame over the previous one), whose pixels are then mapped onto
 // `palette`. Frame i shows for `delay_cs`, the last for `final_delay_cs`. Returns the frames.

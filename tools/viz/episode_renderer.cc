@@ -332,6 +332,16 @@ void WritePng(const EpisodeView& view, const std::string& path, const RenderOpti
   });
 }
 
+RgbImage DrawRgb(const EpisodeView& view, const RenderOptions& options, std::int64_t tau) {
+  view.Validate();
+  const Layout layout(view, options);
+  RgbImage image{.width = layout.width_px(), .height = layout.height_px()};
+  image.pixels = DrawToRgb(image.width, image.height, [&](cairo_t* cr) {
+    DrawEpisode(cr, view, layout, tau < 0 ? view.final_tau() : tau, options);
+  });
+  return image;
+}
+
 std::vector<Rgb> GifPalette() {
   std::vector<Rgb> p = {kHealthyColour, kFireColour,   kBurntColour, kOutsideColour,
                         kStationColour, kHeaderColour, kTextColour,  kClockColour,

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "tools/viz/episode_view.h"
 #include "tools/viz/gif_writer.h"
@@ -106,6 +107,15 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
 // Writes the state at step `tau` (default: the end) as a PNG. Throws firefleet::Error on failure.
 void WritePng(const EpisodeView& view, const std::string& path, const RenderOptions& options,
               std::int64_t tau = -1);
+
+// The picture WritePng writes, as pixels: height x width x 3 bytes (r, g, b), row 0 on top.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;
+};
+// Draws the state at step `tau` (default: the end) as WritePng does, into memory.
+RgbImage DrawRgb(const EpisodeView& view, const RenderOptions& options, std::int64_t tau = -1);
 
 struct GifOptions {
   int steps_per_frame = 6;  // agent steps between frames (default: one frame per model update)

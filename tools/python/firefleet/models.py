@@ -25,12 +25,12 @@ def _worlds_of(env):
 
 
 def _as_env_actions(env, actions):
-    # ParallelEnv wants a dict of its live agents; VecEnv the (N, agents) array.
+    # ParallelEnv wants a dict of its live agents; VecEnv its action shape ((N, agents) or flat).
     if hasattr(env, "possible_agents"):
         if not env.agents:
             raise ValueError("the episode has ended; call reset() first")
         return dict(zip(env.agents, actions[0].tolist()))
-    return actions
+    return env.as_actions(actions)
 
 
 def heuristic_actions(env):

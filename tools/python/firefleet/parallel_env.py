@@ -9,11 +9,22 @@ read). Rewards are SPEC §3's (Alg. 2) for agents whose memory c is true, 0 for 
 """
 
 import numbers
+import sys
 
 import numpy as np
 
 from . import _core, spaces
 from ._options import DEFAULTS, make_options
+
+try:  # pragma: no cover - depends on the machine
+    from pettingzoo import ParallelEnv as _PettingZooParallelEnv
+except ImportError:
+    _PettingZooParallelEnv = object
+
+#: True when ParallelEnv is a pettingzoo.ParallelEnv (PettingZoo importable).
+HAVE_PETTINGZOO = _PettingZooParallelEnv is not object
+
+RENDER_MODES = ("ansi", "human", "rgb_array")
 
 
 def check_seed(seed, what="seed"):
@@ -28,15 +39,45 @@ def agent_names(n):
     return [f"uav_{k}" for k in range(n)]
 
 
-class ParallelEnv:
-    """One world. ``ParallelEnv(agents=10, seed=0, fires=4, ...)``; options in firefleet.DEFAULTS."""
+def world_options(options):
+    """The world options in a reset(options=) dict: options["world"] (a dict), or {}.
 
-    metadata = {"name": "firefleet_v0", "render_modes": ["ansi"], "is_parallelizable": True}
+    Other keys are ignored, as Gymnasium and PettingZoo expect of reset(options=). A world option
+    name at the top level raises ValueError (it would otherwise be ignored silently).
+    """
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise ValueError(f"options must be a dict, got {type(options).__name__}")
+    misplaced = sorted(k for k in options if k in DEFAULTS)
+    if misplaced:
+        raise ValueError(f"reset(options=): world options go under the key 'world', e.g. "
+                         f"options={{'world': {{{misplaced[0]!r}: ...}}}}; got {misplaced[0]!r} "
+                         "at the top level")
+    world = options.get("world", {})
+    if not isinstance(world, dict):
+        raise ValueError(f"options['world'] must be a dict of world options, got {world!r}")
+    return world
+
+
+class ParallelEnv(_PettingZooParallelEnv):
+    """One world. ``ParallelEnv(agents=10, seed=0, fires=4, ...)``; options in firefleet.DEFAULTS.
+
+    A ``pettingzoo.ParallelEnv`` when PettingZoo is importable (HAVE_PETTINGZOO); the same
+    attributes either way. render_mode: None, "ansi" (text), "human" (the text view printed at
+    every reset and step) or "rgb_array" (H x W x 3 uint8 frames, `firefleet render`'s picture).
+    """
+
+    metadata = {"name": "firefleet_v0", "render_modes": list(RENDER_MODES),
+                "is_parallelizable": True, "render_fps": 8}
 
     def __init__(self, *, seed=None, render_mode=None, **options):
-        if render_mode not in (None, "ansi"):
-            raise ValueError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be None or one of {', '.join(RENDER_MODES)}, "
+                             f"got {render_mode!r}")
         self.render_mode = render_mode
+        #: The header of rgb_array frames; None = the settings, as `firefleet render` titles them.
+        self.render_title = None
         self._configure(make_options(**options))
         self._seed = None
         self.reset(seed=0 if seed is None else seed)
@@ -44,7 +85,8 @@ class ParallelEnv:
     # ---- configuration ------------------------------------------------------------------------
     def _configure(self, options):
         self._options = options
-        self._worlds = _core.BatchedWorlds(options, 1, 1, False, 1)
+        self._worlds = _core.BatchedWorlds(options, 1, 1, "disabled", 1)
+        self._worlds.set_record_traces(self.render_mode == "rgb_array")
         n = self._worlds.num_agents
         self.possible_agents = agent_names(n)
         self.agents = []
@@ -53,11 +95,18 @@ class ParallelEnv:
         shape = (self._worlds.feature_size,)
         self.observation_spaces = {a: spaces.box(low, high, shape) for a in self.possible_agents}
         self.action_spaces = {a: spaces.discrete(9) for a in self.possible_agents}
+        side = options["forest"]
+        #: The space of state(): the H x W lattice codes 0..2 (uint8).
+        self.state_space = spaces.box(0, 2, (side, side), np.uint8)
 
     @property
     def options(self):
         """The complete options of this env (a copy)."""
         return dict(self._options)
+
+    @property
+    def unwrapped(self):
+        return self
 
     @property
     def num_agents(self):
@@ -84,20 +133,21 @@ class ParallelEnv:
     def reset(self, seed=None, options=None):
         """Starts an episode. `seed` None continues with the previous seed + 1 (0 at first).
 
-        `options` (a dict of option names, see firefleet.DEFAULTS) changes the world for this and
-        later episodes; a bad option raises ValueError and leaves the env as it was.
-        Returns (observations, infos).
+        `options["world"]` (a dict of option names, see firefleet.DEFAULTS) changes the world for
+        this and later episodes; other keys of `options` are ignored. A bad option raises
+        ValueError and leaves the env as it was. Returns (observations, infos).
         """
         if seed is None:
             seed = 0 if self._seed is None else (self._seed + 1) % 2**64
         seed = check_seed(seed)
-        if options:
-            if not isinstance(options, dict):
-                raise ValueError(f"options must be a dict, got {type(options).__name__}")
-            self._configure(make_options(self._options, **options))
+        world = world_options(options)
+        if world:
+            self._configure(make_options(self._options, **world))
         obs = self._worlds.reset(np.array([seed], dtype=np.uint64))
         self._seed = seed
         self.agents = list(self.possible_agents)
+        if self.render_mode == "human":
+            self.render()
         return self._observations(obs), self._infos()
 
     def step(self, actions):
@@ -115,6 +165,8 @@ class ParallelEnv:
         out = self._worlds.parallel_step(actions, self.agents)
         if out[2]["uav_0"] or out[3]["uav_0"]:
             self.agents = []
+        if self.render_mode == "human":
+            self.render()
         return out
 
     def _observations(self, obs):
@@ -147,7 +199,16 @@ class ParallelEnv:
         return self._worlds.result(0)
 
     def render(self):
-        """ANSI text of the forest ('.' healthy, '*' on fire, '#' burnt, 'A' an agent)."""
+        """The picture of render_mode: "ansi" returns the text view ('.' healthy, '*' on fire,
+        '#' burnt, 'A' an agent); "human" prints it with a clock line and returns None;
+        "rgb_array" returns the episode so far as `firefleet render --png` draws it (H x W x 3
+        uint8: the lattice, the station, the agents and their recent paths, a header with
+        render_title); None returns None.
+        """
+        if self.render_mode == "rgb_array":
+            return self._worlds.render_rgb(0, self.title())
+        if self.render_mode not in ("ansi", "human"):
+            return None
         grid = [list(".*#"[c] for c in row) for row in self.state().tolist()]
         h = len(grid)
         for x, y in self.positions().tolist():
@@ -157,7 +218,18 @@ class ParallelEnv:
         text = "\n".join("".join(row) for row in grid)
         if self.render_mode == "ansi":
             return text
+        t, tau = self.clock
+        clear = "\x1b[H\x1b[2J" if sys.stdout.isatty() else ""
+        print(f"{clear}{self.title()}  t {t}  tau {tau}\n{text}", flush=True)
         return None
+
+    def title(self):
+        """render_title, or the settings as `firefleet render` titles them (policy "python")."""
+        if self.render_title is not None:
+            return str(self.render_title)
+        o = self._options
+        fires = o["fires"] if isinstance(o["fires"], int) else 0
+        return _core.settings_title("python", o["agents"], self._seed, o["forest"], fires)
 
     def close(self):
         pass

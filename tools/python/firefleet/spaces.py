@@ -1,8 +1,8 @@
 """Observation and action spaces.
 
-Gymnasium's spaces when Gymnasium is importable; otherwise two small stand-ins with the parts
+Gymnasium's spaces when Gymnasium is importable; otherwise small stand-ins with the parts
 PettingZoo-style code uses: ``n`` (Discrete), ``shape``, ``dtype``, ``low``/``high`` (Box),
-``sample()``, ``contains(x)`` (also ``x in space``) and ``seed(s)``.
+``sample()``, ``contains(x)`` (also ``x in space``) and ``seed(s)``; MultiDiscrete for VecEnv.
 """
 
 import numbers
@@ -17,18 +17,28 @@ except ImportError:
 HAVE_GYMNASIUM = _gym is not None
 
 
-class Discrete:
-    """The integers 0 .. n-1 (here: the nine moves, numbered as the core's)."""
+class _Space:
+    """What the stand-ins share: shape, dtype, a seeded generator, `x in space`."""
 
-    def __init__(self, n, seed=None):
-        self.n = int(n)
-        self.shape = ()
-        self.dtype = np.dtype(np.int64)
+    def __init__(self, shape, dtype, seed):
+        self.shape = tuple(shape)
+        self.dtype = np.dtype(dtype)
         self._rng = np.random.default_rng(seed)
 
     def seed(self, seed=None):
         self._rng = np.random.default_rng(seed)
         return [seed]
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+
+class Discrete(_Space):
+    """The integers 0 .. n-1 (here: the nine moves, numbered as the core's)."""
+
+    def __init__(self, n, seed=None):
+        super().__init__((), np.int64, seed)
+        self.n = int(n)
 
     def sample(self):
         return np.int64(self._rng.integers(self.n))
@@ -42,7 +52,6 @@ class Discrete:
             return False
         return 0 <= int(x) < self.n
 
-    __contains__ = contains
 
     def __repr__(self):
         return f"Discrete({self.n})"
@@ -51,19 +60,13 @@ class Discrete:
         return isinstance(other, Discrete) and other.n == self.n
 
 
-class Box:
-    """Real vectors of a fixed shape between `low` and `high` (element-wise, float32)."""
+class Box(_Space):
+    """Arrays of a fixed shape between `low` and `high` (element-wise; float32 by default)."""
 
     def __init__(self, low, high, shape, dtype=np.float32, seed=None):
-        self.shape = tuple(shape)
-        self.dtype = np.dtype(dtype)
+        super().__init__(shape, dtype, seed)
         self.low = np.full(self.shape, low, dtype=self.dtype)
         self.high = np.full(self.shape, high, dtype=self.dtype)
-        self._rng = np.random.default_rng(seed)
-
-    def seed(self, seed=None):
-        self._rng = np.random.default_rng(seed)
-        return [seed]
 
     def sample(self):
         # Unbounded sides are sampled from a normal around the finite bound (as Gymnasium does).
@@ -79,10 +82,37 @@ class Box:
             return False
         return bool(np.all(x >= self.low) and np.all(x <= self.high))
 
-    __contains__ = contains
 
     def __repr__(self):
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+class MultiDiscrete(_Space):
+    """Arrays of integers, element i in 0 .. nvec[i]-1 (here: moves, one per agent or world)."""
+
+    def __init__(self, nvec, seed=None):
+        self.nvec = np.asarray(nvec, dtype=np.int64)
+        super().__init__(self.nvec.shape, np.int64, seed)
+
+    def sample(self):
+        return self._rng.integers(self.nvec).astype(self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        if x.shape != self.shape or x.dtype.kind not in "iu":
+            return False
+        return bool(np.all(x >= 0) and np.all(x < self.nvec))
+
+
+    def __repr__(self):
+        return f"MultiDiscrete({self.nvec})"
+
+
+def multi_discrete(nvec):
+    """A MultiDiscrete space of int64 moves (Gymnasium's when available)."""
+    if _gym:
+        return _gym.spaces.MultiDiscrete(np.asarray(nvec, dtype=np.int64))
+    return MultiDiscrete(nvec)
 
 
 def discrete(n):
@@ -90,11 +120,11 @@ def discrete(n):
     return _gym.spaces.Discrete(n) if _gym else Discrete(n)
 
 
-def box(low, high, shape):
-    """A float32 Box space (Gymnasium's when available)."""
+def box(low, high, shape, dtype=np.float32):
+    """A Box space of `dtype` (float32 by default; Gymnasium's when available)."""
     if _gym:
-        return _gym.spaces.Box(low=low, high=high, shape=tuple(shape), dtype=np.float32)
-    return Box(low, high, shape)
+        return _gym.spaces.Box(low=low, high=high, shape=tuple(shape), dtype=dtype)
+    return Box(low, high, shape, dtype)
 
 
 def observation_bounds(layout):

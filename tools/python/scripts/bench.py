@@ -11,6 +11,8 @@ One run measures, for each fleet size, side by side (medians of --repeats runs):
 - VecEnv: N worlds (seeds 0..N-1, auto-reset) for S steps at 1 and 2 threads; the loop is
   `env.step(env.heuristic_actions())` (heuristic rows) or `env.step(fixed random array)`
   (random rows: the cost of the env alone when the policy lives elsewhere).
+--conformance measures instead the cost of the Gymnasium layer: the bare engine's step against
+VecEnv's next_step, same_step and flat views (random moves, 1 thread, interleaved repeats).
 Prints a Markdown table (docs/perf.md) and, with --json FILE, the figures as JSON.
 """
 
@@ -65,6 +67,43 @@ def vec_env(agents, num_envs, threads, steps, policy):
     return steps * num_envs * agents, time.perf_counter() - start
 
 
+# The conformance layer's cost (--conformance): the same random-move loop at 1 thread through
+# the bare engine (BatchedWorlds.step: arrays only, no infos) and through VecEnv's views.
+LAYERS = {
+    "engine": {},  # _core.BatchedWorlds.step, same-step autoreset, no infos
+    "next_step": {},  # VecEnv default: Gymnasium's next-step autoreset, per-world arrays
+    "same_step": {"autoreset_mode": "same_step"},  # final_obs / final_info
+    "flat": {"flatten_agents": True},  # one sub-environment per agent
+}
+
+
+def layer_rate(layer, agents, num_envs, steps):
+    env = firefleet.VecEnv(num_envs=num_envs, agents=agents, threads=1, seed=0, **LAYERS[layer])
+    shape = env.action_space.shape
+    fixed = np.random.default_rng(0).integers(0, 9, size=shape)
+    if layer == "engine":
+        worlds = firefleet._core.BatchedWorlds(env.options, num_envs, 1, "same_step", num_envs)
+        worlds.reset(np.arange(num_envs, dtype=np.uint64))
+        step = lambda: worlds.step(fixed, False)  # noqa: E731
+    else:
+        step = lambda: env.step(fixed)  # noqa: E731
+    for _ in range(20):
+        step()
+    start = time.perf_counter()
+    for _ in range(steps):
+        step()
+    return steps * num_envs * agents / (time.perf_counter() - start)
+
+
+def conformance(agents, num_envs, steps, repeats):
+    """Median agent-steps/s of each layer, the layers interleaved within every repeat."""
+    rates = {layer: [] for layer in LAYERS}
+    for _ in range(repeats):
+        for layer in LAYERS:
+            rates[layer].append(layer_rate(layer, agents, num_envs, steps))
+    return {layer: statistics.median(r) for layer, r in rates.items()}
+
+
 def median_rate(fn, repeats):
     rates = []
     for _ in range(repeats):
@@ -82,7 +121,28 @@ def main():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--bin", default=os.path.join(ROOT, "build", "bin", "firefleet"))
     p.add_argument("--json", help="also write the figures to FILE")
+    p.add_argument("--conformance", action="store_true",
+                   help="only the conformance layer's cost: engine vs VecEnv views, 1 thread")
     a = p.parse_args()
+
+    m = lambda x: f"{x / 1e6:.2f} M"  # noqa: E731
+    if a.conformance:
+        print(f"Agent-steps/s at 1 thread, random moves, medians of {a.repeats} interleaved runs; "
+              f"{a.num_envs} worlds x {a.steps} steps; gymnasium importable: "
+              f"{firefleet.spaces.HAVE_GYMNASIUM}.\n")
+        print("| agents | engine (no infos) | VecEnv next_step | same_step | flat view "
+              "| next_step / engine |")
+        print("|---|---|---|---|---|---|")
+        out = []
+        for agents in [int(x) for x in a.agents.split(",")]:
+            r = conformance(agents, a.num_envs, a.steps, a.repeats)
+            out.append({"agents": agents, **r})
+            print(f"| {agents} | {m(r['engine'])} | {m(r['next_step'])} | {m(r['same_step'])} "
+                  f"| {m(r['flat'])} | {r['next_step'] / r['engine']:.2f} |", flush=True)
+        if a.json:
+            with open(a.json, "w") as f:
+                json.dump({"repeats": a.repeats, "conformance": out}, f, indent=2)
+        return
 
     rows = []
     for agents in [int(x) for x in a.agents.split(",")]:
@@ -98,7 +158,6 @@ def main():
         rows.append(r)
         print(f"agents {agents}: done", file=sys.stderr)
 
-    m = lambda x: f"{x / 1e6:.2f} M"  # noqa: E731
     print(f"Agent-steps/s, medians of {a.repeats} runs; {os.cpu_count()} cores; "
           f"VecEnv {a.num_envs} worlds x {a.steps} steps.\n")
     print("| agents | cli eval 1 thread | cli eval 2 threads | ParallelEnv | CLI / ParallelEnv "

@@ -8,7 +8,9 @@
 Reads top to bottom: hyper-parameters in one dataclass (printed at the start), explicit seeds, a
 linear epsilon schedule where exploring means "ask the heuristic" (as the paper's MADQN), one
 replay buffer shared by all agents (only agents with c = true add transitions), a target
-network synced every `target_sync` updates, one gradient update per VecEnv step. At the end the
+network synced every `target_sync` updates, one gradient update per VecEnv step. The env is
+VecEnv's flat view (`flatten_agents=True`: one gymnasium.vector sub-environment per agent, the
+loop of a single-agent DQN written for gymnasium.vector). At the end the
 network is written as a .ffm (paper features, argmax rule) and, with --eval-episodes, scored by
 `firefleet eval`.
 """
@@ -102,15 +104,18 @@ def main():
 
     rng = np.random.default_rng(c.seed)
     torch.manual_seed(c.seed)
+    # The flat view: one gymnasium.vector sub-environment per agent (num_envs x agents of them),
+    # as a single-agent DQN sees them; Gymnasium's default next-step autoreset.
     env = firefleet.VecEnv(num_envs=c.num_envs, agents=c.agents, threads=c.threads, seed=c.seed,
-                           t_limit=c.t_limit)
-    features = env.feature_size
+                           t_limit=c.t_limit, flatten_agents=True)
+    features = env.single_observation_space.shape[0]
     q, target = make_net(features, c.hidden), make_net(features, c.hidden)
     target.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=c.lr)
     replay = Replay(c.replay, features)
 
     obs, infos = env.reset(seed=c.seed)
+    restarted = np.zeros(env.num_envs, dtype=bool)  # the last step ended these sub-environments
     updates, steps, episodes, finals = 0, 0, 0, []
     start = time.perf_counter()
     while time.perf_counter() - start < c.seconds:
@@ -120,21 +125,22 @@ def main():
         # Act: greedy Q for agents with c = true, the heuristic with probability eps. Agents
         # with c = false follow the approach rule inside the env whatever we send.
         with torch.no_grad():
-            greedy = q(torch.from_numpy(obs.reshape(-1, features))).argmax(1).numpy()
-        actions = greedy.reshape(env.action_shape)
-        explore = rng.random(env.action_shape) < eps
-        actions = np.where(explore, env.heuristic_actions(), actions)
-        active = infos["memory"]  # c before this step: only these agents learn from it
+            greedy = q(torch.from_numpy(obs)).argmax(1).numpy()
+        explore = rng.random(env.num_envs) < eps
+        actions = np.where(explore, env.heuristic_actions(), greedy)
+        # Only agents with c = true before this step learn from it, and not from the step that
+        # starts a new episode (next-step autoreset: its obs is the last episode's end).
+        active = infos["memory"] & ~restarted
 
         next_obs, rewards, term, trunc, infos = env.step(actions)
-        # s' of a world that just ended is its final observation (the env already auto-reset).
-        s2 = np.where(infos["_final"][:, None, None], infos["final_observation"], next_obs)
-        done = np.broadcast_to(term[:, None], active.shape)  # t_limit cuts bootstrap
-        replay.add(obs[active], actions[active], rewards[active], s2[active], done[active])
+        # t_limit cuts bootstrap: only terminations end the TD target.
+        replay.add(obs[active], actions[active], rewards[active], next_obs[active], term[active])
         obs = next_obs
+        restarted = term | trunc
         steps += 1
-        episodes += int(infos["_final"].sum())
-        finals += infos["final_f"][infos["_final"]].tolist()
+        ended = infos.get("_outcome", np.zeros(env.num_envs, dtype=bool))[::c.agents]
+        episodes += int(ended.sum())
+        finals += infos["f"][::c.agents][ended].tolist()
 
         if replay.size >= c.prefill:
             s, a, r, s_next, d = replay.sample(rng, c.batch)

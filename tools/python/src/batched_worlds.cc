@@ -113,7 +113,7 @@ void WorkerPool::WorkerLoop(int index) {
 
 // ---- BatchedWorlds --------------------------------------------------------------------------
 
-BatchedWorlds::BatchedWorlds(const EnvOptions& options, int num_envs, int threads, bool autoreset,
+BatchedWorlds::BatchedWorlds(const EnvOptions& options, int num_envs, int threads, Autoreset autoreset,
                              std::uint64_t seed_stride)
     : options_(options),
       features_(options.feature_size()),
@@ -136,6 +136,15 @@ void BatchedWorlds::StartEpisode(Slot& slot, std::uint64_t seed) {
   slot.done = false;
   ++slot.episodes;
   Sense(slot);
+  slot.trace = {};
+  if (record_traces_) {
+    const core::World& w = slot.sim->world();
+    slot.trace.height = options_.world.forest.height;
+    slot.trace.width = options_.world.forest.width;
+    slot.trace.station = options_.world.station;
+    slot.trace.frames.assign(1, w.forest().cells());
+    slot.trace.poses.assign(1, {w.poses().begin(), w.poses().end()});
+  }
 }
 
 void BatchedWorlds::WriteObservations(const Slot& slot, float* out) const {
@@ -173,8 +182,8 @@ void BatchedWorlds::CheckActions(std::span<const std::int64_t> actions) const {
   for (int i = 0; i < num_envs(); ++i) {
     FIREFLEET_THROW_UNLESS(worlds_[i].sim != nullptr, "environment ", i,
                            " has not been reset; call reset() first");
-    FIREFLEET_THROW_UNLESS(!worlds_[i].done, "the episode of environment ", i,
-                           " has ended; call reset() first");
+    FIREFLEET_THROW_UNLESS(!worlds_[i].done || autoreset_ == Autoreset::kNextStep,
+                           "the episode of environment ", i, " has ended; call reset() first");
   }
 }
 
@@ -182,9 +191,18 @@ void BatchedWorlds::StepOne(int i, std::span<const std::int64_t> actions, const 
   Slot& s = worlds_[i];
   const int agents = num_agents();
   const size_t per_world = static_cast<size_t>(agents) * features_;
+  float* rewards = out.rewards + static_cast<size_t>(i) * agents;
+  out.terminated[i] = 0;
+  out.truncated[i] = 0;
+  if (s.done) {  // kNextStep: the episode ended in the last Step; this one starts the next
+    StartEpisode(s, s.seed + seed_stride_);
+    s.ended_in_last_step = false;
+    std::fill(rewards, rewards + agents, 0.0f);
+    WriteObservations(s, out.obs + i * per_world);
+    return;
+  }
   const std::vector<core::Observation>& obs = *s.obs;
   const core::Forest& forest = s.sim->world().forest();
-  float* rewards = out.rewards + static_cast<size_t>(i) * agents;
   for (int k = 0; k < agents; ++k) {
     const core::Observation& o = obs[k];
     const auto a = static_cast<core::Move>(actions[static_cast<size_t>(i) * agents + k]);
@@ -197,11 +215,14 @@ void BatchedWorlds::StepOne(int i, std::span<const std::int64_t> actions, const 
     const core::Observation& o = obs[k];
     rewards[k] = o.memory ? static_cast<float>(core::Reward(o, decisions[k].move, forest)) : 0.0f;
   }
-  s.sim->Apply({});
+  const bool updated = s.sim->Apply({});
+  if (record_traces_) {  // as RunEpisode records its trace
+    const core::World& w = s.sim->world();
+    s.trace.poses.emplace_back(w.poses().begin(), w.poses().end());
+    if (updated) s.trace.frames.push_back(w.forest().cells());
+  }
   Sense(s);
   s.ended_in_last_step = s.sim->Done();
-  out.terminated[i] = 0;
-  out.truncated[i] = 0;
   if (!s.ended_in_last_step) {
     WriteObservations(s, out.obs + i * per_world);
     return;
@@ -210,8 +231,8 @@ void BatchedWorlds::StepOne(int i, std::span<const std::int64_t> actions, const 
   s.has_result = true;
   out.terminated[i] = s.result.truncated ? 0 : 1;
   out.truncated[i] = s.result.truncated ? 1 : 0;
-  if (out.final_obs) WriteObservations(s, out.final_obs + i * per_world);
-  if (autoreset_) {
+  if (autoreset_ == Autoreset::kSameStep) {
+    if (out.final_obs) WriteObservations(s, out.final_obs + i * per_world);
     StartEpisode(s, s.seed + seed_stride_);
   } else {
     s.done = true;

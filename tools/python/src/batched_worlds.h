@@ -31,6 +31,14 @@ enum class Approach {
   kActions,  // the caller's action, like any other agent's
 };
 
+// What Step does with a world whose episode has ended (Gymnasium's autoreset modes).
+enum class Autoreset {
+  kDisabled,  // the world stays ended; Step throws until Reset
+  kSameStep,  // the next episode starts within the Step that ended the last (final_obs has it)
+  kNextStep,  // the ending Step returns the last observation; the next Step starts the next
+              // episode (ignoring that world's actions: reward 0, not ended)
+};
+
 struct EnvOptions {
   core::WorldConfig world;
   learning::FeatureLayout layout = learning::FeatureLayout::kPaper;
@@ -90,9 +98,9 @@ struct StepBuffers {
 
 class BatchedWorlds {
  public:
-  // `autoreset`: a world whose episode ended starts its next episode within the same Step, with
-  // seed = its previous seed + seed_stride. Without it the world stays ended until Reset.
-  BatchedWorlds(const EnvOptions& options, int num_envs, int threads, bool autoreset,
+  // `autoreset`: when a world whose episode ended starts its next (see Autoreset), with seed =
+  // its previous seed + seed_stride.
+  BatchedWorlds(const EnvOptions& options, int num_envs, int threads, Autoreset autoreset,
                 std::uint64_t seed_stride);
 
   const EnvOptions& options() const { return options_; }
@@ -106,7 +114,7 @@ class BatchedWorlds {
   void Reset(std::span<const std::uint64_t> seeds, float* obs);
 
   // Throws firefleet::Error naming the first bad entry: actions.size() != N * agents, a move
-  // outside 0..8, or (without autoreset) a world whose episode has ended. Nothing changes then.
+  // outside 0..8, or (autoreset disabled) a world whose episode has ended. Nothing changes then.
   void CheckActions(std::span<const std::int64_t> actions) const;
   // One agent step in every world (CheckActions first). actions[i * agents + k] is agent k's move
   // in world i, numbered as core::Move. Rewards are SPEC §3's for agents with c = true (0 for
@@ -133,6 +141,12 @@ class BatchedWorlds {
   // The result of world i's last finished episode (valid when has_result(i)).
   bool has_result(int i) const { return worlds_[i].has_result; }
   const core::EpisodeResult& result(int i) const { return worlds_[i].result; }
+  // Keep every world's core::EpisodeTrace (the lattice at each model update, the poses at each
+  // step) from the next episode on, as RunEpisode's trace: what a picture of the episode needs.
+  void set_record_traces(bool on) { record_traces_ = on; }
+  bool record_traces() const { return record_traces_; }
+  // World i's episode so far (empty unless record_traces() was on when it started).
+  const core::EpisodeTrace& trace(int i) const { return worlds_[i].trace; }
   // Whether world i's episode ended in the last Step (auto-reset or not).
   bool ended_in_last_step(int i) const { return worlds_[i].ended_in_last_step; }
 
@@ -148,6 +162,7 @@ class BatchedWorlds {
     core::EpisodeResult result;
     std::vector<core::Move> moves;
     core::MoveChooser chooser;
+    core::EpisodeTrace trace;  // kept when record_traces_
   };
 
   void StartEpisode(Slot& slot, std::uint64_t seed);
@@ -157,8 +172,9 @@ class BatchedWorlds {
 
   EnvOptions options_;
   int features_;
-  bool autoreset_;
+  Autoreset autoreset_;
   std::uint64_t seed_stride_;
+  bool record_traces_ = false;
   std::vector<Slot> worlds_;
   WorkerPool pool_;
 };

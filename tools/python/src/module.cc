@@ -16,6 +16,7 @@
 #include "runtime/core/simulator.h"
 #include "tools/python/src/batched_worlds.h"
 #include "tools/python/src/robots_binding.h"
+#include "tools/viz/episode_renderer.h"
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -320,6 +321,34 @@ py::tuple ParallelStep(BatchedWorlds& w, const py::dict& actions, const py::list
   return py::make_tuple(observations, reward_dict, terminations, truncations,
                         ParallelInfos(w, names, terminated || truncated));
 }
+Autoreset ParseAutoreset(const std::string& mode) {
+  if (mode == "next_step") return Autoreset::kNextStep;
+  if (mode == "same_step") return Autoreset::kSameStep;
+  if (mode == "disabled") return Autoreset::kDisabled;
+  FIREFLEET_THROW("unknown autoreset mode '", mode, "' (expected next_step, same_step or disabled)");
+}
+
+// World i's episode so far drawn as `firefleet render --png` draws a whole episode (the same
+// view of the same trace, tools/viz/episode_renderer.h): H x W x 3 uint8.
+Array<std::uint8_t> RenderRgb(const BatchedWorlds& w, int i, const std::string& title,
+                              int cell_px) {
+  FIREFLEET_THROW_UNLESS(i >= 0 && i < w.num_envs(), "no environment ", i);
+  FIREFLEET_THROW_UNLESS(w.record_traces() && !w.trace(i).frames.empty(),
+                         "environment ", i, " keeps no trace (render_mode='rgb_array' does)");
+  FIREFLEET_THROW_UNLESS(cell_px >= 2 && cell_px <= 64, "cell_px must be 2..64, got ", cell_px);
+  viz::RgbImage image;
+  {
+    py::gil_scoped_release release;
+    viz::EpisodeView view = viz::ViewOfTrace(w.trace(i), w.options().world.u_limit);
+    view.title = title;
+    viz::RenderOptions options;
+    options.cell_px = cell_px;
+    image = viz::DrawRgb(view, options);
+  }
+  Array<std::uint8_t> out({image.height, image.width, 3});
+  std::memcpy(out.mutable_data(), image.pixels.data(), image.pixels.size());
+  return out;
+}
 }  // namespace
 }  // namespace firefleet::python
 
@@ -349,6 +378,14 @@ PYBIND11_MODULE(_core, m) {
         return learning::FeatureSize(learning::ParseFeatureLayout(layout), h, w);
       },
       py::arg("layout"), py::arg("camera_h") = 3, py::arg("camera_w") = 3);
+  m.def(
+      "settings_title",
+      [](const std::string& policy, int agents, std::uint64_t seed, int forest, int fires) {
+        return viz::SettingsTitle(policy, agents, "seed " + std::to_string(seed), forest, forest,
+                                  fires);
+      },
+      py::arg("policy"), py::arg("agents"), py::arg("seed"), py::arg("forest"), py::arg("fires"),
+      "The header title `firefleet render --policy P --seed S` draws for these settings.");
   m.def(
       "check_options", [](const py::dict& d) { OptionsFromDict(d); },
       "Raises ValueError when the checked options dict describes no valid world.");
@@ -415,10 +452,10 @@ PYBIND11_MODULE(_core, m) {
       "One episode through core::RunEpisode (what `firefleet sim` runs); returns its result.");
 
   py::class_<BatchedWorlds>(m, "BatchedWorlds")
-      .def(py::init([](const py::dict& options, int num_envs, int threads, bool autoreset,
-                       std::uint64_t seed_stride) {
+      .def(py::init([](const py::dict& options, int num_envs, int threads,
+                       const std::string& autoreset, std::uint64_t seed_stride) {
              return std::make_unique<BatchedWorlds>(OptionsFromDict(options), num_envs, threads,
-                                                    autoreset, seed_stride);
+                                                    ParseAutoreset(autoreset), seed_stride);
            }),
            py::arg("options"), py::arg("num_envs"), py::arg("threads"), py::arg("autoreset"),
            py::arg("seed_stride"))
@@ -490,6 +527,10 @@ PYBIND11_MODULE(_core, m) {
            })
       .def("clock", [](const BatchedWorlds& w,
                        int i) { return py::make_tuple(w.world(i).t(), w.world(i).tau()); })
+      .def("set_record_traces", &BatchedWorlds::set_record_traces, py::arg("on"),
+           "Keep each world's episode trace from its next episode on (for render_rgb).")
+      .def("render_rgb", &RenderRgb, py::arg("i"), py::arg("title"), py::arg("cell_px") = 10,
+           "World i's episode so far as `firefleet render --png` draws it: H x W x 3 uint8.")
       .def("seed", &BatchedWorlds::seed)
       .def("episodes", &BatchedWorlds::episodes)
       .def("ended_in_last_step", &BatchedWorlds::ended_in_last_step)
