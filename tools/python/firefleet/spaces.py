@@ -127,6 +127,19 @@ def box(low, high, shape, dtype=np.float32):
     return Box(low, high, shape, dtype)
 
 
+def batch(space, n):
+    """The space of n stacked samples of `space`: Gymnasium's batch_space when available (a
+    Box for a Box or MultiDiscrete, a MultiDiscrete for a Discrete), else a stand-in of that."""
+    if _gym:
+        from gymnasium.vector.utils import batch_space
+        return batch_space(space, n)
+    if isinstance(space, Discrete):
+        return MultiDiscrete([space.n] * n)
+    if isinstance(space, MultiDiscrete):
+        return Box(0, space.nvec.max() - 1, (n, *space.shape), np.int64)
+    return Box(space.low.min(), space.high.max(), (n, *space.shape), space.dtype)
+
+
 def observation_bounds(layout):
     """(low, high) of every feature of `layout` (features.h)."""
     if layout == "paper":

@@ -106,11 +106,8 @@ class VecEnv(_GymnasiumVectorEnv):
             self.single_observation_space = spaces.box(low, high, (a, f))
             self.single_action_space = spaces.multi_discrete([9] * a)
             self.observation_shape = (n, a, f)
-        self.observation_space = spaces.box(low, high, self.observation_shape)
-        self.action_space = spaces.multi_discrete(np.full(self._action_space_shape(), 9))
-
-    def _action_space_shape(self):
-        return (self.num_envs,) if self.flatten_agents else self.action_shape
+        self.observation_space = spaces.batch(self.single_observation_space, self.num_envs)
+        self.action_space = spaces.batch(self.single_action_space, self.num_envs)
 
     @property
     def options(self):
@@ -168,7 +165,7 @@ class VecEnv(_GymnasiumVectorEnv):
         ValueError and change nothing.
         """
         a = np.asarray(actions)
-        want = self._action_space_shape()
+        want = self.action_space.shape
         if a.shape != want:
             raise ValueError(f"actions must have shape {want}, got {a.shape}")
         if a.dtype.kind not in "iu":
