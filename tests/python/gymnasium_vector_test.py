@@ -128,7 +128,8 @@ def test_the_flat_view_is_the_per_world_view_reshaped():
         o, r, term, trunc, infos = per_world.step(a)
         fo, fr, fterm, ftrunc, finfos = flat.step(a.reshape(-1))
         assert np.array_equal(fo, o.reshape(-1, o.shape[-1])) and np.array_equal(fr, r.reshape(-1))
-        assert np.array_equal(fterm, np.repeat(term, 3)) and np.array_equal(ftrunc, np.repeat(trunc, 3))
+        assert np.array_equal(fterm, np.repeat(term, 3))
+        assert np.array_equal(ftrunc, np.repeat(trunc, 3))
         assert np.array_equal(finfos["memory"], infos["memory"].reshape(-1))
     with pytest.raises(ValueError, match="shape"):
         flat.step(np.zeros(per_world.action_shape, dtype=np.int64))

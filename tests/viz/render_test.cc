@@ -112,6 +112,30 @@ TEST(RenderPng, EveryCellCentreHasTheColourOfItsState) {
   EXPECT_EQ(png.At(layout.CentreX(s.col), layout.CentreY(s.row)), kStationColour);
 }
 
+TEST(RenderRgb, HasEveryPixelOfThePngAtTheEndAndAtAGivenStep) {
+  const EpisodeView view = HeuristicEpisode(5, 4);
+  const RenderOptions o;
+  for (const std::int64_t tau : {std::int64_t{-1}, std::int64_t{30}}) {
+    const std::string path = TempPath("rgb_" + std::to_string(tau) + ".png");
+    WritePng(view, path, o, tau);
+    const Png png(path);
+    ASSERT_TRUE(png.ok()) << path;
+    const RgbImage image = DrawRgb(view, o, tau);
+    ASSERT_EQ(image.width, png.width());
+    ASSERT_EQ(image.height, png.height());
+    ASSERT_EQ(image.pixels.size(), static_cast<size_t>(image.width) * image.height * 3);
+    int differ = 0;
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const std::uint8_t* p = &image.pixels[(static_cast<size_t>(y) * image.width + x) * 3];
+        const Rgb want = png.At(x, y);
+        differ += p[0] != want.r || p[1] != want.g || p[2] != want.b;
+      }
+    }
+    EXPECT_EQ(differ, 0) << "tau " << tau;
+  }
+}
+
 TEST(RenderPng, DrawsStateAtAGivenStep) {
   const EpisodeView view = NoAgentEpisode();
   RenderOptions o;

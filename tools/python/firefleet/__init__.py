@@ -6,7 +6,7 @@
     while env.agents:
         obs, rewards, terms, truncs, infos = env.step(firefleet.heuristic_actions(env))
 
-    venv = firefleet.VecEnv(num_envs=64, agents=10, threads=2)   # gymnasium.vector, (N, agents, ...)
+    venv = firefleet.VecEnv(num_envs=64, agents=10, threads=2)   # gymnasium.vector API
     aec = firefleet.aec_env(agents=10)                  # PettingZoo's AEC form (needs PettingZoo)
 
 Actions are the core's nine moves, numbered as MOVES. Options and defaults: DEFAULTS.
