@@ -16,7 +16,7 @@ use_thirdparty("gymnasium")
 import gymnasium as gym  # noqa: E402
 from gymnasium.vector import AutoresetMode, SyncVectorEnv, VectorEnv  # noqa: E402
 from gymnasium.vector.utils import batch_space  # noqa: E402
-from gymnasium.wrappers.vector import RecordEpisodeStatistics  # noqa: E402
+from gymnasium.wrappers.vector import DictInfoToList, RecordEpisodeStatistics  # noqa: E402
 
 import firefleet  # noqa: E402
 
@@ -119,6 +119,23 @@ def test_record_episode_statistics_on_the_flat_view_counts_whole_episodes():
     assert seen >= 2 * OPTIONS["agents"]
 
 
+@pytest.mark.parametrize("mode", ["next_step", "same_step"])
+def test_dict_info_to_list_gives_each_sub_environment_its_episode_result(mode):
+    venv = DictInfoToList(firefleet.VecEnv(num_envs=2, seed=0, flatten_agents=True,
+                                           autoreset_mode=mode, **OPTIONS))
+    venv.reset(seed=0)
+    while True:
+        _, _, term, trunc, infos = venv.step(venv.env.heuristic_actions())
+        assert isinstance(infos, list) and len(infos) == 6
+        if (term | trunc).any():
+            break
+    for j in np.flatnonzero(term | trunc):
+        world = j // OPTIONS["agents"]
+        result = infos[j]["final_info"] if mode == "same_step" else infos[j]
+        assert result["forest_digest"] == venv.env.result(world)["forest_digest"]
+        assert ("final_obs" in infos[j]) == (mode == "same_step")
+
+
 def test_the_flat_view_is_the_per_world_view_reshaped():
     per_world = firefleet.VecEnv(num_envs=3, seed=2, **OPTIONS)
     flat = firefleet.VecEnv(num_envs=3, seed=2, flatten_agents=True, **OPTIONS)
@@ -178,3 +195,42 @@ def test_reset_options_ignore_unknown_keys():
 def test_bad_autoreset_mode_raises_value_error():
     with pytest.raises(ValueError, match="autoreset_mode"):
         firefleet.VecEnv(num_envs=1, autoreset_mode="sometimes")
+
+
+def plain_vector_dqn(envs, steps, seed=0, gamma=0.95, lr=0.01, eps=0.3):
+    """A DQN loop as written for any gymnasium.vector env with a Box observation and a Discrete
+    action (linear Q in numpy instead of a network): only the Gymnasium API is used."""
+    assert isinstance(envs.single_action_space, gym.spaces.Discrete)
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    rng = np.random.default_rng(seed)
+    features = envs.single_observation_space.shape[0]
+    w = np.zeros((features, envs.single_action_space.n))
+    obs, _ = envs.reset(seed=seed)
+    restarted = np.zeros(envs.num_envs, dtype=bool)
+    learned = 0
+    for _ in range(steps):
+        greedy = (obs @ w).argmax(axis=1)
+        actions = np.where(rng.random(envs.num_envs) < eps, envs.action_space.sample(), greedy)
+        next_obs, rewards, terms, truncs, _ = envs.step(actions)
+        keep = ~restarted  # next-step autoreset: that step only started a new episode
+        target = rewards + gamma * (1.0 - terms) * (next_obs @ w).max(axis=1)
+        error = target - (obs @ w)[np.arange(envs.num_envs), actions]
+        for j in np.flatnonzero(keep):
+            w[:, actions[j]] += lr * error[j] * obs[j]
+        learned += int(keep.sum())
+        obs, restarted = next_obs, terms | truncs
+    return w, learned
+
+
+def test_a_plain_gymnasium_vector_dqn_loop_runs_on_the_flat_view():
+    envs = firefleet.VecEnv(num_envs=4, seed=0, flatten_agents=True, **OPTIONS)
+    envs.action_space.seed(0)
+    before = envs.get_attr("episodes")[::OPTIONS["agents"]]
+    w, learned = plain_vector_dqn(envs, 80)
+    assert np.all(np.isfinite(w)) and np.any(w != 0)
+    # every step of the 12 sub-environments learned except those that started a new episode
+    # (episodes started by autoreset: all but the loop's own reset)
+    after = envs.get_attr("episodes")[::OPTIONS["agents"]]
+    restarts = sum(e - b - 1 for b, e in zip(before, after))
+    assert restarts >= 4
+    assert learned == 80 * 12 - restarts * OPTIONS["agents"]
