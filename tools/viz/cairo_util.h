@@ -155,7 +155,8 @@ inline std::vector<std::uint8_t> DrawToRgb(int width, int height,
   const int stride = cairo_image_surface_get_stride(surface.get());
   std::vector<std::uint8_t> out(static_cast<size_t>(width) * height * 3);
   for (int y = 0; y < height; ++y) {
-    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<size_t>(y) * stride);
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<size_t>(y) * stride);
     std::uint8_t* dst = out.data() + static_cast<size_t>(y) * width * 3;
     for (int x = 0; x < width; ++x) {
       dst[3 * x] = static_cast<std::uint8_t>(row[x] >> 16);

@@ -113,8 +113,8 @@ void WorkerPool::WorkerLoop(int index) {
 
 // ---- BatchedWorlds --------------------------------------------------------------------------
 
-BatchedWorlds::BatchedWorlds(const EnvOptions& options, int num_envs, int threads, Autoreset autoreset,
-                             std::uint64_t seed_stride)
+BatchedWorlds::BatchedWorlds(const EnvOptions& options, int num_envs, int threads,
+                             Autoreset autoreset, std::uint64_t seed_stride)
     : options_(options),
       features_(options.feature_size()),
       autoreset_(autoreset),

@@ -325,7 +325,8 @@ Autoreset ParseAutoreset(const std::string& mode) {
   if (mode == "next_step") return Autoreset::kNextStep;
   if (mode == "same_step") return Autoreset::kSameStep;
   if (mode == "disabled") return Autoreset::kDisabled;
-  FIREFLEET_THROW("unknown autoreset mode '", mode, "' (expected next_step, same_step or disabled)");
+  FIREFLEET_THROW("unknown autoreset mode '", mode,
+                  "' (expected next_step, same_step or disabled)");
 }
 
 // World i's episode so far drawn as `firefleet render --png` draws a whole episode (the same
@@ -333,8 +334,8 @@ Autoreset ParseAutoreset(const std::string& mode) {
 Array<std::uint8_t> RenderRgb(const BatchedWorlds& w, int i, const std::string& title,
                               int cell_px) {
   FIREFLEET_THROW_UNLESS(i >= 0 && i < w.num_envs(), "no environment ", i);
-  FIREFLEET_THROW_UNLESS(w.record_traces() && !w.trace(i).frames.empty(),
-                         "environment ", i, " keeps no trace (render_mode='rgb_array' does)");
+  FIREFLEET_THROW_UNLESS(w.record_traces() && !w.trace(i).frames.empty(), "environment ", i,
+                         " keeps no trace (render_mode='rgb_array' does)");
   FIREFLEET_THROW_UNLESS(cell_px >= 2 && cell_px <= 64, "cell_px must be 2..64, got ", cell_px);
   viz::RgbImage image;
   {
