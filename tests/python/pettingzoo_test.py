@@ -12,6 +12,8 @@ import pytest
 from conftest import use_thirdparty
 
 use_thirdparty("pettingzoo", "gymnasium")
+pytest.importorskip("typing_extensions",
+                    reason="PettingZoo needs python3-typing-extensions (deploy/install-deps.sh)")
 import gymnasium  # noqa: E402
 import pettingzoo  # noqa: E402
 from pettingzoo.test import (api_test, parallel_api_test, parallel_seed_test,  # noqa: E402
