@@ -13,6 +13,7 @@
 #include "runtime/core/checkpoint.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/source_binding.h"
+#include "runtime/dds/stall_watch.h"
 #include "runtime/dds/topics.h"
 #include "runtime/events/event_log.h"
 #include "fire_server/beacon_relay.h"
@@ -72,6 +73,10 @@ struct FireServer::Impl {
   msg::FireAlert alert;         // the episode's fire alert (re-sent by KeepAlive before that)
   Clock::time_point alert_sent{};
   bool limited = false;
+  // The current episode's deviations (ServerEpisode::deviations), each also an event.
+  std::map<std::string, int> deviations;
+  // Lock-step: the server's own stops (SIGSTOP, starvation) do not count as the agents' silence.
+  dds::StallWatch stall_watch{std::chrono::milliseconds(300)};
   bool trace = std::getenv("FIREFLEET_TRACE") != nullptr;  // debugging: poses and moves
 
   explicit Impl(const FireServerOptions& o)
@@ -116,6 +121,26 @@ struct FireServer::Impl {
 
   int agents() const { return roster.agents(); }
   using Participant = AgentRoster::ParticipantId;
+
+  // A fallback that can change the episode: counted in the episode's result and as an event.
+  void Deviate(std::string_view kind, int count, nlohmann::json fields = nlohmann::json::object()) {
+    if (count <= 0) return;
+    deviations[std::string(kind)] += count;
+    fields["tau"] = tau;
+    events::EmitDeviation(events, kind, episode, count, std::move(fields));
+  }
+
+  // Gives up the agents that have not answered a step for the agent timeout.
+  void GiveUpSilent() {
+    for (const int k : roster.GiveUpSilent(Clock::now(),
+                                           std::chrono::milliseconds(options.agent_timeout_ms))) {
+      cli::Log(cli::LogLevel::kWarn,
+               "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n", k,
+               options.agent_timeout_ms, static_cast<long long>(tau));
+      events.Emit("given_up", {{"agent", k}, {"episode", episode}, {"tau", tau}});
+      Deviate(events::kAgentGivenUp, 1, {{"agent", k}});
+    }
+  }
 
   // The roster's verdict on an agent heard from its owner (events and the log line).
   void TakeBack(int id, const char* how) {
@@ -304,6 +329,11 @@ struct FireServer::Impl {
         events.Emit("taken_back",
                     {{"agent", id}, {"episode", episode}, {"tau", tau}, {"how", "its status"}});
       }
+      // An agent at work on the current step (it has the step's image and waits, e.g. for the
+      // station's answer) answers the step with its status: it is alive and hears the world.
+      if (st.ready() && ticking && st.episode() == episode && st.tau() == tau) {
+        TakeBack(id, "its status of this step");
+      }
     }
   }
 
@@ -396,8 +426,15 @@ struct FireServer::Impl {
 
   // Collects this step's commands until every live agent answered or `deadline`; relays the
   // step's beacons meanwhile (--radio relay).
-  void CollectCommands(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop) {
+  // Lock-step (`lock_step`): no deadline; waits until every agent still waited for answered,
+  // giving up the silent ones (time the server did not run is not their silence).
+  void CollectCommands(Clock::time_point deadline, bool wait_full, bool lock_step,
+                       const std::atomic<bool>& stop) {
     dds::Waker& waker = participant.waker();
+    const Clock::time_point warn_at =
+        Clock::now() + std::chrono::milliseconds(options.command_timeout_ms);
+    bool warned = false;
+    if (lock_step) stall_watch.Gap(Clock::now());
     while (!stop.load()) {
       const std::uint64_t seen = waker.generation();
       command_reader.ResetArrivals();
@@ -408,7 +445,17 @@ struct FireServer::Impl {
       DrainCommands();
       DrainPoses();
       const Clock::time_point now = Clock::now();
-      if (now >= deadline) return;
+      if (lock_step) {
+        const Clock::duration gap = stall_watch.Gap(now);
+        if (gap > Clock::duration::zero()) roster.Pause(gap);
+        GiveUpSilent();
+        if (!warned && now >= warn_at && roster.MissingCommands() > 0) {
+          warned = true;
+          WarnWaiting();
+        }
+      } else if (now >= deadline) {
+        return;
+      }
       const int missing = roster.MissingCommands();
       if (!wait_full && missing == 0) return;
       // Wake once when the missing beacons (then commands) could all be here, not once per
@@ -511,6 +558,7 @@ struct FireServer::Impl {
   core::World BeginEpisode(int index, const std::optional<core::WorldCheckpoint>& resume,
                            const std::atomic<bool>& stop, ServerEpisode* out) {
     episode = static_cast<std::uint32_t>(index);
+    deviations.clear();
     const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index);
     core::World world(options.world, seed);
     tau = 0;
@@ -558,23 +606,35 @@ struct FireServer::Impl {
 
   // The decisions of the current step: each agent's command, or hover for the agents whose
   // command did not come by `deadline` (counted in `missed`; the silent ones are given up).
-  void CollectDecisions(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop,
-                        std::vector<core::Decision>* decisions, std::uint32_t* missed) {
+  void CollectDecisions(Clock::time_point deadline, bool wait_full, bool lock_step,
+                        const std::atomic<bool>& stop, std::vector<core::Decision>* decisions,
+                        std::uint32_t* missed) {
     const Clock::time_point step_start = Clock::now();
-    CollectCommands(deadline, wait_full, stop);
+    CollectCommands(deadline, wait_full, lock_step, stop);
+    if (stop.load()) return;
+    int missing = 0;
     for (int k = 0; k < agents(); ++k) {
       const bool have = roster.has_command(k);
       (*decisions)[static_cast<std::size_t>(k)] = have ? roster.command(k) : core::Decision{};
-      if (!have && roster.bound(k)) ++*missed;
+      if (!have && roster.bound(k)) ++missing;
     }
-    for (const int k : roster.GiveUpSilent(Clock::now(),
-                                           std::chrono::milliseconds(options.agent_timeout_ms))) {
-      cli::Log(cli::LogLevel::kWarn,
-                   "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n", k,
-                   options.agent_timeout_ms, static_cast<long long>(tau));
-      events.Emit("given_up", {{"agent", k}, {"episode", episode}, {"tau", tau}});
-    }
+    *missed += static_cast<std::uint32_t>(missing);
+    Deviate(events::kCommandTimeout, missing);
+    if (!lock_step) GiveUpSilent();
     if (trace) Trace(step_start, *decisions);
+  }
+
+  // Lock-step, a step past the command timeout: whom it still waits for (alive, not answered).
+  void WarnWaiting() const {
+    std::string ids;
+    for (int k = 0; k < agents(); ++k) {
+      if (roster.alive(k) && !roster.has_command(k)) ids += " " + std::to_string(k);
+    }
+    cli::Log(cli::LogLevel::kInfo,
+             "fire_server: step %lld waits %d ms for the commands of agents%s (not silent for "
+             "%d ms, so still waited for)\n",
+             static_cast<long long>(tau), options.command_timeout_ms, ids.c_str(),
+             options.agent_timeout_ms);
   }
 
   // Debugging (FIREFLEET_TRACE): the step's timing, who answered, and every agent's move.
@@ -617,6 +677,7 @@ struct FireServer::Impl {
       }
       cli::Log(cli::LogLevel::kWarn, "fire_server: step %lld ended on the arrival timeout (%.1f s):%s",
                static_cast<long long>(tau), tracker->StepTime(), line.c_str());
+      Deviate(events::kLatePose, 1);
     }
     return cells;
   }
@@ -671,7 +732,8 @@ struct FireServer::Impl {
           paced_step
               ? pace_start + std::chrono::milliseconds(options.tau_period_ms) * (tau - first_tau)
               : step_start + std::chrono::milliseconds(options.command_timeout_ms);
-      CollectDecisions(deadline, paced_step, stop, &decisions, &out.missed_commands);
+      CollectDecisions(deadline, paced_step, /*lock_step=*/!paced, stop, &decisions,
+                       &out.missed_commands);
       if (stop.load()) break;
       if (tau == first_tau) pace_start = Clock::now();
       bool updated = false;
@@ -697,6 +759,7 @@ struct FireServer::Impl {
       }
     }
     out.wall_s = SecondsSince(start);
+    out.deviations = deviations;
     out.result = core::ResultOf(world, seed);
     out.rejected = rejects.total() - rejected_before;
     if (tracker) out.tracked = tracker->stats();

@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,8 +35,13 @@ struct FireServerOptions {
   dds::Radio radio = dds::Radio::kFused;
   int radio_wait_ms = 400;      // relay: longest wait for a step's beacons before broadcasting
   int tau_period_ms = 0;        // 0 = lock-step; > 0 = paced: one step every tau_period_ms
-  int command_timeout_ms = 2000;  // lock-step: longest wait for the commands of one step
-  int agent_timeout_ms = 3000;  // an agent silent this long is no longer waited for
+  // Lock-step waits for the commands of every agent still waited for, however long they take;
+  // past this wait it logs whom it waits for. (Paced: the step's period is the deadline.)
+  int command_timeout_ms = 2000;
+  // An agent that has not answered a step for this long (its command, its beacon or its status
+  // of the step) is no longer waited for: a counted deviation. Time the server itself was not
+  // running (stopped, starved) does not count.
+  int agent_timeout_ms = 3000;
   int join_timeout_ms = 60000;  // longest wait for every agent to announce itself ready
   // Viewers to wait for (within the join timeout) before an episode's first step: readers of
   // the forest and, beyond the agents' own, of every camera (recorders, monitors), so that a
@@ -67,6 +73,9 @@ struct ServerEpisode {
   double wall_s = 0.0;                 // stepping time
   std::int64_t resumed_tau = -1;       // the step the episode resumed at from a checkpoint
   std::optional<TrackedEpisodeStats> tracked;  // tracked mode only
+  // The fallbacks this server took that can change the episode, by kind (events::kAgentGivenUp,
+  // kCommandTimeout, kLatePose); empty = the server's part of the episode was exact.
+  std::map<std::string, int> deviations;
 };
 
 class FireServer {

@@ -80,6 +80,8 @@ int Main(int argc, char** argv) {
     j["discovery_s"] = e.discovery_s;
     j["wall_s"] = e.wall_s;
     j["resumed_tau"] = e.resumed_tau;
+    // The server's own fallbacks (launch adds the agents' from their events).
+    j["deviations"] = e.deviations;
     // Steps this server played (a resumed episode's earlier steps were another server's).
     const double played =
         static_cast<double>(e.result.tau_final - std::max<std::int64_t>(0, e.resumed_tau));

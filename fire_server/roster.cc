@@ -57,6 +57,13 @@ std::vector<int> AgentRoster::GiveUpSilent(Clock::time_point now,
   return out;
 }
 
+void AgentRoster::Pause(Clock::duration gap) {
+  for (Slot& s : slots_) {
+    s.last_answer += gap;
+    s.last_heard += gap;
+  }
+}
+
 int AgentRoster::ready_count() const {
   return static_cast<int>(
       std::count_if(slots_.begin(), slots_.end(), [](const Slot& s) { return s.ready; }));

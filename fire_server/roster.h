@@ -56,6 +56,9 @@ class AgentRoster {
   // Agents waited for that have not answered a step for longer than `timeout` (and have no
   // command in the current step): no longer waited for. Returns their ids.
   std::vector<int> GiveUpSilent(Clock::time_point now, std::chrono::milliseconds timeout);
+  // The server itself did not run for `gap` (stopped, or starved of the CPU): nobody could be
+  // heard meanwhile, so every silence is shortened by it (dds::StallWatch).
+  void Pause(Clock::duration gap);
 
   bool bound(int id) const { return slots_[Index(id)].bound; }
   bool ready(int id) const { return slots_[Index(id)].ready; }

@@ -55,6 +55,7 @@ CellCommandLines MakeCellCommandLines(const cli::CommonOptions& world,
     a.beacon_wait_ms = s.beacon_wait_ms;
     a.peer_timeout_ms = 12000;
     a.refill_wait_ms = 1000;
+    a.paced = s.tau_period_ms > 0;
     a.resend_ms = s.resend_ms;
     a.verbose = true;
     a.dds.domain_id = s.domain;

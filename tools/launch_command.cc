@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -379,6 +380,7 @@ int RunLaunch(int argc, char** argv) {
       a.resend_ms = resend;
       a.peer_timeout_ms = peer_timeout;
       a.refill_wait_ms = refill_wait;
+      a.paced = l.tau_period_ms > 0;
       a.join_timeout_ms = l.join_timeout_ms;
       a.vehicle = l.vehicle;
       if (tracked) a.arena = l.arena;
@@ -480,7 +482,12 @@ int RunLaunch(int argc, char** argv) {
   const double wall = NowSeconds() - start;
   if (exit_code != 0) {
     // Still a JSON document: what happened, without an episode result.
-    WriteJson({{"completed", false}, {"exits", exits}, {"respawns", respawns}, {"wall_s", wall},
+    nlohmann::json all_deviations = nlohmann::json::object();
+    for (const auto& [episode, counts] : events::DeviationsByEpisode(events::ReadEventsInDir(work))) {
+      events::AddDeviations(counts, &all_deviations);
+    }
+    WriteJson({{"completed", false}, {"exact", false}, {"deviations", all_deviations},
+               {"exits", exits}, {"respawns", respawns}, {"wall_s", wall},
                {"events", events::EventCounts(events::ReadEventsInDir(work))},
                {"config", WorldToJson(o)}, {"logs", work}},
               o.json);
@@ -495,6 +502,20 @@ int RunLaunch(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(!list.empty(), "fire_server finished no episode (", server_json, ")");
   FIREFLEET_THROW_UNLESS(static_cast<int>(list.size()) == l.episodes || !respawns.empty(),
                          "fire_server finished ", list.size(), " of ", l.episodes, " episodes");
+  // Every node's deviations (fallbacks that can change the episode), from their events: an
+  // episode is exact, and must equal `sim`, only without any.
+  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(work);
+  const std::map<std::uint32_t, nlohmann::json> deviations =
+      events::DeviationsByEpisode(node_events);
+  nlohmann::json all_deviations = nlohmann::json::object();
+  for (const auto& [episode, counts] : deviations) events::AddDeviations(counts, &all_deviations);
+  nlohmann::json episodes = list;
+  for (nlohmann::json& e : episodes) {
+    const auto episode = static_cast<std::uint32_t>(e.at("seed").get<long long>() - o.seed);
+    const auto it = deviations.find(episode);
+    e["deviations"] = it != deviations.end() ? it->second : nlohmann::json::object();
+    e["exact"] = e["deviations"].empty();
+  }
   double stepping_s = 0.0;
   long long steps = 0;
   double sum_f = 0.0;
@@ -503,7 +524,9 @@ int RunLaunch(int argc, char** argv) {
     steps += e.at("tau_final").get<long long>();
     sum_f += e.at("f").get<double>();
   }
-  nlohmann::json j = list.at(0);
+  nlohmann::json j = episodes.at(0);
+  j["deviations"] = all_deviations;
+  j["exact"] = all_deviations.empty();
   const double f = j.at("f").get<double>();
   const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
   j["outcome"] = outcome;
@@ -522,7 +545,6 @@ int RunLaunch(int argc, char** argv) {
   j["respawns"] = respawns;
   // What the nodes reported (given_up, taken_back, rejoined, resumed, replayed, refilled, ...),
   // and what each refused, by reason (each node's last "rejects" record).
-  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(work);
   j["events"] = events::EventCounts(node_events);
   nlohmann::json node_rejects = nlohmann::json::object();
   for (const nlohmann::json& e : node_events) {
@@ -535,7 +557,7 @@ int RunLaunch(int argc, char** argv) {
     j["time_scale"] = l.time_scale;
   }
   if (l.episodes > 1) {
-    j["episodes"] = list;
+    j["episodes"] = episodes;
     j["mean_f"] = sum_f / l.episodes;
   }
   std::printf("seed: %lld\nagents: %d\npolicy: %s\nprocesses: %d\nf: %.4f\noutcome: %s\n"
@@ -547,6 +569,8 @@ int RunLaunch(int argc, char** argv) {
               j.at("forest_digest").get<std::string>().c_str(), wall,
               j.at("tau_per_s").get<double>());
   if (l.episodes > 1) std::printf("episodes: %d\nmean_f: %.4f\n", l.episodes, sum_f / l.episodes);
+  std::printf("exact: %s\n", all_deviations.empty() ? "true" : "false");
+  if (!all_deviations.empty()) std::printf("deviations: %s\n", all_deviations.dump().c_str());
   if (tracked && j.contains("sim_time_s")) {
     double driven = 0.0;
     for (const auto& d : j.at("distance_m")) driven += d.get<double>();

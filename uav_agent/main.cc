@@ -45,6 +45,8 @@ int Main(int argc, char** argv) {
   o.beacon_wait_ms = c.beacon_wait_ms;
   o.peer_timeout_ms = c.peer_timeout_ms;
   o.refill_wait_ms = c.refill_wait_ms;
+  o.station_timeout_ms = c.station_timeout_ms;
+  o.lock_step = !c.paced;
   o.resend_ms = c.resend_ms;
   o.join_timeout_ms = c.join_timeout_ms;
   o.idle_timeout_ms = c.idle_timeout_ms;
@@ -72,11 +74,13 @@ int Main(int argc, char** argv) {
   firefleet::events::EventLog(o.events, "uav_agent_" + std::to_string(o.id))
       .Emit("rejects", {{"total", stats.rejected}, {"by_reason", agent.RejectSummary()}});
   {
-    const bool notable = stats.rejected > 0 || o.vehicle != "lattice";
+    const bool notable = stats.rejected > 0 || stats.deviations > 0 || o.vehicle != "lattice";
     cli::Log(notable ? cli::LogLevel::kInfo : cli::LogLevel::kDebug,
-                 "uav_agent %d: %lld steps, %lld stale beacons, %lld refills, %lld hover steps, "
-                 "%lld control steps (%lld without every peer's last pose), rejected: %s\n",
+                 "uav_agent %d: %lld steps, %lld deviations, %lld stale beacons, %lld refills, "
+                 "%lld hover steps, %lld control steps (%lld without every peer's last pose), "
+                 "rejected: %s\n",
                  o.id, static_cast<long long>(stats.steps),
+                 static_cast<long long>(stats.deviations),
                  static_cast<long long>(stats.stale_beacons),
                  static_cast<long long>(stats.refills), static_cast<long long>(stats.hover_steps),
                  static_cast<long long>(stats.control_steps),

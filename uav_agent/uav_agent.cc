@@ -16,6 +16,7 @@
 #include "runtime/core/simulator.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/source_binding.h"
+#include "runtime/dds/stall_watch.h"
 #include "runtime/dds/topics.h"
 #include "runtime/events/event_log.h"
 #include "uav_agent/peer_table.h"
@@ -123,6 +124,7 @@ struct UavAgent::Impl {
   bool last_result = false;
   std::uint32_t vehicle_episode = 0;  // the episode the vehicle was placed for
   int nearest_id = -1;
+  std::int64_t late_reported = 0;  // the vehicle's late control steps already counted
   UavAgentStats stats;
   StatusThrottle status_throttle;
   PeerTable::Heard heard;  // scratch of HearPeers
@@ -618,17 +620,28 @@ struct UavAgent::Impl {
     }
   }
 
-  // A pending refill: waits (bounded) for the station's answer; hovers while there is none.
+  // A fallback that can change the episode: counted, and an event for launch and the campaign.
+  void Deviate(std::string_view kind, int count, std::int64_t tau) {
+    if (count <= 0) return;
+    stats.deviations += count;
+    events::EmitDeviation(events, kind, episode, count, {{"agent", options.id}, {"tau", tau}});
+  }
+
+  // A pending refill: waits for the station's answer; hovers while there is none.
   void AwaitRefill(std::int64_t tau, const std::atomic<bool>& stop) {
     if (!brain->needs_refill()) return;
     if (refill.OpenIfNeeded(true)) SendRefillRequest(tau);  // a refused request: ask again
-    // The request went out with the command that emptied the tank; its answer is usually here
-    // already. Ask again only if half the wait passes without one (station restarted).
     const auto unanswered = [&] { return refill.answered() ? 0 : 1; };
-    WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
-    if (unanswered() != 0) {
-      SendRefillRequest(tau);
+    if (options.lock_step) {
+      WaitForLiveStation(tau, stop);
+    } else {
+      // Paced: a robot's wait. The request went out with the command that emptied the tank; its
+      // answer is usually here already. Ask again only if half the wait passes without one.
       WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      if (unanswered() != 0) {
+        SendRefillRequest(tau);
+        WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      }
     }
     if (refill.Resolve()) {
       brain->Refill();
@@ -636,7 +649,45 @@ struct UavAgent::Impl {
       events.Emit("refilled", {{"agent", options.id}, {"episode", episode}, {"tau", tau}});
     } else {
       ++stats.hover_steps;
+      // In-process the station grants at once; a hover is where the run leaves `sim`.
+      if (!stop.load()) Deviate(events::kRefillGivenUp, 1, tau);
     }
+  }
+
+  // Lock-step: waits for the answer to the open refill request for as long as the station is
+  // alive -- heard within the station timeout, not counting the time this agent itself did not
+  // run (a SIGSTOP, a starved CPU). Meanwhile it asks again every refill wait (the station
+  // answers a repeated request with the same answer) and tells fire_server twice a second, by
+  // its status of step `tau`, that it is at work on the step (so it is not given up).
+  void WaitForLiveStation(std::int64_t tau, const std::atomic<bool>& stop) {
+    const auto gone_after = milliseconds(options.station_timeout_ms);
+    dds::StallWatch self{milliseconds(300)};
+    Clock::time_point alive = station.last_heard();  // shifted by this agent's own stops
+    Clock::time_point asked = Clock::now();
+    Clock::time_point told = Clock::now();
+    WaitFor(
+        [&] {
+          if (refill.answered()) return 0;
+          const Clock::time_point now = Clock::now();
+          alive = std::max(alive, station.last_heard()) + self.Gap(now);
+          if (!station.bound() || now - alive > gone_after) {
+            cli::Log(cli::LogLevel::kWarn,
+                     "uav_agent %d: base station silent for %d ms: hovering without a refill "
+                     "(tau %lld)\n",
+                     options.id, options.station_timeout_ms, static_cast<long long>(tau));
+            return 0;
+          }
+          if (now - asked >= milliseconds(std::max(options.refill_wait_ms, 100))) {
+            SendRefillRequest(tau);
+            asked = now;
+          }
+          if (now - told >= milliseconds(500)) {
+            PublishStatus(true, tau);
+            told = now;
+          }
+          return 1;
+        },
+        Clock::time_point::max(), stop);
   }
 
   // The peers' beacons to act on at step `tau` (waited for, bounded), self included last.
@@ -649,8 +700,17 @@ struct UavAgent::Impl {
                    1e3 * std::chrono::duration<double>(Clock::now() - wait_start).count(),
                    HaveFrameFor(tau) ? 1 : 0, MissingBeacons(tau));
     }
+    // Relay: a step acted on without its frame; otherwise a peer's old position, or a peer
+    // dropped: the nearest-agent choice may differ from `sim`'s.
+    const bool frame_missing = frame_reader && !HaveFrameFor(tau);
     peers.Collect(tau, Clock::now(), &heard);
     stats.stale_beacons += heard.stale;
+    if (frame_missing) {
+      Deviate(events::kMissingFrame, 1, tau);
+    } else {
+      Deviate(events::kStepWithoutPeer,
+              heard.stale + static_cast<int>(heard.dropped.size()), tau);
+    }
     for (const int j : heard.dropped) {
       cli::Log(cli::LogLevel::kWarn, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
                    options.id, j, options.peer_timeout_ms, static_cast<long long>(tau));
@@ -702,8 +762,9 @@ struct UavAgent::Impl {
     have_beacon = true;
     SendBeaconIfDue(true);
 
-    AwaitRefill(tau, stop);
+    // The step's peers first: judged by their liveness now, not after a long refill wait.
     std::vector<core::Beacon> beacons = HearPeers(tau, stop);
+    AwaitRefill(tau, stop);
     if (place_vehicle) PlaceVehicle(obs.p, beacons);
     beacons.push_back({options.id, obs.p});  // NearestAgent skips self_id
     obs.nearest = core::NearestAgent(options.id, obs.p, beacons);
@@ -719,6 +780,10 @@ struct UavAgent::Impl {
     // The vehicle drives where the world will expect the robot (World::Target).
     if (runner) runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));
     if (refill.OpenIfNeeded(brain->needs_refill())) SendRefillRequest(tau);
+    if (runner) {  // control steps run without a peer's pose (a pose late past --pose-wait)
+      Deviate(events::kLatePose, static_cast<int>(runner->late_steps() - late_reported), tau);
+      late_reported = runner->late_steps();
+    }
     if (status_throttle.Due(tau, brain->memory(), brain->needs_refill(), brain->tank())) {
       PublishStatus(true, tau);
     }

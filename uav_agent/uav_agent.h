@@ -36,7 +36,13 @@ struct UavAgentOptions {
   dds::Radio radio = dds::Radio::kFused;
   int beacon_wait_ms = 500;    // longest wait for the other live agents' beacons of a step
   int peer_timeout_ms = 2000;  // a peer unheard this long is dropped from the nearest choice
-  int refill_wait_ms = 500;    // longest wait for a refill grant before hovering for a step
+  // Lock-step (the default): a refill grant is waited for as long as the station lives (heard
+  // within station_timeout_ms; the agent's own stops do not count), so the outcome does not
+  // depend on timing; only a station gone that long makes the agent hover, a counted deviation.
+  // Paced: a robot's real-time wait of refill_wait_ms, then it hovers for the step.
+  bool lock_step = true;
+  int refill_wait_ms = 500;    // paced: longest wait for a refill grant before hovering a step
+  int station_timeout_ms = 15000;  // lock-step: the station is gone after this long unheard
   int resend_ms = 50;          // re-broadcast the current beacon this often while waiting
   int join_timeout_ms = 60000; // longest wait for discovery before announcing ready anyway
   int idle_timeout_ms = 0;     // exit when no camera image arrives this long (0 = never)
@@ -65,6 +71,7 @@ struct UavAgentStats {
   double discovery_s = 0.0;        // start to ready
   std::int64_t control_steps = 0;  // vehicle control steps run (unicycle)
   std::int64_t late_control_steps = 0;  // of those, run without every live peer's last pose
+  std::int64_t deviations = 0;     // fallbacks that can change the episode (events "deviation")
   bool finished = false;           // saw the last episode's result
 };
 

@@ -112,7 +112,8 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
 bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
   const auto fields = [](const UavAgentCommandLine& x) {
     return std::tie(x.id, x.agents, x.policy, x.model, x.capacity, x.u_limit, x.refill, x.radio,
-                    x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.resend_ms,
+                    x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms, x.station_timeout_ms,
+                    x.paced, x.resend_ms,
                     x.join_timeout_ms, x.idle_timeout_ms, x.verbose, x.vehicle, x.arena,
                     x.forest, x.station_x, x.station_y, x.time_scale, x.pose_wait_ms,
                     x.pose_noise, x.heading_noise, x.actuation_noise, x.noise_seed, x.events,
@@ -143,7 +144,12 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
       ("peer-timeout", po::value(&o.peer_timeout_ms)->default_value(d.peer_timeout_ms),
        "drop a peer from the nearest-agent choice after this long (ms) without its beacon")
       ("refill-wait", po::value(&o.refill_wait_ms)->default_value(d.refill_wait_ms),
-       "longest wait (ms) for a refill grant before hovering for the step")
+       "paced: longest wait (ms) for a refill grant before hovering for the step")
+      ("station-timeout", po::value(&o.station_timeout_ms)->default_value(d.station_timeout_ms),
+       "lock-step: wait for a refill grant while the station is heard; hover (a counted "
+       "deviation) only once it has been silent this long (ms)")
+      ("paced", po::bool_switch(&o.paced),
+       "the world is paced (fire_server --tau-period): real-time waits, as a robot's")
       ("resend", po::value(&o.resend_ms)->default_value(d.resend_ms),
        "re-broadcast the current beacon this often (ms) while waiting (recovers lost beacons)")
       ("join-timeout", po::value(&o.join_timeout_ms)->default_value(d.join_timeout_ms),
@@ -194,6 +200,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
       "--beacon-wait",  std::to_string(x.beacon_wait_ms),
       "--peer-timeout", std::to_string(x.peer_timeout_ms),
       "--refill-wait",  std::to_string(x.refill_wait_ms),
+      "--station-timeout", std::to_string(x.station_timeout_ms),
       "--resend",       std::to_string(x.resend_ms),
       "--join-timeout", std::to_string(x.join_timeout_ms),
       "--idle-timeout", std::to_string(x.idle_timeout_ms),
@@ -212,6 +219,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
   AppendIfSet(a, "--events", x.events);
   AppendLogLevel(a, x.log_level);
   if (x.verbose) a.push_back("--verbose");
+  if (x.paced) a.push_back("--paced");
   Append(a, dds::DdsArgs(x.dds));
   return a;
 }

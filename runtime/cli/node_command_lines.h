@@ -54,7 +54,9 @@ struct UavAgentCommandLine {
   std::string radio = "fused";     // fused | relay | direct
   int beacon_wait_ms = 500;
   int peer_timeout_ms = 2000;
-  int refill_wait_ms = 500;
+  int refill_wait_ms = 500;     // paced: longest wait for a grant before hovering a step
+  int station_timeout_ms = 15000;  // lock-step: the station is gone after this long unheard
+  bool paced = false;              // the world is paced (fire_server --tau-period > 0)
   int resend_ms = 50;
   int join_timeout_ms = 60000;
   int idle_timeout_ms = 0;  // 0 = never

@@ -82,4 +82,32 @@ std::vector<nlohmann::json> ReadEventsInDir(const std::string& dir) {
   return out;
 }
 
+void EmitDeviation(EventLog& log, std::string_view kind, std::uint32_t episode, int count,
+                   nlohmann::json fields) {
+  if (count <= 0) return;
+  fields["kind"] = kind;
+  fields["episode"] = episode;
+  fields["count"] = count;
+  log.Emit("deviation", fields);
+}
+
+std::map<std::uint32_t, nlohmann::json> DeviationsByEpisode(
+    const std::vector<nlohmann::json>& events) {
+  std::map<std::uint32_t, nlohmann::json> out;
+  for (const nlohmann::json& j : events) {
+    if (j.value("event", "") != "deviation") continue;
+    const auto episode = j.value("episode", std::uint32_t{0});
+    const std::string kind = j.value("kind", "?");
+    nlohmann::json& counts = out[episode];
+    if (!counts.is_object()) counts = nlohmann::json::object();
+    counts[kind] = counts.value(kind, 0) + j.value("count", 1);
+  }
+  return out;
+}
+
+void AddDeviations(const nlohmann::json& from, nlohmann::json* into) {
+  if (!into->is_object()) *into = nlohmann::json::object();
+  for (const auto& [kind, n] : from.items()) (*into)[kind] = into->value(kind, 0) + n.get<int>();
+}
+
 }  // namespace firefleet::events

@@ -3,7 +3,9 @@
 // restart -- instead of matching free log text. DDS-free.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -47,5 +49,26 @@ nlohmann::json EventCounts(const std::vector<nlohmann::json>& events);
 
 // Every complete record of the files `dir`/*.events.jsonl (file name order).
 std::vector<nlohmann::json> ReadEventsInDir(const std::string& dir);
+
+// Deviations: a fallback that can change a lock-step episode (so that it need not equal `sim`).
+// Each is one "deviation" record {"kind": K, "episode": E, "count": N, ...}; a run is exact
+// when it has none. The kinds:
+inline constexpr std::string_view kRefillGivenUp = "refill_given_up";    // station gone: hovered
+inline constexpr std::string_view kCommandTimeout = "command_timeout";   // a step without a command
+inline constexpr std::string_view kAgentGivenUp = "agent_given_up";      // no longer waited for
+inline constexpr std::string_view kMissingFrame = "missing_frame";       // acted without its frame
+inline constexpr std::string_view kLatePose = "late_pose";               // a pose not there in time
+inline constexpr std::string_view kStepWithoutPeer = "step_without_peer";  // a peer's old position
+
+// Records `count` deviations of `kind` in `episode` (with `fields` added) in `log`.
+void EmitDeviation(EventLog& log, std::string_view kind, std::uint32_t episode, int count = 1,
+                   nlohmann::json fields = nlohmann::json::object());
+
+// {episode: {kind: count}} over the deviation records of `events`.
+std::map<std::uint32_t, nlohmann::json> DeviationsByEpisode(
+    const std::vector<nlohmann::json>& events);
+
+// The sum of several {kind: count} objects.
+void AddDeviations(const nlohmann::json& from, nlohmann::json* into);
 
 }  // namespace firefleet::events

@@ -98,6 +98,8 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"beacon_wait_ms", [](X& x) { x.beacon_wait_ms = 40; }},
       {"peer_timeout_ms", [](X& x) { x.peer_timeout_ms = 12000; }},
       {"refill_wait_ms", [](X& x) { x.refill_wait_ms = 1000; }},
+      {"station_timeout_ms", [](X& x) { x.station_timeout_ms = 3000; }},
+      {"paced", [](X& x) { x.paced = true; }},
       {"resend_ms", [](X& x) { x.resend_ms = 400; }},
       {"join_timeout_ms", [](X& x) { x.join_timeout_ms = 120000; }},
       {"idle_timeout_ms", [](X& x) { x.idle_timeout_ms = 30000; }},
