@@ -47,6 +47,11 @@ struct FireServer::Impl {
   std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;
   std::vector<std::unique_ptr<dds::Writer<msg::StepInput>>> step_writers;  // fused, per agent
   msg::StepInput step_input;  // fused: the step's frame, and one agent's image at a time
+  // The current step's image of each agent (the same as written), to send again to an agent
+  // that joined after it went out (ResendStep), and when it went out.
+  std::vector<msg::CameraImage> step_images;
+  Clock::time_point step_sent{};
+  std::vector<Clock::time_point> resent;  // per agent: when ResendStep last sent it its image
   dds::Writer<msg::ForestFrame> forest_writer;
   dds::Writer<msg::FireAlert> alert_writer;
   dds::Writer<msg::EpisodeResult> result_writer;
@@ -322,6 +327,9 @@ struct FireServer::Impl {
       if (out.rejoined) {
         cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d rejoined from a new participant\n", id);
         events.Emit("rejoined", {{"agent", id}, {"episode", episode}, {"tau", tau}});
+        // A new process: the old one's memory and tank are lost (unless it was given up, and
+        // counted, before).
+        if (!out.taken_back) Deviate(events::kAgentGivenUp, 1, {{"agent", id}, {"how", "rejoined"}});
       }
       if (out.taken_back) {
         cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d is back (tau %lld, its status)\n", id,
@@ -333,6 +341,10 @@ struct FireServer::Impl {
       // station's answer) answers the step with its status: it is alive and hears the world.
       if (st.ready() && ticking && st.episode() == episode && st.tau() == tau) {
         TakeBack(id, "its status of this step");
+      }
+      if (st.ready() && ticking && options.tau_period_ms == 0 &&
+          (st.episode() < episode || (st.episode() == episode && st.tau() <= tau))) {
+        ResendStep(id);
       }
     }
   }
@@ -473,15 +485,38 @@ struct FireServer::Impl {
   }
 
   void PublishStep(const core::World& world) {
+    step_images.resize(static_cast<std::size_t>(world.num_agents()));
+    for (int k = 0; k < world.num_agents(); ++k) {
+      step_images[k] = dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
+    }
     if (!step_writers.empty()) {
       PublishFusedStep(world);
     } else {
-      for (int k = 0; k < world.num_agents(); ++k) {
-        camera_writers[k]->Write(
-            dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
-      }
+      for (int k = 0; k < world.num_agents(); ++k) camera_writers[k]->Write(step_images[k]);
     }
+    step_sent = Clock::now();
     PublishTick(world);
+  }
+
+  // Lock-step: agent `id` is alive (its ready status) but a second after the step went out its
+  // command is not here -- a respawned agent that joined after the step was published, or whose
+  // command was refused while its id was still bound to its dead predecessor. Sends it its image
+  // (fused: with the step's frame) again, at most once a second; an agent that already took the
+  // step answers with its command again. Otherwise the fleet would wait for it forever.
+  void ResendStep(int id) {
+    const auto k = static_cast<std::size_t>(id);
+    if (k >= step_images.size() || roster.has_command(id)) return;
+    const Clock::time_point now = Clock::now();
+    const auto second = std::chrono::milliseconds(1000);
+    resent.resize(step_images.size());
+    if (now - step_sent < second || now - resent[k] < second) return;
+    resent[k] = now;
+    if (!step_writers.empty()) {
+      dds::SetStepImage(step_images[k], &step_input);
+      step_writers[k]->Write(step_input);
+    } else {
+      camera_writers[k]->Write(step_images[k]);
+    }
   }
 
   // Fused radio: the channel is simulated from the true positions of the agents whose radio is
@@ -500,8 +535,7 @@ struct FireServer::Impl {
       frame.push_back(bp);
     }
     for (int k = 0; k < world.num_agents(); ++k) {
-      const msg::CameraImage cam =
-          dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
+      const msg::CameraImage& cam = step_images[k];
       dds::SetStepImage(cam, &step_input);
       step_writers[k]->Write(step_input);
       if (camera_writers[k]->matched() > 0) camera_writers[k]->Write(cam);

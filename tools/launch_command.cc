@@ -25,6 +25,7 @@
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
 #include "runtime/core/checkpoint.h"
+#include "runtime/core/learning/policy_factory.h"
 #include "runtime/events/event_log.h"
 #include "runtime/process/supervisor.h"
 #include "runtime/core/robots/arena.h"
@@ -128,7 +129,31 @@ nlohmann::json MemoryJson(const process::Supervisor& fleet) {
   return j;
 }
 
+// The line of a child's log that says why it failed: its first "error" line, else its last line
+// ("" when the log is empty or missing).
+std::string FailureLine(const std::string& log) {
+  std::ifstream in(log);
+  std::string line;
+  std::string last;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.find("error") != std::string::npos) return line;
+    last = line;
+  }
+  return last;
+}
+
 }  // namespace
+
+// Reads every file the children would read -- the policy's model, the arena, the DDS profile,
+// the security directory (config and starts files were read by the option parser) -- so that a
+// bad one gets `sim`'s one-line error before anything is spawned.
+void CheckFleetFiles(const CommonOptions& o, const dds::ParticipantOptions& dds,
+                     const std::string& arena) {
+  if (o.world.agents > 0) core::MakePolicy(o.policy, o.model);
+  if (!arena.empty()) core::robots::LoadArenaFile(arena);
+  dds::CheckParticipantFiles(dds);
+}
 
 int RunLaunch(int argc, char** argv) {
   CommonOptions o;
@@ -273,6 +298,7 @@ int RunLaunch(int argc, char** argv) {
   const int agent_timeout = command_timeout + 1000;
   const int peer_timeout = 4 * beacon_wait;
 
+  CheckFleetFiles(o, l.dds, l.arena);
   const std::string bin = l.bin_dir.empty() ? SelfDir() : l.bin_dir;
   for (const char* exe : {"fire_server", "uav_agent", "base_station"}) {
     FIREFLEET_THROW_UNLESS(access((bin + "/" + exe).c_str(), X_OK) == 0, "no executable ", bin,
@@ -432,6 +458,8 @@ int RunLaunch(int argc, char** argv) {
     // ends the run, by its role's --on-exit policy; a signal stops everything.
     bool interrupted = false;
     bool stopped = false;
+    int agents_given_up = 0;
+    std::string first_failure;  // the first failed child's error line, and its log
     double last_sample = 0.0;
     std::size_t exits_seen = 0;
     while (true) {
@@ -451,6 +479,21 @@ int RunLaunch(int argc, char** argv) {
         nlohmann::json e = ExitJson(fleet.exits()[exits_seen]);
         e["tau_checkpoint"] = CheckpointTau(checkpoint);
         exits.push_back(e);
+        const process::ExitRecord& r = fleet.exits()[exits_seen];
+        const int child = fleet.Find(r.role, r.id);
+        const std::string log = child >= 0 ? fleet.spec(child).spawn.log : "";
+        if (first_failure.empty() && !log.empty()) {
+          first_failure = r.role + (r.id >= 0 ? " " + std::to_string(r.id) : "") + ": '" +
+                          FailureLine(log) + "'";
+        }
+        if (r.role == "uav_agent" && r.action == "give_up") ++agents_given_up;
+      }
+      // Every agent failed at start and was given up: the fleet cannot step.
+      if (agents > 0 && agents_given_up == agents) {
+        std::fprintf(stderr, "launch: error: every uav_agent failed and was given up; first %s "
+                     "(logs in %s)\n", first_failure.c_str(), work.c_str());
+        stopped = true;
+        break;
       }
       if (stopped || !fleet.Alive(server_index)) break;
     }
@@ -460,8 +503,12 @@ int RunLaunch(int argc, char** argv) {
       fleet.StopAll(3000);
       exit_code = 130;
     } else if (!completed) {
-      std::fprintf(stderr, "launch: error: the run ended before fire_server finished (logs in %s)\n",
-                   work.c_str());
+      if (agents_given_up < agents || agents == 0) {
+        std::fprintf(stderr,
+                     "launch: error: the run ended before fire_server finished%s%s (logs in %s)\n",
+                     first_failure.empty() ? "" : "; first failure: ", first_failure.c_str(),
+                     work.c_str());
+      }
       fleet.StopAll(3000);
       exit_code = 1;
     } else {

@@ -122,9 +122,14 @@ struct UavAgent::Impl {
   Clock::time_point last_beacon_send{};
   RefillClient refill;
   bool last_result = false;
+  // The newest episode whose result arrived: the images fire_server sends after it (the end
+  // state, for monitors) are no step of the episode, and nothing waits for their commands.
+  std::int64_t finished_episode = -1;
+  bool EpisodeOver() const { return in_episode && finished_episode >= episode; }
   std::uint32_t vehicle_episode = 0;  // the episode the vehicle was placed for
   int nearest_id = -1;
-  std::int64_t late_reported = 0;  // the vehicle's late control steps already counted
+  std::int64_t late_reported = 0;
+  std::optional<msg::AgentCommand> last_command;  // the newest command sent  // the vehicle's late control steps already counted
   UavAgentStats stats;
   StatusThrottle status_throttle;
   PeerTable::Heard heard;  // scratch of HearPeers
@@ -283,6 +288,16 @@ struct UavAgent::Impl {
     core::Vec2i p;
     dds::Reject r =
         dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
+    if (r == dds::Reject::kNone && in_episode && cam.episode() == episode &&
+        cam.tau() == last_tau && cam_meta.writer_guid == camera_writer) {
+      // The step already taken, sent again by fire_server (ResendStep): it has no command of
+      // ours for it (refused while it still bound our id to a dead predecessor, say). Send the
+      // command again; a step still being worked on needs nothing.
+      if (last_command && last_command->episode() == episode && last_command->tau() == last_tau) {
+        command_writer.Write(*last_command);
+      }
+      return;  // not a rejection
+    }
     if (r == dds::Reject::kNone && in_episode) {
       if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
       else if (cam.episode() == episode && cam.tau() <= last_tau && !IsReplay(cam, cam_meta)) {
@@ -403,6 +418,7 @@ struct UavAgent::Impl {
     msg::EpisodeResult res;
     while (result_reader.Take(res, &meta)) {
       if (!FromServer(meta, dds::kResultTopic)) continue;
+      finished_episode = std::max<std::int64_t>(finished_episode, res.episode());
       if (res.last() && (!in_episode || res.episode() >= episode)) last_result = true;
     }
     // A restarted fire_server's image, once the old server has been silent long enough.
@@ -564,6 +580,7 @@ struct UavAgent::Impl {
   void WaitForBeacons(std::int64_t tau, Clock::time_point deadline, const std::atomic<bool>& stop) {
     WaitFor(
         [&] {
+          if (EpisodeOver()) return 0;
           if (beacon_reader) return MissingBeacons(tau);
           return HaveFrameFor(tau) || MissingBeacons(tau) == 0 ? 0 : 1;
         },
@@ -622,7 +639,7 @@ struct UavAgent::Impl {
 
   // A fallback that can change the episode: counted, and an event for launch and the campaign.
   void Deviate(std::string_view kind, int count, std::int64_t tau) {
-    if (count <= 0) return;
+    if (count <= 0 || EpisodeOver()) return;
     stats.deviations += count;
     events::EmitDeviation(events, kind, episode, count, {{"agent", options.id}, {"tau", tau}});
   }
@@ -775,7 +792,8 @@ struct UavAgent::Impl {
     obs = policy->needs_interval_memory() ? brain->Sense(obs, beacons) : brain->Sense(obs);
     chooser.Choose(std::span<const core::Observation>(&obs, 1), *policy, moves);
     const core::Decision d = brain->Commit(obs, moves[0]);
-    command_writer.Write(dds::ToCommand(options.id, episode, tau, d));
+    last_command = dds::ToCommand(options.id, episode, tau, d);
+    command_writer.Write(*last_command);
     ++stats.steps;
     // The vehicle drives where the world will expect the robot (World::Target).
     if (runner) runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));

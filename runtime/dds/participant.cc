@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -251,19 +253,22 @@ void UseDiscoveryServer(const std::string& address, fdds::DomainParticipantQos& 
 
 }  // namespace
 
-Participant::Participant(const ParticipantOptions& options)
-    : domain_id_(options.domain_id),
-      identity_(options.identity.empty() ? IdentityForName(options.name) : options.identity),
-      impl_(std::make_unique<Impl>(options.name)) {
-  FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
-                         "DDS domain id must be in [0, 232], got ", options.domain_id);
+namespace {
+
+// The profile's participant QoS (the secure default profile for a secure participant).
+// `profile_name`: set to the profile used.
+fdds::DomainParticipantQos ProfileQos(const ParticipantOptions& options,
+                                      const std::string& security_dir,
+                                      std::string* profile_name_out = nullptr) {
   const std::string file =
       options.profile_file.empty() ? DefaultProfileFile() : options.profile_file;
+  // A missing file gets one line (Fast DDS's parser would log three of its own first).
+  FIREFLEET_THROW_UNLESS(std::ifstream(file).good(), "cannot read Fast DDS profile file '", file,
+                         "' (pass --profile FILE or set FIREFLEET_DDS_PROFILE)");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   FIREFLEET_THROW_UNLESS(factory->load_XML_profiles_file(file) == ReturnCode_t::RETCODE_OK,
                          "cannot load Fast DDS profile file '", file,
                          "' (pass --profile FILE or set FIREFLEET_DDS_PROFILE)");
-  const std::string security_dir = SecurityDirFromFlagOrEnv(options.security_dir);
   FIREFLEET_THROW_UNLESS(!options.secure || !security_dir.empty(),
                          "--secure needs --security-dir DIR (or $FIREFLEET_SECURITY_DIR); make "
                          "DIR with deploy/security/make-security.sh DIR AGENTS");
@@ -276,6 +281,34 @@ Participant::Participant(const ParticipantOptions& options)
   FIREFLEET_THROW_UNLESS(
       factory->get_participant_qos_from_profile(profile_name, qos) == ReturnCode_t::RETCODE_OK,
       "no participant profile '", profile_name, "' in '", file, "'");
+  if (profile_name_out != nullptr) *profile_name_out = profile_name;
+  return qos;
+}
+
+}  // namespace
+
+void CheckParticipantFiles(const ParticipantOptions& options) {
+  FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
+                         "DDS domain id must be in [0, 232], got ", options.domain_id);
+  const std::string security_dir = SecurityDirFromFlagOrEnv(options.security_dir);
+  std::error_code ec;
+  FIREFLEET_THROW_UNLESS(security_dir.empty() || !std::filesystem::exists(security_dir, ec) ||
+                             std::filesystem::is_directory(security_dir, ec),
+                         "--security-dir '", security_dir, "' is not a directory");
+  ProfileQos(options, security_dir);
+  FaultSpecFromFlagOrEnv(options.faults);
+}
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_id_(options.domain_id),
+      identity_(options.identity.empty() ? IdentityForName(options.name) : options.identity),
+      impl_(std::make_unique<Impl>(options.name)) {
+  FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
+                         "DDS domain id must be in [0, 232], got ", options.domain_id);
+  const std::string security_dir = SecurityDirFromFlagOrEnv(options.security_dir);
+  std::string profile_name;
+  fdds::DomainParticipantQos qos = ProfileQos(options, security_dir, &profile_name);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
   qos.name(options.name);
   if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, qos);
   if (!security_dir.empty()) {

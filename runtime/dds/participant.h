@@ -53,6 +53,12 @@ struct ParticipantOptions {
   std::optional<std::string> writer_partition;
 };
 
+// Checks, without creating a participant, the files a participant with `options` will read:
+// the profile file loads and holds the profile, the faults spec parses, and the security
+// directory (when one is given) is a directory. Throws firefleet::Error with the same line a
+// node would give. (For supervisors: check once before starting a fleet.)
+void CheckParticipantFiles(const ParticipantOptions& options);
+
 // `options` with the participant name set to `name` (what monitors see).
 inline ParticipantOptions Named(ParticipantOptions options, std::string name) {
   options.name = std::move(name);

@@ -75,14 +75,16 @@ bool Supervisor::Poll() {
       SpawnOptions spawn = c.spec.spawn;
       spawn.append_log = true;  // keep what the dead process said
       c.process = ChildProcess(c.spec.argv, spawn);
+      c.handled = false;
       c.started_s = now;
       respawns_.push_back({c.spec.role, c.spec.id, c.process.pid(), now, c.respawns});
       std::fprintf(stderr, "launch: respawned %s (pid %d, attempt %d)\n", Name(c.spec).c_str(),
                    c.process.pid(), c.respawns);
       continue;
     }
-    if (c.process.pid() <= 0 || c.process.exited()) continue;
+    if (c.process.pid() <= 0 || c.handled) continue;
     if (c.process.Running()) continue;
+    c.handled = true;
     if (!c.process.Failed()) continue;  // finished (exit 0) or stopped by us
     ExitRecord r;
     r.role = c.spec.role;

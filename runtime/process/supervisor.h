@@ -102,6 +102,9 @@ class Supervisor {
     double started_s = 0.0;
     std::optional<double> respawn_at;  // seconds since start
     bool given_up = false;
+    // Poll has seen this process's end. (Not ChildProcess::exited(): any Running() call, e.g.
+    // SampleMemory's, reaps the process, and its failure must still be handled once.)
+    bool handled = false;
     long max_rss_kb = 0;
   };
   double Now() const;

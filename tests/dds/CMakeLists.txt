@@ -74,6 +74,8 @@ set(dds_multiprocess_tests
   LaunchThroughADiscoveryServerMatchesSimAndToolsJoinIt
   LaunchSurvivesRandomKillsAndReportsThem
   LaunchedLimitedCapacityEpisodeMatchesInProcessDigest
+  LaunchWithAMissingModelFailsAtOnceWithSimsLine
+  LaunchWhoseAgentsAllFailAtStartEndsQuotingTheFirstError
   MadqnLaunchWithAnotherULimitMatchesSim
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <regex>
@@ -159,6 +160,19 @@ void ExpectSameEpisode(const nlohmann::json& e, const core::EpisodeResult& ref) 
   EXPECT_DOUBLE_EQ(e.at("f").get<double>(), ref.f);
 }
 
+// Issue 21's promise: a run is exact (no deviation in any node's events) and equals `sim`, or
+// it is inexact and its deviations are counted. So a digest that differs must come with
+// deviations. `e`: the episode's result (server or launch JSON).
+void ExpectExactOrCounted(const std::string& dir, const nlohmann::json& e,
+                          const core::EpisodeResult& ref) {
+  const auto deviations = events::DeviationsByEpisode(events::ReadEventsInDir(dir));
+  if (deviations.empty()) {
+    EXPECT_EQ(e.at("forest_digest").get<std::string>(), ref.forest_digest)
+        << "an exact run (no deviation) must equal sim";
+  }
+  if (e.contains("exact")) EXPECT_EQ(e.at("exact").get<bool>(), deviations.empty()) << e.dump();
+}
+
 void RunLaunchAndCompare(const World& w, int domain, const std::string& name,
                          const std::string& radio = "relay") {
   const std::string dir = testing::TestDir(name);
@@ -172,6 +186,7 @@ void RunLaunchAndCompare(const World& w, int domain, const std::string& name,
   ASSERT_TRUE(launch.exited_ok()) << launch.log();
   const nlohmann::json j = ReadJson(json);
   ExpectSameEpisode(j, InProcess(w));
+  EXPECT_TRUE(j.at("exact").get<bool>()) << j.at("deviations").dump();
   EXPECT_EQ(j.at("processes").get<int>(), w.agents + 2);
   EXPECT_GT(j.at("tau_per_s").get<double>(), 0.0);
 }
@@ -290,6 +305,10 @@ TEST(DdsRuntime, KilledAgentIsDroppedAndTheEpisodeStillCompletes) {
   const nlohmann::json e = ReadJson(dir + "/server.json").at("episodes").at(0);
   EXPECT_GT(e.at("missed_commands").get<int>(), 0);
   EXPECT_GT(e.at("tau_final").get<long long>(), kill_tau);
+  // Inexact, and it says so: the server gave agent 2 up and stepped without its commands.
+  EXPECT_EQ(e.at("deviations").value("agent_given_up", 0), 1) << e.dump();
+  EXPECT_GT(e.at("deviations").value("command_timeout", 0), 0) << e.dump();
+  ExpectExactOrCounted(dir, e, InProcess(w));
   // The structured events: the server gave up on agent 2 (once), every survivor dropped it.
   const auto server_events = events::ReadEvents(dir + "/fire_server.events.jsonl");
   int given_up_2 = 0;
@@ -386,7 +405,83 @@ TEST(DdsRuntime, LaunchSurvivesRandomKillsAndReportsThem) {
       station_exits += e.at("role").get<std::string>() == "base_station" ? 1 : 0;
     }
     EXPECT_EQ(station_exits, 1) << j.at("exits").dump();
+    ExpectExactOrCounted(dir, j, InProcess({4, 0, 11 + run}));
   }
+}
+
+// The non-empty lines of `text`.
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
+
+// A launch whose model file is missing checks it before it spawns anything: within 5 s, a
+// non-zero exit and sim's own error line, alone.
+TEST(DdsRuntime, LaunchWithAMissingModelFailsAtOnceWithSimsLine) {
+  const std::string dir = testing::TestDir("launch-bad-model");
+  const std::vector<std::string> bad = {"--agents", "4", "--policy", "madqn", "--model",
+                                        "/nonexistent.ffm"};
+  std::vector<std::string> sim = {BinDir() + "/firefleet", "sim"};
+  std::vector<std::string> launch = {BinDir() + "/firefleet", "launch", "--domain", "214",
+                                     "--logs", dir};
+  sim.insert(sim.end(), bad.begin(), bad.end());
+  launch.insert(launch.end(), bad.begin(), bad.end());
+  Process in_process(sim, dir + "/sim.log");
+  ASSERT_TRUE(in_process.Wait(5000));
+  const auto start = Clock::now();
+  Process launched(launch, dir + "/launch.log");
+  ASSERT_TRUE(launched.Wait(5000)) << "launch with a missing model still runs after 5 s";
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 5.0);
+  EXPECT_FALSE(launched.exited_ok());
+  const std::vector<std::string> lines = Lines(launched.log());
+  ASSERT_EQ(lines.size(), 1u) << launched.log();
+  const std::vector<std::string> sim_lines = Lines(in_process.log());
+  ASSERT_EQ(sim_lines.size(), 1u) << in_process.log();
+  // "firefleet launch: error: X" and "firefleet sim: error: X": the same X.
+  const auto reason = [](const std::string& line) { return line.substr(line.find(": error:")); };
+  EXPECT_EQ(reason(lines[0]), reason(sim_lines[0]));
+  EXPECT_NE(lines[0].find("/nonexistent.ffm"), std::string::npos) << lines[0];
+  // Nothing was started: no child log.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/uav_agent_0.log"));
+}
+
+// Every agent fails at start (an agent binary that only prints an error): the launch ends
+// within seconds, its error line quotes the first agent's error and names the log folder.
+TEST(DdsRuntime, LaunchWhoseAgentsAllFailAtStartEndsQuotingTheFirstError) {
+  const std::string dir = testing::TestDir("launch-agents-fail");
+  const std::string bin = dir + "/bin";
+  std::filesystem::create_directories(bin);
+  for (const char* node : {"fire_server", "base_station"}) {
+    std::filesystem::create_symlink(BinDir() + "/" + node, bin + "/" + node);
+  }
+  {
+    std::ofstream agent(bin + "/uav_agent");
+    agent << "#!/bin/sh\necho 'uav_agent: error: this agent cannot start' >&2\nexit 1\n";
+  }
+  std::filesystem::permissions(bin + "/uav_agent", std::filesystem::perms::owner_all);
+  const auto start = Clock::now();
+  Process launch({BinDir() + "/firefleet", "launch", "--agents", "4", "--domain", "219",
+                  "--quiet", "--bin-dir", bin, "--logs", dir + "/logs"},
+                 dir + "/launch.log");
+  ASSERT_TRUE(launch.Wait(20000)) << "launch still runs 20 s after its agents failed";
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 10.0);
+  testing::CleanSharedMemory();
+  EXPECT_FALSE(launch.exited_ok());
+  const std::string log = launch.log();
+  const std::string error_line = [&] {
+    for (const std::string& line : Lines(log)) {
+      if (line.rfind("launch: error:", 0) == 0) return line;
+    }
+    return std::string();
+  }();
+  ASSERT_FALSE(error_line.empty()) << log;
+  EXPECT_NE(error_line.find("'uav_agent: error: this agent cannot start'"), std::string::npos)
+      << error_line;
+  EXPECT_NE(error_line.find(dir + "/logs"), std::string::npos) << error_line;
 }
 
 TEST(DdsRuntime, LateAgentIsWaitedForAndTheDigestMatches) {
@@ -461,7 +556,13 @@ TEST(DdsRuntime, BaseStationKilledWhileAgentsWaitThenRestarted) {
     ASSERT_TRUE(std::regex_search(log, m, stats)) << log;
     hover += std::stoll(m[2]);
   }
-  EXPECT_GT(hover, 0) << "agents should hover while the station is down";
+  // Lock-step: the agents wait for the restarted station (its predecessor was heard until the
+  // kill, and the new one is bound after the old one's silence), so nobody hovers and the
+  // episode is exactly the in-process one.
+  EXPECT_EQ(hover, 0) << "lock-step agents should wait for the station, not hover";
+  const nlohmann::json e = ReadJson(dir + "/server.json").at("episodes").at(0);
+  ExpectSameEpisode(e, InProcess(w));
+  ExpectExactOrCounted(dir, e, InProcess(w));
   // The structured events: refills applied by the agents after the restart, each one a grant
   // the (one and only) station process wrote; the grants after the kill came from station2.
   const std::vector<nlohmann::json> ev = events::ReadEventsInDir(dir);

@@ -76,3 +76,12 @@ add_test(NAME Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
   COMMAND $<TARGET_FILE:campaign_test>)
 set_tests_properties(Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
   PROPERTIES TIMEOUT 200 LABELS faults)
+
+# Issue 21's stop-and-continue check: base_station, fire_server and one uav_agent each stopped
+# (SIGSTOP) 1.5 s into a lock-step launch with limited tanks and continued 1 s and 3 s later:
+# every run exact and equal to `sim` (~1 min).
+add_test(NAME StopContinue.AStoppedProcessCostsTimeNotTheOutcome
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
+          ${PROJECT_SOURCE_DIR}/tests/faults/stop_continue.sh $<TARGET_FILE_DIR:firefleet> 189 1 3)
+set_tests_properties(StopContinue.AStoppedProcessCostsTimeNotTheOutcome
+  PROPERTIES TIMEOUT 300 LABELS faults)

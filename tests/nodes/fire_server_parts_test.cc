@@ -6,6 +6,7 @@
 
 #include "fire_server/beacon_relay.h"
 #include "fire_server/roster.h"
+#include "runtime/dds/stall_watch.h"
 
 namespace firefleet::fire_server {
 namespace {
@@ -55,6 +56,26 @@ TEST(AgentRoster, ASilentOwnerIsGivenUpAndARestartedAgentTakesTheIdOver) {
   EXPECT_TRUE(r.IsOwner(0, P(9)));
   EXPECT_FALSE(r.IsOwner(0, P(1)));
   EXPECT_TRUE(r.alive(0));
+}
+
+// The server stopped for 5 s (SIGSTOP) heard nobody meanwhile: that time is not the agents'
+// silence, so on waking nobody is given up; silence after the pause still counts.
+TEST(AgentRoster, TheServersOwnPauseIsNotTheAgentsSilence) {
+  AgentRoster r(1, milliseconds(3000));
+  r.OnStatus(0, P(1), true, t0);
+  r.StartStep();
+  r.Pause(milliseconds(5000));
+  EXPECT_TRUE(r.GiveUpSilent(t0 + milliseconds(5100), milliseconds(3000)).empty());
+  EXPECT_TRUE(r.alive(0));
+  EXPECT_EQ(r.GiveUpSilent(t0 + milliseconds(8100), milliseconds(3000)), std::vector<int>{0});
+}
+
+TEST(StallWatch, OnlyTheTimeBeyondTheLoopsPeriodIsAGap) {
+  dds::StallWatch w(milliseconds(300));
+  EXPECT_EQ(w.Gap(t0), dds::StallWatch::Clock::duration::zero());  // the first call
+  EXPECT_EQ(w.Gap(t0 + milliseconds(100)), dds::StallWatch::Clock::duration::zero());
+  EXPECT_EQ(w.Gap(t0 + milliseconds(3400)), milliseconds(3000));  // stopped for about 3 s
+  EXPECT_EQ(w.Gap(t0 + milliseconds(3500)), dds::StallWatch::Clock::duration::zero());
 }
 
 TEST(AgentRoster, TheOwnerHeardAgainIsTakenBackOnce) {

@@ -116,6 +116,26 @@ TEST(Supervisor, ContinueLeavesTheChildOutAndStopAsksToEndTheRun) {
   EXPECT_EQ(s.exits().at(1).action, "stop");
 }
 
+// A failed child that something else reaped first (SampleMemory, RunningCount: each asks
+// whether it still runs) is still a failure Poll handles. Before, launch's memory sample lost
+// such exits, so a fleet whose every agent failed at start waited forever.
+TEST(Supervisor, AFailureReapedOutsidePollIsStillHandled) {
+  Supervisor s({.backoff_initial_s = 0.0, .backoff_max_s = 0.0, .max_respawns = 0});
+  const int i = s.Start({"uav_agent", 1, {"/bin/sh", "-c", "exit 3"}, {}, ExitPolicy::kRespawn});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (s.RunningCount() > 0 && std::chrono::steady_clock::now() < deadline) {
+    s.SampleMemory();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_FALSE(s.Running(i));
+  s.Poll();
+  ASSERT_EQ(s.exits().size(), 1u);
+  EXPECT_EQ(s.exits()[0].code, 3);
+  EXPECT_EQ(s.exits()[0].action, "give_up");
+  s.Poll();
+  EXPECT_EQ(s.exits().size(), 1u) << "handled once";
+}
+
 TEST(Supervisor, GivesUpAfterMaxRespawns) {
   Supervisor s({.backoff_initial_s = 0.0, .backoff_max_s = 0.0, .max_respawns = 2});
   const int i = s.Start({"uav_agent", 0, {"/bin/sh", "-c", "exit 9"}, {}, ExitPolicy::kRespawn});
