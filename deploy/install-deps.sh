@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that firefleet's build, tests and demo need.
+# Then the npm packages the tests check recordings with (deploy/npm-checks.sh), so that after
+# this set-up step no test downloads anything: tests/run.sh works offline.
 # Idempotent: prints nothing and touches nothing when everything is already present.
 set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 packages=(
   # toolchain
@@ -38,13 +41,17 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps: missing packages (${missing[*]}); run as root or install them" >&2
-  exit 1
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "install-deps: missing packages (${missing[*]}); run as root or install them" >&2
+    exit 1
+  fi
+  echo "install-deps: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "install-deps: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+
+# The npm readers, pinned by tests/npm/package-lock.json, where the tests look for them
+# ($FIREFLEET_NPM_DIR, default build/npm; CMake's FIREFLEET_NPM_DIR). Nothing when installed.
+bash "$root/deploy/npm-checks.sh" "${FIREFLEET_NPM_DIR:-$root/build/npm}"

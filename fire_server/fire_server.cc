@@ -485,6 +485,7 @@ struct FireServer::Impl {
   }
 
   void PublishStep(const core::World& world) {
+    AwaitViewerAcks();
     step_images.resize(static_cast<std::size_t>(world.num_agents()));
     for (int k = 0; k < world.num_agents(); ++k) {
       step_images[k] = dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
@@ -496,6 +497,24 @@ struct FireServer::Impl {
     }
     step_sent = Clock::now();
     PublishTick(world);
+  }
+
+  // Lock-step with --wait-for-viewers: a step's images and forest frame are written with keep
+  // last 1, so a viewer that has not yet taken them when the next step overwrites them misses
+  // them (a recording under load drew another picture). Before the next step, waits for every
+  // matched reader to acknowledge them -- a recorder then sees every step -- and says so when
+  // one does not within 5 s.
+  void AwaitViewerAcks() {
+    if (options.wait_viewers == 0 || options.tau_period_ms > 0 || !ticking) return;
+    bool acked = forest_writer.WaitForAcks(5000);
+    for (auto& w : camera_writers) {
+      if (w->matched() > 0) acked = w->WaitForAcks(5000) && acked;
+    }
+    if (!acked) {
+      cli::Log(cli::LogLevel::kWarn,
+               "fire_server: a viewer did not acknowledge step %lld within 5 s: it may miss it\n",
+               static_cast<long long>(tau));
+    }
   }
 
   // Lock-step: agent `id` is alive (its ready status) but a second after the step went out its

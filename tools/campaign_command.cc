@@ -28,7 +28,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +39,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,6 +53,7 @@
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
 #include "runtime/dds/convert.h"
+#include "runtime/core/learning/policy_factory.h"
 #include "runtime/events/event_log.h"
 #include "tools/campaign_command_lines.h"
 #include "tools/commands.h"
@@ -71,6 +75,9 @@ struct Cell {
   bool server_restart = false;
   bool station_down = false;
   bool agent_kill = false;
+  // SIGSTOP of this role ("server", "station", "agent": the middle one), SIGCONT 0.5, 2 or 5 s
+  // later, at a moment drawn from the seed: a slow process must cost time, not the outcome.
+  std::string stall{};
   // Lab faults (every process on its own lab host).
   std::string cap{};       // HTB rate on every agent host's link, each way ("" = none)
   int link_loss = 0;       // nftables loss % on every agent host's link, each way
@@ -98,6 +105,9 @@ const std::vector<Cell>& AllCells() {
       {.name = "server_restart", .server_restart = true},
       {.name = "station_down", .capacity = 10, .station_down = true},
       {.name = "agent_kill", .agent_kill = true},
+      {.name = "stall_server", .stall = "server"},
+      {.name = "stall_station", .capacity = 10, .stall = "station"},
+      {.name = "stall_agent", .stall = "agent"},
       // The HF radio: what agents send each other and the station, capped; the simulator's
       // link (camera images, commands: fire_server's host) at full speed. Beacons go agent to
       // agent (direct radio), discovery through a Discovery Server on fire_server's host
@@ -115,7 +125,8 @@ struct CampaignOptions {
   CommonOptions world;
   std::string seeds = "1,2,3";
   std::string cells = "none,loss5,loss20,loss40,delay50,delay200,dup10,server_restart,"
-                      "station_down,agent_kill,cap64,partition,netloss20";
+                      "station_down,agent_kill,stall_server,stall_station,stall_agent,cap64,"
+                      "partition,netloss20";
   int deadline_s = 240;
   std::string markdown;
   std::string work_dir = "/tmp/firefleet-campaign";
@@ -140,6 +151,10 @@ struct CellResult {
   int stalls = 0;
   int taken_back = 0;  // agents the server had given up on and waited for again
   int crashes = 0;
+  // No fallback that can change the episode happened (then the digest must be the fault-free
+  // one); otherwise the deviations say which ({kind: count}, every node's events).
+  bool exact = false;
+  nlohmann::json deviations = nlohmann::json::object();
   long long tau_final = 0;
   long long tau_ref = 0;
   double wall_s = 0;
@@ -151,6 +166,7 @@ nlohmann::json ToJson(const CellResult& r) {
           {"timed_out", r.timed_out}, {"steps_lost", r.steps_lost}, {"f", r.f},
           {"f_ref", r.f_ref},       {"digest_match", r.digest_match}, {"stalls", r.stalls},
           {"taken_back", r.taken_back},
+          {"exact", r.exact},       {"deviations", r.deviations},
           {"crashes", r.crashes},   {"tau_final", r.tau_final}, {"tau_ref", r.tau_ref},
           {"wall_s", r.wall_s},     {"note", r.note}};
 }
@@ -195,6 +211,9 @@ struct Proc {
     if (!running) return;
     child.Kill();
     running = false;
+  }
+  void Signal(int sig) {
+    if (running) child.Signal(sig);
   }
   // Exited on its own with a signal or a failure status (not killed by the campaign).
   bool Crashed() const { return !running && child.Failed(); }
@@ -369,9 +388,16 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
   Clock::time_point heal_at{};
   bool partitioned = false;
   bool first_update = false;
-  const int fault_t = std::max(1, ref.t_final / 3);
-  const bool timed_fault =
-      cell.server_restart || cell.station_down || cell.agent_kill || cell.partition;
+  // Stall cells: the moment (a model update in the first half) and the length from the seed.
+  std::mt19937_64 stall_rng(static_cast<std::uint64_t>(seed) * 7919 + 21);
+  const int stall_t = 1 + static_cast<int>(stall_rng() % static_cast<std::uint64_t>(
+                                               std::max(1, ref.t_final / 2)));
+  const int stall_ms = std::array<int, 3>{500, 2000, 5000}[stall_rng() % 3];
+  Proc* stalled = nullptr;
+  Clock::time_point continue_at{};
+  const int fault_t = cell.stall.empty() ? std::max(1, ref.t_final / 3) : stall_t;
+  const bool timed_fault = cell.server_restart || cell.station_down || cell.agent_kill ||
+                           cell.partition || !cell.stall.empty();
   std::string cut_off;  // the partitioned agents' hosts
   for (int k = 0; k < std::max(1, config.agents / 3); ++k) (cut_off += ' ') += Lab::AgentHost(k);
   while (Clock::now() < deadline) {
@@ -384,12 +410,17 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
       event(to_restart->name + " restarted");
       to_restart = nullptr;
     }
+    if (stalled != nullptr && Clock::now() >= continue_at) {
+      stalled->Signal(SIGCONT);
+      event(stalled->name + " continued");
+      stalled = nullptr;
+    }
     if (partitioned && Clock::now() >= heal_at) {
       lab->Run("heal");
       partitioned = false;
       event("healed");
     }
-    if (!server.running && to_restart != &server) break;
+    if (!server.running && to_restart != &server && stalled != &server) break;
     // The world's last checkpointed model update, read (parsed from disk) at most once a poll.
     const bool watch_t = (lab && !first_update) || (!fault_done && timed_fault);
     const int t_now = watch_t ? CheckpointT(checkpoint) : -1;
@@ -401,7 +432,14 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     }
     if (!fault_done && timed_fault && t_now >= fault_t) {
       fault_done = true;
-      if (cell.partition) {
+      if (!cell.stall.empty()) {
+        stalled = cell.stall == "server"    ? &server
+                  : cell.stall == "station" ? &station
+                                            : &uavs[uavs.size() / 2];
+        stalled->Signal(SIGSTOP);
+        event(stalled->name + " stopped for " + std::to_string(stall_ms) + " ms");
+        continue_at = Clock::now() + std::chrono::milliseconds(stall_ms);
+      } else if (cell.partition) {
         event("partition" + cut_off);
         lab->Run("partition 0" + cut_off);
         event("partitioned");
@@ -425,6 +463,7 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  if (stalled != nullptr) stalled->Signal(SIGCONT);  // the deadline came first
   r.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   r.timed_out = server.running;
   server.Kill();
@@ -462,8 +501,15 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
       events::ReadEvents(dir + "/fire_server.events.jsonl");
   r.stalls = events::CountEvents(node_events, "given_up");
   r.taken_back = events::CountEvents(node_events, "taken_back");
+  for (const auto& [episode, counts] :
+       events::DeviationsByEpisode(events::ReadEventsInDir(dir))) {
+    events::AddDeviations(counts, &r.deviations);
+  }
+  r.exact = r.deviations.empty();
   if (fault_done && timed_fault) {
-    r.note = cell.server_restart ? "server killed at t " + std::to_string(fault_t)
+    r.note = !cell.stall.empty() ? cell.stall + " stopped " + std::to_string(stall_ms) +
+                                       " ms at t " + std::to_string(fault_t)
+             : cell.server_restart ? "server killed at t " + std::to_string(fault_t)
              : cell.station_down ? "station down 5 s from t " + std::to_string(fault_t)
              : cell.partition    ? "agents" + cut_off + " cut off " + std::to_string(kPartitionS) +
                                     " s from t " + std::to_string(fault_t)
@@ -560,6 +606,8 @@ CellResult RunCell(const CampaignOptions& o, const Cell& cell, long long seed) {
     r.digest_match = j.at("digest_match");
     r.stalls = j.at("stalls");
     r.taken_back = j.at("taken_back");
+    r.exact = j.at("exact");
+    r.deviations = j.at("deviations");
     r.crashes = j.at("crashes");
     r.tau_final = j.at("tau_final");
     r.tau_ref = j.at("tau_ref");
@@ -575,18 +623,29 @@ CellResult RunCell(const CampaignOptions& o, const Cell& cell, long long seed) {
   return r;
 }
 
+// "refill_given_up 2, step_without_peer 9" ("" when exact).
+std::string DeviationText(const nlohmann::json& deviations) {
+  std::string text;
+  for (const auto& [kind, n] : deviations.items()) {
+    text += (text.empty() ? "" : ", ") + kind + " " + std::to_string(n.get<int>());
+  }
+  return text;
+}
+
 std::string Markdown(const std::vector<CellResult>& results) {
   std::ostringstream out;
-  out << "| cell | seed | completed | steps lost | f | f fault-free | same digest | stalls | "
-         "crashes | tau (fault-free) | wall s | note |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| cell | seed | completed | steps lost | f | f fault-free | same digest | exact | "
+         "deviations | stalls | crashes | tau (fault-free) | wall s | note |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const CellResult& r : results) {
     std::snprintf(buf, sizeof buf,
-                  "| %s | %lld | %s | %lld | %.4f | %.4f | %s | %d | %d | %lld (%lld) | %.1f | %s |\n",
+                  "| %s | %lld | %s | %lld | %.4f | %.4f | %s | %s | %s | %d | %d | %lld (%lld) | "
+                  "%.1f | %s |\n",
                   r.cell.c_str(), r.seed,
                   r.completed ? "yes" : (r.timed_out ? "NO (deadline)" : "NO"), r.steps_lost, r.f,
-                  r.f_ref, r.digest_match ? "yes" : "no", r.stalls, r.crashes, r.tau_final,
+                  r.f_ref, r.digest_match ? "yes" : "no", r.exact ? "yes" : "no",
+                  DeviationText(r.deviations).c_str(), r.stalls, r.crashes, r.tau_final,
                   r.tau_ref, r.wall_s, r.note.c_str());
     out << buf;
   }
@@ -605,7 +664,8 @@ int RunCampaign(int argc, char** argv) {
       ("seeds", po::value(&o.seeds)->default_value(o.seeds), "comma-separated seeds")
       ("cells", po::value(&o.cells)->default_value(o.cells),
        "comma-separated cells: none loss5 loss20 loss40 delay50 delay200 dup10 server_restart "
-       "station_down agent_kill cap64 partition netloss20 (the last three on lab hosts)")
+       "station_down agent_kill stall_server stall_station stall_agent (SIGSTOP, SIGCONT 0.5, 2 or "
+       "5 s later, at a seeded moment) cap64 partition netloss20 (the last three on lab hosts)")
       ("deadline", po::value(&o.deadline_s)->default_value(o.deadline_s),
        "seconds a cell may take before all of its processes are killed")
       ("work-dir", po::value(&o.work_dir)->default_value(o.work_dir),
@@ -638,6 +698,8 @@ int RunCampaign(int argc, char** argv) {
   }
   if (!vm.count("fires") || vm["fires"].defaulted()) o.world.world.fires = 2;
   FinishWorldOptions(o.world);
+  // The model file the agents would read: sim's one-line error before any cell starts.
+  if (o.world.world.agents > 0) core::MakePolicy(o.world.policy, o.world.model);
   FIREFLEET_THROW_UNLESS(o.deadline_s >= 10, "--deadline must be >= 10 s, got ", o.deadline_s);
   FIREFLEET_THROW_UNLESS(o.tau_period_ms >= 0, "--tau-period must be >= 0, got ", o.tau_period_ms);
   dds::ParseRadio(o.radio);  // one error line for a bad name
@@ -669,9 +731,11 @@ int RunCampaign(int argc, char** argv) {
       const CellResult r = RunCell(o, cell, seed);
       if (!o.quiet) std::fprintf(stderr,
                    "campaign: seed %lld cell %-14s completed %s  steps lost %lld  f %.4f (fault-free "
-                   "%.4f)  digest %s  stalls %d  crashes %d  %.1f s\n",
+                   "%.4f)  digest %s  exact %s%s%s  stalls %d  crashes %d  %.1f s\n",
                    seed, cell.name.c_str(), r.completed ? "yes" : "NO", r.steps_lost, r.f, r.f_ref,
-                   r.digest_match ? "same" : "differs", r.stalls, r.crashes, r.wall_s);
+                   r.digest_match ? "same" : "differs", r.exact ? "yes" : "no",
+                   r.exact ? "" : " ", DeviationText(r.deviations).c_str(), r.stalls, r.crashes,
+                   r.wall_s);
       results.push_back(r);
       rows.push_back(ToJson(r));
     }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <memory>
 #include <optional>
 
@@ -145,6 +146,8 @@ int RunRecord(int argc, char** argv) {
   // The last episode and its final step, from its result; the highest tick seen of it.
   std::int64_t last_episode = -1, tau_final = -1;
   std::map<std::uint32_t, std::int64_t> tick_tau;  // highest tick per episode
+  // Every step's tick of the last episode that came in: the recording says what it missed.
+  std::map<std::uint32_t, std::set<std::int64_t>> ticks_seen;
   std::vector<std::int64_t> per_topic(topics.size(), 0);
   auto sink = [&](int topic, const std::array<std::uint8_t, 16>& guid,
                   const std::vector<std::uint8_t>& cdr) {
@@ -175,6 +178,7 @@ int RunRecord(int argc, char** argv) {
       if (viz::DecodeSample(cdr, &t)) {
         auto [it, added] = tick_tau.emplace(t.episode(), t.tau());
         if (!added) it->second = std::max<std::int64_t>(it->second, t.tau());
+        if (t.tau() >= 0) ticks_seen[t.episode()].insert(t.tau());
       }
     }
   };
@@ -223,6 +227,18 @@ int RunRecord(int argc, char** argv) {
     std::printf("foxglove messages: %lld  (rejected samples: %lld)\nchunks: %u\n",
                 static_cast<long long>(derived), static_cast<long long>(foxglove_view.rejected()),
                 mcap_writer->chunks());
+  }
+  if (until_result && last_episode >= 0) {
+    // Steps 0..tau_final of the last episode each publish a tick; a missing one is a step the
+    // recording does not hold (a recorder starved or discovered late).
+    const auto& seen = ticks_seen[static_cast<std::uint32_t>(last_episode)];
+    const long long missed = std::max<long long>(0, tau_final + 1 - static_cast<long long>(seen.size()));
+    std::printf("missed steps: %lld of %lld\n", missed, static_cast<long long>(tau_final + 1));
+    if (missed > 0) {
+      std::fprintf(stderr, "record: warning: the recording misses %lld of the %lld steps of episode "
+                   "%lld (their ticks never arrived): it is incomplete\n", missed,
+                   static_cast<long long>(tau_final + 1), static_cast<long long>(last_episode));
+    }
   }
   for (size_t i = 0; i < topics.size(); ++i) {
     if (per_topic[i] > 0) std::printf("  %-36s %lld\n", topics[i].name.c_str(), static_cast<long long>(per_topic[i]));

@@ -85,3 +85,11 @@ add_test(NAME StopContinue.AStoppedProcessCostsTimeNotTheOutcome
           ${PROJECT_SOURCE_DIR}/tests/faults/stop_continue.sh $<TARGET_FILE_DIR:firefleet> 189 1 3)
 set_tests_properties(StopContinue.AStoppedProcessCostsTimeNotTheOutcome
   PROPERTIES TIMEOUT 300 LABELS faults)
+
+# Lock-step under a CPU and I/O load the test starts (bounded by timeout): 10 launches with
+# limited tanks (6 agents, capacity 10), every one exact and equal to `sim` (~2-3 min).
+add_test(NAME LoadExact.TenLaunchesUnderLoadAreExactAndEqualToSim
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
+          ${PROJECT_SOURCE_DIR}/tests/faults/load_exact.sh $<TARGET_FILE_DIR:firefleet> 191 10)
+set_tests_properties(LoadExact.TenLaunchesUnderLoadAreExactAndEqualToSim
+  PROPERTIES TIMEOUT 600 LABELS faults RUN_SERIAL TRUE)

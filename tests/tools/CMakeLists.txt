@@ -6,11 +6,11 @@ target_link_libraries(campaign_command_lines_test
   PRIVATE firefleet_campaign_command_lines GTest::gtest_main)
 gtest_discover_tests(campaign_command_lines_test)
 
-# Foxglove's npm readers, pinned by tests/npm/package-lock.json, installed into the build tree
-# once (deploy/npm-checks.sh runs `npm ci`); the tests that use them require this fixture.
-add_test(NAME npm_readers_setup
-  COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/npm-checks.sh ${CMAKE_BINARY_DIR}/npm)
-set_tests_properties(npm_readers_setup PROPERTIES FIXTURES_SETUP npm_readers TIMEOUT 600)
+# Foxglove's npm readers, pinned by tests/npm/package-lock.json, installed by the set-up step
+# (deploy/install-deps.sh runs deploy/npm-checks.sh) into FIREFLEET_NPM_DIR: no test downloads.
+# The tests that use them are skipped, saying why, when they are absent.
+set(FIREFLEET_NPM_DIR "${PROJECT_SOURCE_DIR}/build/npm" CACHE PATH
+    "where deploy/install-deps.sh installed the npm readers (its FIREFLEET_NPM_DIR)")
 
 # A shell test of the firefleet executable in a private network namespace on DDS domain DOMAIN:
 # SCRIPT FIREFLEET [NODE_MODULES] DOMAIN, label dds; NPM: it needs the npm readers.
@@ -18,14 +18,14 @@ function(firefleet_netns_test name script domain timeout)
   cmake_parse_arguments(arg "NPM;SERIAL" "" "" ${ARGN})
   set(node_modules)
   if(arg_NPM)
-    set(node_modules ${CMAKE_BINARY_DIR}/npm/node_modules)
+    set(node_modules ${FIREFLEET_NPM_DIR}/node_modules)
   endif()
   add_test(NAME ${name}
     COMMAND sh ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
             bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:firefleet> ${node_modules} ${domain})
   set_tests_properties(${name} PROPERTIES LABELS dds TIMEOUT ${timeout})
   if(arg_NPM)
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED npm_readers)
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   endif()
   if(arg_SERIAL)
     set_tests_properties(${name} PROPERTIES RUN_SERIAL TRUE)

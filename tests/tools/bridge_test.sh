@@ -13,6 +13,8 @@ F="$1"
 export NODE_PATH="$2"
 D="$3"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# The npm readers come from the set-up step; without them this test is skipped (exit 77).
+bash "$here/../../deploy/npm-checks.sh" --check "$(dirname "$NODE_PATH")" || exit $?
 check="$here/../npm/check_bridge.js"
 source "$here/test_lib.sh" bridge
 cd "$work"

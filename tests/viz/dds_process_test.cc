@@ -227,6 +227,11 @@ TEST(RecordLaunch, RecordingOfALaunchRunDrawsTheSamePictureAsTheRun) {
       rec + ".launch 2>&1\nL=$?\nwait $R\nexit $((L + $?))");
   if (rc == -1) GTEST_SKIP() << "no network namespaces here (unshare -n)";
   ASSERT_EQ(rc, 0) << Slurp(rec + ".launch") << Slurp(rec + ".log");
+  // The recorder says what it missed (fire_server waits for its acknowledgements, so nothing),
+  // and the launch says it played sim's episode exactly.
+  EXPECT_NE(Slurp(rec + ".log").find("missed steps: 0 of"), std::string::npos) << Slurp(rec + ".log");
+  EXPECT_NE(Slurp(TempPath("launch.json")).find("\"exact\": true"), std::string::npos)
+      << Slurp(TempPath("launch.json"));
   const std::string out = TempPath("");
   ASSERT_EQ(std::system(("'" + kFirefleet + "' render --recording " + rec + " --png " + out +
                          "rec.png --gif " + out + "rec.gif > /dev/null && '" + kFirefleet +
