@@ -707,10 +707,29 @@ struct UavAgent::Impl {
         Clock::time_point::max(), stop);
   }
 
+  // Lock-step relay: the step's radio frame is final and fire_server sends it; a frame later
+  // than the beacon wait (a stopped or starved server) is waited for as long as the server is
+  // heard within the station timeout (not counting this agent's own stops), or until a newer
+  // image (a restarted server's) arrives. Only then does the agent act without it (counted).
+  void WaitForLiveServerFrame(std::int64_t tau, const std::atomic<bool>& stop) {
+    const auto gone_after = milliseconds(options.station_timeout_ms);
+    dds::StallWatch self{milliseconds(300)};
+    Clock::time_point alive = server.last_heard();
+    WaitFor(
+        [&] {
+          if (EpisodeOver() || HaveFrameFor(tau) || pending || candidate) return 0;
+          const Clock::time_point now = Clock::now();
+          alive = std::max(alive, server.last_heard()) + self.Gap(now);
+          return now - alive > gone_after ? 0 : 1;
+        },
+        Clock::time_point::max(), stop, radio_in);
+  }
+
   // The peers' beacons to act on at step `tau` (waited for, bounded), self included last.
   std::vector<core::Beacon> HearPeers(std::int64_t tau, const std::atomic<bool>& stop) {
     const Clock::time_point wait_start = Clock::now();
     WaitForBeacons(tau, wait_start + milliseconds(options.beacon_wait_ms), stop);
+    if (options.lock_step && frame_reader && !HaveFrameFor(tau)) WaitForLiveServerFrame(tau, stop);
     if (trace) {
       cli::Log(cli::LogLevel::kInfo, "agenttrace %d tau %lld beacons %.1f ms frame %d missing %d\n",
                    options.id, static_cast<long long>(tau),
