@@ -53,11 +53,11 @@ std::vector<nlohmann::json> ReadEventsInDir(const std::string& dir);
 // Deviations: a fallback that can change a lock-step episode (so that it need not equal `sim`).
 // Each is one "deviation" record {"kind": K, "episode": E, "count": N, ...}; a run is exact
 // when it has none. The kinds:
-inline constexpr std::string_view kRefillGivenUp = "refill_given_up";    // station gone: hovered
-inline constexpr std::string_view kCommandTimeout = "command_timeout";   // a step without a command
-inline constexpr std::string_view kAgentGivenUp = "agent_given_up";      // no longer waited for
-inline constexpr std::string_view kMissingFrame = "missing_frame";       // acted without its frame
-inline constexpr std::string_view kLatePose = "late_pose";               // a pose not there in time
+inline constexpr std::string_view kRefillGivenUp = "refill_given_up";   // station gone: hovered
+inline constexpr std::string_view kCommandTimeout = "command_timeout";  // a step without a command
+inline constexpr std::string_view kAgentGivenUp = "agent_given_up";     // no longer waited for
+inline constexpr std::string_view kMissingFrame = "missing_frame";      // acted without its frame
+inline constexpr std::string_view kLatePose = "late_pose";              // a pose not there in time
 inline constexpr std::string_view kStepWithoutPeer = "step_without_peer";  // a peer's old position
 
 // Records `count` deviations of `kind` in `episode` (with `fields` added) in `log`.
