@@ -13,6 +13,7 @@
 #include "runtime/core/checkpoint.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/source_binding.h"
+#include "runtime/dds/stall_watch.h"
 #include "runtime/dds/topics.h"
 #include "runtime/events/event_log.h"
 #include "fire_server/beacon_relay.h"
@@ -46,6 +47,11 @@ struct FireServer::Impl {
   std::vector<std::unique_ptr<dds::Writer<msg::CameraImage>>> camera_writers;
   std::vector<std::unique_ptr<dds::Writer<msg::StepInput>>> step_writers;  // fused, per agent
   msg::StepInput step_input;  // fused: the step's frame, and one agent's image at a time
+  // The current step's image of each agent (the same as written), to send again to an agent
+  // that joined after it went out (ResendStep), and when it went out.
+  std::vector<msg::CameraImage> step_images;
+  Clock::time_point step_sent{};
+  std::vector<Clock::time_point> resent;  // per agent: when ResendStep last sent it its image
   dds::Writer<msg::ForestFrame> forest_writer;
   dds::Writer<msg::FireAlert> alert_writer;
   dds::Writer<msg::EpisodeResult> result_writer;
@@ -72,6 +78,10 @@ struct FireServer::Impl {
   msg::FireAlert alert;         // the episode's fire alert (re-sent by KeepAlive before that)
   Clock::time_point alert_sent{};
   bool limited = false;
+  // The current episode's deviations (ServerEpisode::deviations), each also an event.
+  std::map<std::string, int> deviations;
+  // Lock-step: the server's own stops (SIGSTOP, starvation) do not count as the agents' silence.
+  dds::StallWatch stall_watch{std::chrono::milliseconds(300)};
   bool trace = std::getenv("FIREFLEET_TRACE") != nullptr;  // debugging: poses and moves
 
   explicit Impl(const FireServerOptions& o)
@@ -116,6 +126,26 @@ struct FireServer::Impl {
 
   int agents() const { return roster.agents(); }
   using Participant = AgentRoster::ParticipantId;
+
+  // A fallback that can change the episode: counted in the episode's result and as an event.
+  void Deviate(std::string_view kind, int count, nlohmann::json fields = nlohmann::json::object()) {
+    if (count <= 0) return;
+    deviations[std::string(kind)] += count;
+    fields["tau"] = tau;
+    events::EmitDeviation(events, kind, episode, count, std::move(fields));
+  }
+
+  // Gives up the agents that have not answered a step for the agent timeout.
+  void GiveUpSilent() {
+    for (const int k : roster.GiveUpSilent(Clock::now(),
+                                           std::chrono::milliseconds(options.agent_timeout_ms))) {
+      cli::Log(cli::LogLevel::kWarn,
+               "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n", k,
+               options.agent_timeout_ms, static_cast<long long>(tau));
+      events.Emit("given_up", {{"agent", k}, {"episode", episode}, {"tau", tau}});
+      Deviate(events::kAgentGivenUp, 1, {{"agent", k}});
+    }
+  }
 
   // The roster's verdict on an agent heard from its owner (events and the log line).
   void TakeBack(int id, const char* how) {
@@ -297,12 +327,24 @@ struct FireServer::Impl {
       if (out.rejoined) {
         cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d rejoined from a new participant\n", id);
         events.Emit("rejoined", {{"agent", id}, {"episode", episode}, {"tau", tau}});
+        // A new process: the old one's memory and tank are lost (unless it was given up, and
+        // counted, before).
+        if (!out.taken_back) Deviate(events::kAgentGivenUp, 1, {{"agent", id}, {"how", "rejoined"}});
       }
       if (out.taken_back) {
         cli::Log(cli::LogLevel::kInfo, "fire_server: agent %d is back (tau %lld, its status)\n", id,
                      static_cast<long long>(tau));
         events.Emit("taken_back",
                     {{"agent", id}, {"episode", episode}, {"tau", tau}, {"how", "its status"}});
+      }
+      // An agent at work on the current step (it has the step's image and waits, e.g. for the
+      // station's answer) answers the step with its status: it is alive and hears the world.
+      if (st.ready() && ticking && st.episode() == episode && st.tau() == tau) {
+        TakeBack(id, "its status of this step");
+      }
+      if (st.ready() && ticking && options.tau_period_ms == 0 &&
+          (st.episode() < episode || (st.episode() == episode && st.tau() <= tau))) {
+        ResendStep(id);
       }
     }
   }
@@ -396,8 +438,15 @@ struct FireServer::Impl {
 
   // Collects this step's commands until every live agent answered or `deadline`; relays the
   // step's beacons meanwhile (--radio relay).
-  void CollectCommands(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop) {
+  // Lock-step (`lock_step`): no deadline; waits until every agent still waited for answered,
+  // giving up the silent ones (time the server did not run is not their silence).
+  void CollectCommands(Clock::time_point deadline, bool wait_full, bool lock_step,
+                       const std::atomic<bool>& stop) {
     dds::Waker& waker = participant.waker();
+    const Clock::time_point warn_at =
+        Clock::now() + std::chrono::milliseconds(options.command_timeout_ms);
+    bool warned = false;
+    if (lock_step) stall_watch.Gap(Clock::now());
     while (!stop.load()) {
       const std::uint64_t seen = waker.generation();
       command_reader.ResetArrivals();
@@ -408,7 +457,17 @@ struct FireServer::Impl {
       DrainCommands();
       DrainPoses();
       const Clock::time_point now = Clock::now();
-      if (now >= deadline) return;
+      if (lock_step) {
+        const Clock::duration gap = stall_watch.Gap(now);
+        if (gap > Clock::duration::zero()) roster.Pause(gap);
+        GiveUpSilent();
+        if (!warned && now >= warn_at && roster.MissingCommands() > 0) {
+          warned = true;
+          WarnWaiting();
+        }
+      } else if (now >= deadline) {
+        return;
+      }
       const int missing = roster.MissingCommands();
       if (!wait_full && missing == 0) return;
       // Wake once when the missing beacons (then commands) could all be here, not once per
@@ -426,15 +485,57 @@ struct FireServer::Impl {
   }
 
   void PublishStep(const core::World& world) {
+    AwaitViewerAcks();
+    step_images.resize(static_cast<std::size_t>(world.num_agents()));
+    for (int k = 0; k < world.num_agents(); ++k) {
+      step_images[k] = dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
+    }
     if (!step_writers.empty()) {
       PublishFusedStep(world);
     } else {
-      for (int k = 0; k < world.num_agents(); ++k) {
-        camera_writers[k]->Write(
-            dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k)));
-      }
+      for (int k = 0; k < world.num_agents(); ++k) camera_writers[k]->Write(step_images[k]);
     }
+    step_sent = Clock::now();
     PublishTick(world);
+  }
+
+  // Lock-step with --wait-for-viewers: a step's images and forest frame are written with keep
+  // last 1, so a viewer that has not yet taken them when the next step overwrites them misses
+  // them (a recording under load drew another picture). Before the next step, waits for every
+  // matched reader to acknowledge them -- a recorder then sees every step -- and says so when
+  // one does not within 5 s.
+  void AwaitViewerAcks() {
+    if (options.wait_viewers == 0 || options.tau_period_ms > 0 || !ticking) return;
+    bool acked = forest_writer.WaitForAcks(5000);
+    for (auto& w : camera_writers) {
+      if (w->matched() > 0) acked = w->WaitForAcks(5000) && acked;
+    }
+    if (!acked) {
+      cli::Log(cli::LogLevel::kWarn,
+               "fire_server: a viewer did not acknowledge step %lld within 5 s: it may miss it\n",
+               static_cast<long long>(tau));
+    }
+  }
+
+  // Lock-step: agent `id` is alive (its ready status) but a second after the step went out its
+  // command is not here -- a respawned agent that joined after the step was published, or whose
+  // command was refused while its id was still bound to its dead predecessor. Sends it its image
+  // (fused: with the step's frame) again, at most once a second; an agent that already took the
+  // step answers with its command again. Otherwise the fleet would wait for it forever.
+  void ResendStep(int id) {
+    const auto k = static_cast<std::size_t>(id);
+    if (k >= step_images.size() || roster.has_command(id)) return;
+    const Clock::time_point now = Clock::now();
+    const auto second = std::chrono::milliseconds(1000);
+    resent.resize(step_images.size());
+    if (now - step_sent < second || now - resent[k] < second) return;
+    resent[k] = now;
+    if (!step_writers.empty()) {
+      dds::SetStepImage(step_images[k], &step_input);
+      step_writers[k]->Write(step_input);
+    } else {
+      camera_writers[k]->Write(step_images[k]);
+    }
   }
 
   // Fused radio: the channel is simulated from the true positions of the agents whose radio is
@@ -453,8 +554,7 @@ struct FireServer::Impl {
       frame.push_back(bp);
     }
     for (int k = 0; k < world.num_agents(); ++k) {
-      const msg::CameraImage cam =
-          dds::ToCameraImage(k, episode, tau, world.pose(k), world.Camera(k));
+      const msg::CameraImage& cam = step_images[k];
       dds::SetStepImage(cam, &step_input);
       step_writers[k]->Write(step_input);
       if (camera_writers[k]->matched() > 0) camera_writers[k]->Write(cam);
@@ -511,6 +611,7 @@ struct FireServer::Impl {
   core::World BeginEpisode(int index, const std::optional<core::WorldCheckpoint>& resume,
                            const std::atomic<bool>& stop, ServerEpisode* out) {
     episode = static_cast<std::uint32_t>(index);
+    deviations.clear();
     const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(index);
     core::World world(options.world, seed);
     tau = 0;
@@ -558,23 +659,35 @@ struct FireServer::Impl {
 
   // The decisions of the current step: each agent's command, or hover for the agents whose
   // command did not come by `deadline` (counted in `missed`; the silent ones are given up).
-  void CollectDecisions(Clock::time_point deadline, bool wait_full, const std::atomic<bool>& stop,
-                        std::vector<core::Decision>* decisions, std::uint32_t* missed) {
+  void CollectDecisions(Clock::time_point deadline, bool wait_full, bool lock_step,
+                        const std::atomic<bool>& stop, std::vector<core::Decision>* decisions,
+                        std::uint32_t* missed) {
     const Clock::time_point step_start = Clock::now();
-    CollectCommands(deadline, wait_full, stop);
+    CollectCommands(deadline, wait_full, lock_step, stop);
+    if (stop.load()) return;
+    int missing = 0;
     for (int k = 0; k < agents(); ++k) {
       const bool have = roster.has_command(k);
       (*decisions)[static_cast<std::size_t>(k)] = have ? roster.command(k) : core::Decision{};
-      if (!have && roster.bound(k)) ++*missed;
+      if (!have && roster.bound(k)) ++missing;
     }
-    for (const int k : roster.GiveUpSilent(Clock::now(),
-                                           std::chrono::milliseconds(options.agent_timeout_ms))) {
-      cli::Log(cli::LogLevel::kWarn,
-                   "fire_server: agent %d silent for %d ms: no longer waited for (tau %lld)\n", k,
-                   options.agent_timeout_ms, static_cast<long long>(tau));
-      events.Emit("given_up", {{"agent", k}, {"episode", episode}, {"tau", tau}});
-    }
+    *missed += static_cast<std::uint32_t>(missing);
+    Deviate(events::kCommandTimeout, missing);
+    if (!lock_step) GiveUpSilent();
     if (trace) Trace(step_start, *decisions);
+  }
+
+  // Lock-step, a step past the command timeout: whom it still waits for (alive, not answered).
+  void WarnWaiting() const {
+    std::string ids;
+    for (int k = 0; k < agents(); ++k) {
+      if (roster.alive(k) && !roster.has_command(k)) ids += " " + std::to_string(k);
+    }
+    cli::Log(cli::LogLevel::kInfo,
+             "fire_server: step %lld waits %d ms for the commands of agents%s (not silent for "
+             "%d ms, so still waited for)\n",
+             static_cast<long long>(tau), options.command_timeout_ms, ids.c_str(),
+             options.agent_timeout_ms);
   }
 
   // Debugging (FIREFLEET_TRACE): the step's timing, who answered, and every agent's move.
@@ -617,6 +730,7 @@ struct FireServer::Impl {
       }
       cli::Log(cli::LogLevel::kWarn, "fire_server: step %lld ended on the arrival timeout (%.1f s):%s",
                static_cast<long long>(tau), tracker->StepTime(), line.c_str());
+      Deviate(events::kLatePose, 1);
     }
     return cells;
   }
@@ -671,7 +785,8 @@ struct FireServer::Impl {
           paced_step
               ? pace_start + std::chrono::milliseconds(options.tau_period_ms) * (tau - first_tau)
               : step_start + std::chrono::milliseconds(options.command_timeout_ms);
-      CollectDecisions(deadline, paced_step, stop, &decisions, &out.missed_commands);
+      CollectDecisions(deadline, paced_step, /*lock_step=*/!paced, stop, &decisions,
+                       &out.missed_commands);
       if (stop.load()) break;
       if (tau == first_tau) pace_start = Clock::now();
       bool updated = false;
@@ -697,6 +812,7 @@ struct FireServer::Impl {
       }
     }
     out.wall_s = SecondsSince(start);
+    out.deviations = deviations;
     out.result = core::ResultOf(world, seed);
     out.rejected = rejects.total() - rejected_before;
     if (tracker) out.tracked = tracker->stats();

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
 #include "runtime/core/checkpoint.h"
+#include "runtime/core/learning/policy_factory.h"
 #include "runtime/events/event_log.h"
 #include "runtime/process/supervisor.h"
 #include "runtime/core/robots/arena.h"
@@ -127,7 +129,31 @@ nlohmann::json MemoryJson(const process::Supervisor& fleet) {
   return j;
 }
 
+// The line of a child's log that says why it failed: its first "error" line, else its last line
+// ("" when the log is empty or missing).
+std::string FailureLine(const std::string& log) {
+  std::ifstream in(log);
+  std::string line;
+  std::string last;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.find("error") != std::string::npos) return line;
+    last = line;
+  }
+  return last;
+}
+
 }  // namespace
+
+// Reads every file the children would read -- the policy's model, the arena, the DDS profile,
+// the security directory (config and starts files were read by the option parser) -- so that a
+// bad one gets `sim`'s one-line error before anything is spawned.
+void CheckFleetFiles(const CommonOptions& o, const dds::ParticipantOptions& dds,
+                     const std::string& arena) {
+  if (o.world.agents > 0) core::MakePolicy(o.policy, o.model);
+  if (!arena.empty()) core::robots::LoadArenaFile(arena);
+  dds::CheckParticipantFiles(dds);
+}
 
 int RunLaunch(int argc, char** argv) {
   CommonOptions o;
@@ -272,6 +298,7 @@ int RunLaunch(int argc, char** argv) {
   const int agent_timeout = command_timeout + 1000;
   const int peer_timeout = 4 * beacon_wait;
 
+  CheckFleetFiles(o, l.dds, l.arena);
   const std::string bin = l.bin_dir.empty() ? SelfDir() : l.bin_dir;
   for (const char* exe : {"fire_server", "uav_agent", "base_station"}) {
     FIREFLEET_THROW_UNLESS(access((bin + "/" + exe).c_str(), X_OK) == 0, "no executable ", bin,
@@ -372,6 +399,7 @@ int RunLaunch(int argc, char** argv) {
       a.resend_ms = resend;
       a.peer_timeout_ms = peer_timeout;
       a.refill_wait_ms = refill_wait;
+      a.paced = l.tau_period_ms > 0;
       a.join_timeout_ms = l.join_timeout_ms;
       a.vehicle = l.vehicle;
       if (tracked) a.arena = l.arena;
@@ -420,6 +448,8 @@ int RunLaunch(int argc, char** argv) {
     // ends the run, by its role's --on-exit policy; a signal stops everything.
     bool interrupted = false;
     bool stopped = false;
+    int agents_given_up = 0;
+    std::string first_failure;  // the first failed child's error line, and its log
     double last_sample = 0.0;
     std::size_t exits_seen = 0;
     while (true) {
@@ -439,6 +469,21 @@ int RunLaunch(int argc, char** argv) {
         nlohmann::json e = ExitJson(fleet.exits()[exits_seen]);
         e["tau_checkpoint"] = CheckpointTau(checkpoint);
         exits.push_back(e);
+        const process::ExitRecord& r = fleet.exits()[exits_seen];
+        const int child = fleet.Find(r.role, r.id);
+        const std::string log = child >= 0 ? fleet.spec(child).spawn.log : "";
+        if (first_failure.empty() && !log.empty()) {
+          first_failure = r.role + (r.id >= 0 ? " " + std::to_string(r.id) : "") + ": '" +
+                          FailureLine(log) + "'";
+        }
+        if (r.role == "uav_agent" && r.action == "give_up") ++agents_given_up;
+      }
+      // Every agent failed at start and was given up: the fleet cannot step.
+      if (agents > 0 && agents_given_up == agents) {
+        std::fprintf(stderr, "launch: error: every uav_agent failed and was given up; first %s "
+                     "(logs in %s)\n", first_failure.c_str(), work.c_str());
+        stopped = true;
+        break;
       }
       if (stopped || !fleet.Alive(server_index)) break;
     }
@@ -448,8 +493,12 @@ int RunLaunch(int argc, char** argv) {
       fleet.StopAll(3000);
       exit_code = 130;
     } else if (!completed) {
-      std::fprintf(stderr, "launch: error: the run ended before fire_server finished (logs in %s)\n",
-                   work.c_str());
+      if (agents_given_up < agents || agents == 0) {
+        std::fprintf(stderr,
+                     "launch: error: the run ended before fire_server finished%s%s (logs in %s)\n",
+                     first_failure.empty() ? "" : "; first failure: ", first_failure.c_str(),
+                     work.c_str());
+      }
       fleet.StopAll(3000);
       exit_code = 1;
     } else {
@@ -470,7 +519,12 @@ int RunLaunch(int argc, char** argv) {
   const double wall = NowSeconds() - start;
   if (exit_code != 0) {
     // Still a JSON document: what happened, without an episode result.
-    WriteJson({{"completed", false}, {"exits", exits}, {"respawns", respawns}, {"wall_s", wall},
+    nlohmann::json all_deviations = nlohmann::json::object();
+    for (const auto& [episode, counts] : events::DeviationsByEpisode(events::ReadEventsInDir(work))) {
+      events::AddDeviations(counts, &all_deviations);
+    }
+    WriteJson({{"completed", false}, {"exact", false}, {"deviations", all_deviations},
+               {"exits", exits}, {"respawns", respawns}, {"wall_s", wall},
                {"events", events::EventCounts(events::ReadEventsInDir(work))},
                {"config", WorldToJson(o)}, {"logs", work}},
               o.json);
@@ -485,6 +539,20 @@ int RunLaunch(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(!list.empty(), "fire_server finished no episode (", server_json, ")");
   FIREFLEET_THROW_UNLESS(static_cast<int>(list.size()) == l.episodes || !respawns.empty(),
                          "fire_server finished ", list.size(), " of ", l.episodes, " episodes");
+  // Every node's deviations (fallbacks that can change the episode), from their events: an
+  // episode is exact, and must equal `sim`, only without any.
+  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(work);
+  const std::map<std::uint32_t, nlohmann::json> deviations =
+      events::DeviationsByEpisode(node_events);
+  nlohmann::json all_deviations = nlohmann::json::object();
+  for (const auto& [episode, counts] : deviations) events::AddDeviations(counts, &all_deviations);
+  nlohmann::json episodes = list;
+  for (nlohmann::json& e : episodes) {
+    const auto episode = static_cast<std::uint32_t>(e.at("seed").get<long long>() - o.seed);
+    const auto it = deviations.find(episode);
+    e["deviations"] = it != deviations.end() ? it->second : nlohmann::json::object();
+    e["exact"] = e["deviations"].empty();
+  }
   double stepping_s = 0.0;
   long long steps = 0;
   double sum_f = 0.0;
@@ -493,7 +561,9 @@ int RunLaunch(int argc, char** argv) {
     steps += e.at("tau_final").get<long long>();
     sum_f += e.at("f").get<double>();
   }
-  nlohmann::json j = list.at(0);
+  nlohmann::json j = episodes.at(0);
+  j["deviations"] = all_deviations;
+  j["exact"] = all_deviations.empty();
   const double f = j.at("f").get<double>();
   const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
   j["outcome"] = outcome;
@@ -512,7 +582,6 @@ int RunLaunch(int argc, char** argv) {
   j["respawns"] = respawns;
   // What the nodes reported (given_up, taken_back, rejoined, resumed, replayed, refilled, ...),
   // and what each refused, by reason (each node's last "rejects" record).
-  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(work);
   j["events"] = events::EventCounts(node_events);
   nlohmann::json node_rejects = nlohmann::json::object();
   for (const nlohmann::json& e : node_events) {
@@ -525,7 +594,7 @@ int RunLaunch(int argc, char** argv) {
     j["time_scale"] = l.time_scale;
   }
   if (l.episodes > 1) {
-    j["episodes"] = list;
+    j["episodes"] = episodes;
     j["mean_f"] = sum_f / l.episodes;
   }
   std::printf("seed: %lld\nagents: %d\npolicy: %s\nprocesses: %d\nf: %.4f\noutcome: %s\n"
@@ -537,6 +606,8 @@ int RunLaunch(int argc, char** argv) {
               j.at("forest_digest").get<std::string>().c_str(), wall,
               j.at("tau_per_s").get<double>());
   if (l.episodes > 1) std::printf("episodes: %d\nmean_f: %.4f\n", l.episodes, sum_f / l.episodes);
+  std::printf("exact: %s\n", all_deviations.empty() ? "true" : "false");
+  if (!all_deviations.empty()) std::printf("deviations: %s\n", all_deviations.dump().c_str());
   if (tracked && j.contains("sim_time_s")) {
     double driven = 0.0;
     for (const auto& d : j.at("distance_m")) driven += d.get<double>();

@@ -16,6 +16,7 @@
 #include "runtime/core/simulator.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/source_binding.h"
+#include "runtime/dds/stall_watch.h"
 #include "runtime/dds/topics.h"
 #include "runtime/events/event_log.h"
 #include "uav_agent/peer_table.h"
@@ -121,8 +122,14 @@ struct UavAgent::Impl {
   Clock::time_point last_beacon_send{};
   RefillClient refill;
   bool last_result = false;
+  // The newest episode whose result arrived: the images fire_server sends after it (the end
+  // state, for monitors) are no step of the episode, and nothing waits for their commands.
+  std::int64_t finished_episode = -1;
+  bool EpisodeOver() const { return in_episode && finished_episode >= episode; }
   std::uint32_t vehicle_episode = 0;  // the episode the vehicle was placed for
   int nearest_id = -1;
+  std::int64_t late_reported = 0;
+  std::optional<msg::AgentCommand> last_command;  // the newest command sent  // the vehicle's late control steps already counted
   UavAgentStats stats;
   StatusThrottle status_throttle;
   PeerTable::Heard heard;  // scratch of HearPeers
@@ -281,6 +288,16 @@ struct UavAgent::Impl {
     core::Vec2i p;
     dds::Reject r =
         dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
+    if (r == dds::Reject::kNone && in_episode && cam.episode() == episode &&
+        cam.tau() == last_tau && cam_meta.writer_guid == camera_writer) {
+      // The step already taken, sent again by fire_server (ResendStep): it has no command of
+      // ours for it (refused while it still bound our id to a dead predecessor, say). Send the
+      // command again; a step still being worked on needs nothing.
+      if (last_command && last_command->episode() == episode && last_command->tau() == last_tau) {
+        command_writer.Write(*last_command);
+      }
+      return;  // not a rejection
+    }
     if (r == dds::Reject::kNone && in_episode) {
       if (cam.episode() < episode) r = dds::Reject::kWrongEpisode;
       else if (cam.episode() == episode && cam.tau() <= last_tau && !IsReplay(cam, cam_meta)) {
@@ -401,6 +418,7 @@ struct UavAgent::Impl {
     msg::EpisodeResult res;
     while (result_reader.Take(res, &meta)) {
       if (!FromServer(meta, dds::kResultTopic)) continue;
+      finished_episode = std::max<std::int64_t>(finished_episode, res.episode());
       if (res.last() && (!in_episode || res.episode() >= episode)) last_result = true;
     }
     // A restarted fire_server's image, once the old server has been silent long enough.
@@ -562,6 +580,7 @@ struct UavAgent::Impl {
   void WaitForBeacons(std::int64_t tau, Clock::time_point deadline, const std::atomic<bool>& stop) {
     WaitFor(
         [&] {
+          if (EpisodeOver()) return 0;
           if (beacon_reader) return MissingBeacons(tau);
           return HaveFrameFor(tau) || MissingBeacons(tau) == 0 ? 0 : 1;
         },
@@ -619,17 +638,28 @@ struct UavAgent::Impl {
     }
   }
 
-  // A pending refill: waits (bounded) for the station's answer; hovers while there is none.
+  // A fallback that can change the episode: counted, and an event for launch and the campaign.
+  void Deviate(std::string_view kind, int count, std::int64_t tau) {
+    if (count <= 0 || EpisodeOver()) return;
+    stats.deviations += count;
+    events::EmitDeviation(events, kind, episode, count, {{"agent", options.id}, {"tau", tau}});
+  }
+
+  // A pending refill: waits for the station's answer; hovers while there is none.
   void AwaitRefill(std::int64_t tau, const std::atomic<bool>& stop) {
     if (!brain->needs_refill()) return;
     if (refill.OpenIfNeeded(true)) SendRefillRequest(tau);  // a refused request: ask again
-    // The request went out with the command that emptied the tank; its answer is usually here
-    // already. Ask again only if half the wait passes without one (station restarted).
     const auto unanswered = [&] { return refill.answered() ? 0 : 1; };
-    WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
-    if (unanswered() != 0) {
-      SendRefillRequest(tau);
+    if (options.lock_step) {
+      WaitForLiveStation(tau, stop);
+    } else {
+      // Paced: a robot's wait. The request went out with the command that emptied the tank; its
+      // answer is usually here already. Ask again only if half the wait passes without one.
       WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      if (unanswered() != 0) {
+        SendRefillRequest(tau);
+        WaitFor(unanswered, Clock::now() + milliseconds(options.refill_wait_ms / 2), stop);
+      }
     }
     if (refill.Resolve()) {
       brain->Refill();
@@ -637,21 +667,87 @@ struct UavAgent::Impl {
       events.Emit("refilled", {{"agent", options.id}, {"episode", episode}, {"tau", tau}});
     } else {
       ++stats.hover_steps;
+      // In-process the station grants at once; a hover is where the run leaves `sim`.
+      if (!stop.load()) Deviate(events::kRefillGivenUp, 1, tau);
     }
+  }
+
+  // Lock-step: waits for the answer to the open refill request for as long as the station is
+  // alive -- heard within the station timeout, not counting the time this agent itself did not
+  // run (a SIGSTOP, a starved CPU). Meanwhile it asks again every refill wait (the station
+  // answers a repeated request with the same answer) and tells fire_server twice a second, by
+  // its status of step `tau`, that it is at work on the step (so it is not given up).
+  void WaitForLiveStation(std::int64_t tau, const std::atomic<bool>& stop) {
+    const auto gone_after = milliseconds(options.station_timeout_ms);
+    dds::StallWatch self{milliseconds(300)};
+    Clock::time_point alive = station.last_heard();  // shifted by this agent's own stops
+    Clock::time_point asked = Clock::now();
+    Clock::time_point told = Clock::now();
+    WaitFor(
+        [&] {
+          if (refill.answered()) return 0;
+          const Clock::time_point now = Clock::now();
+          alive = std::max(alive, station.last_heard()) + self.Gap(now);
+          if (!station.bound() || now - alive > gone_after) {
+            cli::Log(cli::LogLevel::kWarn,
+                     "uav_agent %d: base station silent for %d ms: hovering without a refill "
+                     "(tau %lld)\n",
+                     options.id, options.station_timeout_ms, static_cast<long long>(tau));
+            return 0;
+          }
+          if (now - asked >= milliseconds(std::max(options.refill_wait_ms, 100))) {
+            SendRefillRequest(tau);
+            asked = now;
+          }
+          if (now - told >= milliseconds(500)) {
+            PublishStatus(true, tau);
+            told = now;
+          }
+          return 1;
+        },
+        Clock::time_point::max(), stop);
+  }
+
+  // Lock-step relay: the step's radio frame is final and fire_server sends it; a frame later
+  // than the beacon wait (a stopped or starved server) is waited for as long as the server is
+  // heard within the station timeout (not counting this agent's own stops), or until a newer
+  // image (a restarted server's) arrives. Only then does the agent act without it (counted).
+  void WaitForLiveServerFrame(std::int64_t tau, const std::atomic<bool>& stop) {
+    const auto gone_after = milliseconds(options.station_timeout_ms);
+    dds::StallWatch self{milliseconds(300)};
+    Clock::time_point alive = server.last_heard();
+    WaitFor(
+        [&] {
+          if (EpisodeOver() || HaveFrameFor(tau) || pending || candidate) return 0;
+          const Clock::time_point now = Clock::now();
+          alive = std::max(alive, server.last_heard()) + self.Gap(now);
+          return now - alive > gone_after ? 0 : 1;
+        },
+        Clock::time_point::max(), stop, radio_in);
   }
 
   // The peers' beacons to act on at step `tau` (waited for, bounded), self included last.
   std::vector<core::Beacon> HearPeers(std::int64_t tau, const std::atomic<bool>& stop) {
     const Clock::time_point wait_start = Clock::now();
     WaitForBeacons(tau, wait_start + milliseconds(options.beacon_wait_ms), stop);
+    if (options.lock_step && frame_reader && !HaveFrameFor(tau)) WaitForLiveServerFrame(tau, stop);
     if (trace) {
       cli::Log(cli::LogLevel::kInfo, "agenttrace %d tau %lld beacons %.1f ms frame %d missing %d\n",
                    options.id, static_cast<long long>(tau),
                    1e3 * std::chrono::duration<double>(Clock::now() - wait_start).count(),
                    HaveFrameFor(tau) ? 1 : 0, MissingBeacons(tau));
     }
+    // Relay: a step acted on without its frame; otherwise a peer's old position, or a peer
+    // dropped: the nearest-agent choice may differ from `sim`'s.
+    const bool frame_missing = frame_reader && !HaveFrameFor(tau);
     peers.Collect(tau, Clock::now(), &heard);
     stats.stale_beacons += heard.stale;
+    if (frame_missing) {
+      Deviate(events::kMissingFrame, 1, tau);
+    } else {
+      Deviate(events::kStepWithoutPeer,
+              heard.stale + static_cast<int>(heard.dropped.size()), tau);
+    }
     for (const int j : heard.dropped) {
       cli::Log(cli::LogLevel::kWarn, "uav_agent %d: dropped agent %d (no beacon for %d ms, tau %lld)\n",
                    options.id, j, options.peer_timeout_ms, static_cast<long long>(tau));
@@ -703,8 +799,9 @@ struct UavAgent::Impl {
     have_beacon = true;
     SendBeaconIfDue(true);
 
-    AwaitRefill(tau, stop);
+    // The step's peers first: judged by their liveness now, not after a long refill wait.
     std::vector<core::Beacon> beacons = HearPeers(tau, stop);
+    AwaitRefill(tau, stop);
     if (place_vehicle) PlaceVehicle(obs.p, beacons);
     beacons.push_back({options.id, obs.p});  // NearestAgent skips self_id
     obs.nearest = core::NearestAgent(options.id, obs.p, beacons);
@@ -715,11 +812,16 @@ struct UavAgent::Impl {
     obs = policy->needs_interval_memory() ? brain->Sense(obs, beacons) : brain->Sense(obs);
     chooser.Choose(std::span<const core::Observation>(&obs, 1), *policy, moves);
     const core::Decision d = brain->Commit(obs, moves[0]);
-    command_writer.Write(dds::ToCommand(options.id, episode, tau, d));
+    last_command = dds::ToCommand(options.id, episode, tau, d);
+    command_writer.Write(*last_command);
     ++stats.steps;
     // The vehicle drives where the world will expect the robot (World::Target).
     if (runner) runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));
     if (refill.OpenIfNeeded(brain->needs_refill())) SendRefillRequest(tau);
+    if (runner) {  // control steps run without a peer's pose (a pose late past --pose-wait)
+      Deviate(events::kLatePose, static_cast<int>(runner->late_steps() - late_reported), tau);
+      late_reported = runner->late_steps();
+    }
     if (status_throttle.Due(tau, brain->memory(), brain->needs_refill(), brain->tank())) {
       PublishStatus(true, tau);
     }

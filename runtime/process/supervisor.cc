@@ -9,22 +9,23 @@
 #include <signal.h>
 
 #include "runtime/core/check.h"
-#include "runtime/core/enum_names.h"
 
 namespace firefleet::process {
 
-namespace {
-constexpr core::EnumName<ExitPolicy> kExitPolicies[] = {{ExitPolicy::kRespawn, "respawn"},
-                                                        {ExitPolicy::kContinue, "continue"},
-                                                        {ExitPolicy::kStop, "stop"}};
-}  // namespace
-
 ExitPolicy ParseExitPolicy(const std::string& name) {
-  return core::ParseName<ExitPolicy>(kExitPolicies, name, "exit policy");
+  if (name == "respawn") return ExitPolicy::kRespawn;
+  if (name == "continue") return ExitPolicy::kContinue;
+  if (name == "stop") return ExitPolicy::kStop;
+  throw Error("unknown exit policy '" + name + "' (expected respawn, continue or stop)");
 }
 
 const char* ExitPolicyName(ExitPolicy policy) {
-  return core::NameOf<ExitPolicy>(kExitPolicies, policy);
+  switch (policy) {
+    case ExitPolicy::kRespawn: return "respawn";
+    case ExitPolicy::kContinue: return "continue";
+    case ExitPolicy::kStop: return "stop";
+  }
+  return "?";
 }
 
 namespace {
@@ -74,16 +75,16 @@ bool Supervisor::Poll() {
       SpawnOptions spawn = c.spec.spawn;
       spawn.append_log = true;  // keep what the dead process said
       c.process = ChildProcess(c.spec.argv, spawn);
-      c.end_seen = false;
+      c.handled = false;
       c.started_s = now;
       respawns_.push_back({c.spec.role, c.spec.id, c.process.pid(), now, c.respawns});
       std::fprintf(stderr, "launch: respawned %s (pid %d, attempt %d)\n", Name(c.spec).c_str(),
                    c.process.pid(), c.respawns);
       continue;
     }
-    if (c.process.pid() <= 0 || c.end_seen) continue;
+    if (c.process.pid() <= 0 || c.handled) continue;
     if (c.process.Running()) continue;
-    c.end_seen = true;
+    c.handled = true;
     if (!c.process.Failed()) continue;  // finished (exit 0) or stopped by us
     ExitRecord r;
     r.role = c.spec.role;

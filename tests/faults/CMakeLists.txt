@@ -76,3 +76,20 @@ add_test(NAME Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
   COMMAND $<TARGET_FILE:campaign_test>)
 set_tests_properties(Campaign.PartitionedAgentIsGivenUpAndTakenBackAfterTheHeal
   PROPERTIES TIMEOUT 200 LABELS faults)
+
+# Issue 21's stop-and-continue check: base_station, fire_server and one uav_agent each stopped
+# (SIGSTOP) 1.5 s into a lock-step launch with limited tanks and continued 1 s and 3 s later:
+# every run exact and equal to `sim` (~1 min).
+add_test(NAME StopContinue.AStoppedProcessCostsTimeNotTheOutcome
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
+          ${PROJECT_SOURCE_DIR}/tests/faults/stop_continue.sh $<TARGET_FILE_DIR:firefleet> 189 1 3)
+set_tests_properties(StopContinue.AStoppedProcessCostsTimeNotTheOutcome
+  PROPERTIES TIMEOUT 300 LABELS faults)
+
+# Lock-step under a CPU and I/O load the test starts (bounded by timeout): 10 launches with
+# limited tanks (6 agents, capacity 10), every one exact and equal to `sim` (~2-3 min).
+add_test(NAME LoadExact.TenLaunchesUnderLoadAreExactAndEqualToSim
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
+          ${PROJECT_SOURCE_DIR}/tests/faults/load_exact.sh $<TARGET_FILE_DIR:firefleet> 191 10)
+set_tests_properties(LoadExact.TenLaunchesUnderLoadAreExactAndEqualToSim
+  PROPERTIES TIMEOUT 600 LABELS faults RUN_SERIAL TRUE)
