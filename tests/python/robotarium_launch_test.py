@@ -70,26 +70,29 @@ class _Judge(ARobotarium):
 
 
 def _judge(samples_path):
+    """rps's _validate over every control step, on the robots whose sample the echo caught
+    (all four almost always; a best-effort sample the echo missed leaves that robot out of
+    that step's check, so whatever is found is an error of the robots present)."""
     steps = {}
     with open(samples_path) as f:
         for line in f:
             s = json.loads(line)
             steps.setdefault((s["episode"], s["step"]), {})[s["agent_id"]] = s
-    judge = _Judge(number_of_robots=AGENTS)
-    judge.initializing = False
+    judges = {}
     errors = {}
-    complete = 0
+    samples = 0
     for key in sorted(steps):
-        group = steps[key]
-        if len(group) < AGENTS:  # best effort: a sample the echo missed
-            continue
-        complete += 1
-        ordered = [group[k] for k in range(AGENTS)]
+        ordered = [steps[key][k] for k in sorted(steps[key])]
+        samples += len(ordered)
+        judge = judges.get(len(ordered))
+        if judge is None:
+            judge = judges[len(ordered)] = _Judge(number_of_robots=len(ordered))
+            judge.initializing = False
         judge._poses = np.array([[s["x"] for s in ordered], [s["y"] for s in ordered],
                                  [s["theta"] for s in ordered]])
         judge._velocities = np.array([[s["v"] for s in ordered], [s["omega"] for s in ordered]])
         errors = judge._validate(errors)
-    return len(steps), complete, errors
+    return len(steps), samples, errors
 
 
 @pytest.mark.parametrize("policy, seed, domain", [
@@ -108,10 +111,11 @@ def test_rps_finds_no_error_on_the_poses_of_a_tracked_launch(tmp_path, policy, s
     assert run.returncode == 0, run.stderr[-3000:]
     doc = json.loads(result.read_text())
     assert doc["forest_digest"] == cli("sim", *world)["forest_digest"]
-    seen, complete, errors = _judge(samples)
+    seen, caught, errors = _judge(samples)
     # The launch's own counters (firefleet's, over every control step) say the same as rps.
     assert doc["collisions"] == doc["boundary_violations"] == doc["actuator_violations"] == 0
     assert errors == {}, errors
-    # The echo (best effort, like the pose topic) saw most control steps of all four robots:
-    # 77-100 % in the runs measured.
-    assert complete >= 0.5 * doc["checked_control_steps"], (seen, complete, doc["checked_control_steps"])
+    # The echo (best effort, like the pose topic) caught most samples: 77-100 % in the runs
+    # measured.
+    wanted = AGENTS * doc["checked_control_steps"]
+    assert caught >= 0.5 * wanted, (seen, caught, wanted)
