@@ -152,7 +152,12 @@ void CheckFleetFiles(const CommonOptions& o, const dds::ParticipantOptions& dds,
                      const std::string& arena) {
   if (o.world.agents > 0) core::MakePolicy(o.policy, o.model);
   if (!arena.empty()) core::robots::LoadArenaFile(arena);
-  dds::CheckParticipantFiles(dds);
+  dds::ParticipantOptions checked = dds;
+  // --secure without a folder: launch makes the identities itself (in its log folder) below.
+  if (checked.secure && dds::SecurityDirFromFlagOrEnv(checked.security_dir).empty()) {
+    checked.secure = false;
+  }
+  dds::CheckParticipantFiles(checked);
 }
 
 int RunLaunch(int argc, char** argv) {
