@@ -63,6 +63,8 @@ add_subdirectory(runtime/events)
 add_subdirectory(runtime/mcap)
 if(FIREFLEET_WITH_DDS)
   add_subdirectory(idl)
+  # firefleet_msgs (ROS 2 interfaces) and the ros2msg schemas, generated from idl/.
+  add_subdirectory(ros2)
   add_subdirectory(runtime/dds)
 endif()
 add_subdirectory(runtime/cli)

@@ -1,8 +1,9 @@
 // firefleet bridge --foxglove PORT: a live view of a running deployment in Foxglove. An
 // ordinary DDS participant reads every firefleet topic (as the recorder does) and serves it over
 // the Foxglove WebSocket protocol (tools/bridge/foxglove_ws_server.h) with the channels of an
-// MCAP recording: every DDS topic with its OMG IDL schema and CDR messages as they came off the
-// wire, plus the forest as foxglove::Grid and agents and station as foxglove::SceneUpdate
+// MCAP recording: every DDS topic with its ROS 2 .msg (or OMG IDL) schema and CDR messages as
+// they came off the wire, plus the forest as foxglove.Grid and agents and station as
+// foxglove.SceneUpdate in JSON
 // (tools/viz/dds/foxglove_view.h). No authentication: it listens on 127.0.0.1 unless --address
 // says otherwise.
 #include <chrono>
@@ -25,6 +26,7 @@ int RunBridge(int argc, char** argv) {
   int port = -1;
   std::string address = "127.0.0.1";
   double duration_s = 0;
+  std::string schema_encoding = "ros2msg";
   po::options_description desc("bridge options");
   viz::AddParticipantOptions(desc, dds_options);
   // clang-format off
@@ -32,7 +34,10 @@ int RunBridge(int argc, char** argv) {
       ("foxglove", po::value(&port), "serve the Foxglove WebSocket protocol on PORT (0 = any free port)")
       ("address", po::value(&address)->default_value("127.0.0.1"),
        "address to listen on (0.0.0.0 = every interface; there is no authentication)")
-      ("duration", po::value(&duration_s)->default_value(0), "stop after S seconds (0 = at Ctrl-C)");
+      ("duration", po::value(&duration_s)->default_value(0), "stop after S seconds (0 = at Ctrl-C)")
+      ("schema-encoding", po::value(&schema_encoding)->default_value("ros2msg"),
+       "the DDS topics' schemas: ros2msg (ROS 2 .msg text, read by every Foxglove-compatible "
+       "viewer) or omgidl (the IDL files)");
   // clang-format on
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
@@ -46,10 +51,11 @@ int RunBridge(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(port >= 0, "--foxglove PORT is required");
   FIREFLEET_THROW_UNLESS(duration_s >= 0, "--duration must be >= 0, got ", duration_s);
 
+  const viz::RawSchema raw_schema = viz::ParseRawSchema(schema_encoding);
   std::vector<bridge::WsChannel> channels;
-  for (const viz::FoxgloveChannel& c : viz::FoxgloveChannels()) {
-    channels.push_back({static_cast<std::uint32_t>(channels.size()), c.topic, "cdr", c.schema_name,
-                        c.schema, "omgidl"});
+  for (const viz::FoxgloveChannel& c : viz::FoxgloveChannels(raw_schema)) {
+    channels.push_back({static_cast<std::uint32_t>(channels.size()), c.topic, c.encoding, c.schema_name,
+                        c.schema, c.schema_encoding});
   }
   dds::StopSignal stop;  // before any thread exists
   bridge::FoxgloveWsServer server(address, port, "firefleet bridge", channels);
@@ -72,7 +78,7 @@ int RunBridge(int argc, char** argv) {
                                                         std::chrono::system_clock::now().time_since_epoch())
                                                         .count());
       for (viz::FoxgloveView::Message& m : view.OnSample(topic, cdr, stamp)) {
-        server.Publish(static_cast<std::uint32_t>(m.channel), stamp, std::move(m.cdr));
+        server.Publish(static_cast<std::uint32_t>(m.channel), stamp, std::move(m.data));
       }
       server.Publish(static_cast<std::uint32_t>(topic), stamp, cdr);
     });

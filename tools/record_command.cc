@@ -34,6 +34,7 @@ int RunRecord(int argc, char** argv) {
   int commit_ms = -1;
   std::string format;
   std::string compression = "zstd";
+  std::string schema_encoding = "ros2msg";
   int chunk_kb = 1024;
   std::string arena_file;
   double pose_hz = 10.0;
@@ -44,8 +45,11 @@ int RunRecord(int argc, char** argv) {
   desc.add_options()
       ("out,o", po::value(&out), "recording file to create")
       ("format", po::value(&format),
-       "mcap (Foxglove, rosbag2: OMG IDL schemas, CDR messages, zstd/lz4 chunks) or sqlite "
+       "mcap (Foxglove, rosbag2: CDR messages, zstd/lz4 chunks) or sqlite "
        "(default: sqlite for a FILE ending in .db, .sqlite or .sqlite3, else mcap)")
+      ("schema-encoding", po::value(&schema_encoding)->default_value("ros2msg"),
+       "MCAP: the DDS topics' schemas, ros2msg (ROS 2 .msg text, read by every Foxglove-compatible "
+       "viewer) or omgidl (the IDL files)")
       ("compression", po::value(&compression)->default_value("zstd"),
        "MCAP chunk compression: zstd, lz4 or none")
       ("chunk-kb", po::value(&chunk_kb)->default_value(1024),
@@ -80,6 +84,7 @@ int RunRecord(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(format == "mcap" || format == "sqlite",
                          "--format must be mcap or sqlite, got '", format, "'");
   const bool mcap = format == "mcap";
+  const viz::RawSchema raw_schema = viz::ParseRawSchema(schema_encoding);
   if (commit_ms < 0) commit_ms = mcap ? 1000 : 200;
   FIREFLEET_THROW_UNLESS(commit_ms >= 1 && commit_ms <= 60000, "--commit-ms must be 1..60000, got ",
                          commit_ms);
@@ -111,11 +116,11 @@ int RunRecord(int argc, char** argv) {
   viz::FoxgloveView foxglove_view;
   if (mcap) {
     mcap_writer = std::make_unique<viz::McapRecordingWriter>(out, meta, overwrite, mcap_options);
-    for (const viz::FoxgloveChannel& c : viz::FoxgloveChannels()) {
+    for (const viz::FoxgloveChannel& c : viz::FoxgloveChannels(raw_schema)) {
       if (c.dds_topic >= 0) {
-        mcap_writer->AddTopic(c.topic, c.schema_name, c.schema);
+        mcap_writer->AddTopic(c.topic, c.dds_type, c.schema_name, c.schema_encoding, c.schema);
       } else {
-        mcap_writer->AddChannel(c.topic, c.schema_name, c.schema);
+        mcap_writer->AddChannel(c.topic, c.encoding, c.schema_name, c.schema_encoding, c.schema);
       }
     }
     mcap_writer->Flush();
@@ -156,7 +161,7 @@ int RunRecord(int argc, char** argv) {
       mcap_writer->Append(topic, t_ns, cdr.data(), cdr.size());
       const std::uint64_t stamp = mcap_writer->start_ns() + static_cast<std::uint64_t>(t_ns);
       for (const viz::FoxgloveView::Message& m : foxglove_view.OnSample(topic, cdr, stamp)) {
-        mcap_writer->Append(m.channel, t_ns, m.cdr.data(), m.cdr.size());
+        mcap_writer->Append(m.channel, t_ns, m.data.data(), m.data.size());
       }
     } else {
       sqlite_writer->Append(topic, t_ns, guid.data(), guid.size(), cdr.data(), cdr.size());

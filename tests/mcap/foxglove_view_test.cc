@@ -7,6 +7,7 @@
 #include "tests/viz/error_of.h"
 #include "tools/viz/dds/foxglove_view.h"
 #include "tools/viz/dds/idl_texts.h"
+#include "tools/viz/dds/ros2msg_texts.h"
 #include "tools/viz/dds/sample_json.h"
 #include "tools/viz/dds/topic_bridge.h"
 #include "tools/viz/foxglove.h"
@@ -39,9 +40,65 @@ TEST(FoxgloveChannels, DdsTopicsComeFirstThenGridAndScene) {
     EXPECT_EQ(c[i].topic, AllTopics()[i].name);
     EXPECT_EQ(c[i].dds_topic, static_cast<int>(i));
   }
-  EXPECT_EQ(c[GridChannel()].schema_name, "foxglove::Grid");
-  EXPECT_EQ(c[SceneChannel()].schema_name, "foxglove::SceneUpdate");
+  EXPECT_EQ(c[GridChannel()].schema_name, "foxglove.Grid");
+  EXPECT_EQ(c[SceneChannel()].schema_name, "foxglove.SceneUpdate");
   EXPECT_EQ(c[GridChannel()].dds_topic, -1);
+}
+
+TEST(FoxgloveChannels, DdsTopicsHaveRos2MsgOrIdlSchemasAndDerivedOnesJsonSchemas) {
+  const std::vector<FoxgloveChannel>& ros2 = FoxgloveChannels(RawSchema::kRos2Msg);
+  const std::vector<FoxgloveChannel>& idl = FoxgloveChannels(RawSchema::kOmgIdl);
+  for (size_t i = 0; i < AllTopics().size(); ++i) {
+    const std::string short_name = AllTopics()[i].type.substr(AllTopics()[i].type.rfind("::") + 2);
+    EXPECT_EQ(ros2[i].schema_name, "firefleet_msgs/msg/" + short_name);
+    EXPECT_EQ(ros2[i].schema_encoding, "ros2msg");
+    EXPECT_EQ(ros2[i].encoding, "cdr");
+    EXPECT_EQ(ros2[i].dds_type, AllTopics()[i].type);
+    EXPECT_EQ(idl[i].schema_name, AllTopics()[i].type);
+    EXPECT_EQ(idl[i].schema_encoding, "omgidl");
+    EXPECT_EQ(idl[i].schema, IdlTextOf(AllTopics()[i].type));
+  }
+  for (int derived : {GridChannel(), SceneChannel()}) {
+    EXPECT_EQ(ros2[derived].encoding, "json");
+    EXPECT_EQ(ros2[derived].schema_encoding, "jsonschema");
+    EXPECT_EQ(idl[derived].schema, ros2[derived].schema);
+    EXPECT_TRUE(nlohmann::json::parse(ros2[derived].schema).is_object());
+  }
+  EXPECT_EQ(ParseRawSchema("omgidl"), RawSchema::kOmgIdl);
+  EXPECT_NE(testing::ErrorOf([] { ParseRawSchema("cdr"); }).find("'cdr'"), std::string::npos);
+}
+
+TEST(Ros2Msgs, NestedTypesFollowTheMainTextOnceEach) {
+  const Ros2Msg& frame = Ros2MsgOf("firefleet::msg::RadioFrame");
+  const std::string schema = frame.schema;
+  EXPECT_EQ(std::string(frame.name), "firefleet_msgs/msg/RadioFrame");
+  EXPECT_NE(schema.find("BeaconPosition[<=1024] beacons\n"), std::string::npos);
+  const size_t dep = schema.find("\nMSG: firefleet_msgs/BeaconPosition\n");
+  ASSERT_NE(dep, std::string::npos);
+  EXPECT_EQ(schema.find("MSG:", dep + 5), std::string::npos);
+  EXPECT_EQ(std::string(Ros2MsgOf("firefleet::msg::WorldTick").schema).find("MSG:"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([] { Ros2MsgOf("firefleet::msg::Nope"); }).find("Nope"), std::string::npos);
+}
+
+TEST(FoxgloveJson, AGridCarriesItsCellsInBase64AndTheSceneItsEntities) {
+  const nlohmann::json g = nlohmann::json::parse(foxglove::EncodeForestGrid(3'000'000'007ull, 1, 2, {0, 2}));
+  EXPECT_EQ(g["timestamp"]["sec"], 3);
+  EXPECT_EQ(g["timestamp"]["nsec"], 7);
+  EXPECT_EQ(g["column_count"], 2);
+  EXPECT_EQ(g["row_stride"], 10);
+  // Two cells of 5 bytes: healthy (46, 139, 58, 255, 0) and burnt (60, 52, 48, 255, 2).
+  const std::vector<std::uint8_t> cells = {46, 139, 58, 255, 0, 60, 52, 48, 255, 2};
+  EXPECT_EQ(g["data"], foxglove::Base64(cells.data(), cells.size()));
+  EXPECT_EQ(g["data"], "Los6/wA8NDD/Ag==");
+  const nlohmann::json s = nlohmann::json::parse(foxglove::EncodeSceneUpdate(1, {{"station", 2, 3, true, ""}}));
+  ASSERT_EQ(s["entities"].size(), 1u);
+  EXPECT_EQ(s["entities"][0]["id"], "station");
+  EXPECT_EQ(s["entities"][0]["cubes"].size(), 1u);
+  EXPECT_EQ(s["entities"][0]["texts"].size(), 0u);
+  EXPECT_EQ(s["entities"][0]["cubes"][0]["pose"]["position"]["y"], 3.0);
+  const std::uint8_t one[] = {'M'};
+  EXPECT_EQ(foxglove::Base64(one, 1), "TQ==");
+  EXPECT_NE(testing::ErrorOf([] { foxglove::JsonSchemaOf("Nope"); }).find("Nope"), std::string::npos);
 }
 
 TEST(FoxgloveView, AForestFrameBecomesAGridAndABadOneIsCounted) {
@@ -50,7 +107,7 @@ TEST(FoxgloveView, AForestFrameBecomesAGridAndABadOneIsCounted) {
   const std::vector<FoxgloveView::Message> ok = view.OnSample(forest, EncodeSample(Frame(3, 4, 12)), 5);
   ASSERT_EQ(ok.size(), 1u);
   EXPECT_EQ(ok[0].channel, GridChannel());
-  EXPECT_EQ(ok[0].cdr, foxglove::EncodeForestGrid(5, 3, 4, std::vector<std::uint8_t>(12, 1)));
+  EXPECT_EQ(ok[0].data, foxglove::EncodeForestGrid(5, 3, 4, std::vector<std::uint8_t>(12, 1)));
   EXPECT_EQ(view.rejected(), 0);
   // Cells that do not fill height x width, an empty lattice, bytes that are no ForestFrame.
   EXPECT_TRUE(view.OnSample(forest, EncodeSample(Frame(3, 4, 11)), 5).empty());
@@ -69,7 +126,7 @@ TEST(FoxgloveView, CameraImagesPlaceAgentsAndImplausiblePositionsAreCounted) {
   const std::vector<FoxgloveView::Message> ok = view.OnSample(camera, EncodeSample(c), 9);
   ASSERT_EQ(ok.size(), 1u);
   EXPECT_EQ(ok[0].channel, SceneChannel());
-  EXPECT_EQ(ok[0].cdr, foxglove::EncodeSceneUpdate(9, {{"agent_7", 12, 30, false, "7"}}));
+  EXPECT_EQ(ok[0].data, foxglove::EncodeSceneUpdate(9, {{"agent_7", 12, 30, false, "7"}}));
   c.x(1'000'000);
   EXPECT_TRUE(view.OnSample(camera, EncodeSample(c), 9).empty());
   c.x(12);

@@ -1,28 +1,29 @@
 #!/usr/bin/env node
 // Connects to a firefleet bridge with Foxglove's own client (@foxglove/ws-protocol over the ws
-// package), subscribes to every advertised channel, decodes every message it receives with the
-// channel's advertised OMG IDL schema (@foxglove/omgidl-parser + omgidl-serialization), and
-// prints one JSON report. It also sends the server a malformed request and a subscription to a
-// channel that does not exist, and reports the status messages that come back.
-// Usage: check_bridge.js ws://HOST:PORT SECONDS
+// package), subscribes to every advertised channel, decodes every message it receives as a viewer
+// decodes it with the channel's advertised schema (decoders.js: ros2msg over CDR, and again with
+// the OMG IDL reader of IDL_DIR's types, field for field; JSON against Foxglove's JSON Schemas),
+// and prints one JSON report. It also sends the server a malformed request and a subscription to
+// a channel that does not exist, and reports the status messages that come back.
+// Usage: check_bridge.js ws://HOST:PORT SECONDS [IDL_DIR]
 "use strict";
 const WebSocket = require("ws");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
-const { parseIDL } = require("@foxglove/omgidl-parser");
-const { MessageReader } = require("@foxglove/omgidl-serialization");
+const { channelDecoder, loadIdl } = require("./decoders.js");
 
 function fail(message) {
   process.stderr.write(`check_bridge: ${message}\n`);
   process.exit(1);
 }
 
-const [url, secondsText] = process.argv.slice(2);
-if (!url || !secondsText) fail("usage: check_bridge.js ws://HOST:PORT SECONDS");
+const [url, secondsText, idlDir] = process.argv.slice(2);
+if (!url || !secondsText) fail("usage: check_bridge.js ws://HOST:PORT SECONDS [IDL_DIR]");
 const seconds = Number(secondsText);
+const idlTypes = idlDir ? loadIdl(idlDir) : null;
 
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
-const report = { server: null, subprotocol: null, channels: {}, statuses: [], messages: 0, last: {} };
+const report = { server: null, subprotocol: null, channels: {}, encodings: {}, statuses: [], messages: 0, last: {} };
 const bySubscription = new Map();
 
 client.on("error", (e) => fail(`connection: ${e.message ?? e}`));
@@ -31,13 +32,17 @@ client.on("serverInfo", (info) => { report.server = info.name; });
 client.on("status", (s) => report.statuses.push({ level: s.level, message: s.message }));
 client.on("advertise", (channels) => {
   for (const c of channels) {
-    if (c.encoding !== "cdr" || c.schemaEncoding !== "omgidl") fail(`channel ${c.topic}: ${c.encoding}/${c.schemaEncoding}`);
     let reader;
     try {
-      reader = new MessageReader(c.schemaName, parseIDL(c.schema));
+      // A ros2msg channel's IDL type: firefleet_msgs/msg/X is firefleet::msg::X.
+      const ddsType = c.schemaName.replace(/^firefleet_msgs\/msg\//, "firefleet::msg::");
+      const decode = channelDecoder({ ...c, ddsType }, idlTypes);
+      reader = { readMessage: decode };
     } catch (e) {
-      fail(`channel ${c.topic}: schema ${c.schemaName} does not parse: ${e.message}`);
+      fail(e.message);
     }
+    const kind = `${c.encoding}/${c.schemaEncoding}`;
+    report.encodings[kind] = (report.encodings[kind] ?? 0) + 1;
     report.channels[c.topic] = { schema: c.schemaName, messages: 0 };
     bySubscription.set(client.subscribe(c.id), { topic: c.topic, reader });
   }
@@ -54,7 +59,7 @@ client.on("message", ({ subscriptionId, data }) => {
   try {
     value = sub.reader.readMessage(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
   } catch (e) {
-    fail(`a message on ${sub.topic} does not decode: ${e.message}`);
+    fail(`a message on ${sub.topic} does not decode: ${e.message.split("\n").join(" ")}`);
   }
   report.channels[sub.topic].messages++;
   report.messages++;

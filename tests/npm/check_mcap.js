@@ -1,21 +1,20 @@
 #!/usr/bin/env node
 // Reads a firefleet MCAP recording with Foxglove's own libraries and prints one JSON report:
-// @mcap/core's streaming reader reads every record in order, its indexed reader reads the
-// summary (chunk indexes, statistics) and every message again through it; every channel's
-// schema is parsed with @foxglove/omgidl-parser and every message decoded with
-// @foxglove/omgidl-serialization; the Foxglove channels' schemas are compared, field by field,
-// with the definitions published in @foxglove/schemas. Exits 1 with one line on stderr when any
-// of that fails. Usage: check_mcap.js FILE [--partial]  (--partial: a killed recorder's file, no
-// summary expected; reads up to its last complete record).
+// @mcap/core's streaming reader reads every record in order (every message after its channel),
+// its indexed reader reads the summary (chunk indexes, statistics) and every message again
+// through it; every channel is decoded as a viewer decodes it (decoders.js): the DDS topics'
+// CDR with their ros2msg schema by @foxglove/rosmsg2-serialization and, given --idl DIR, again
+// with the OMG IDL reader, field for field equal (or with their omgidl schema), the Foxglove
+// channels' JSON against JSON Schemas equal to those of @foxglove/schemas. Exits 1 with one line
+// on stderr when any of that fails. Usage: check_mcap.js FILE [--idl DIR] [--partial]
+// (--partial: a killed recorder's file, no summary expected; reads up to its last complete
+// record).
 "use strict";
 const fs = require("fs");
 const { McapStreamReader, McapIndexedReader } = require("@mcap/core");
-const { parseIDL } = require("@foxglove/omgidl-parser");
-const { MessageReader } = require("@foxglove/omgidl-serialization");
 const fzstd = require("fzstd");
 const lz4 = require("lz4js");
-const foxgloveSchemas = require("@foxglove/schemas/internal");
-const { generateOmgIdl } = require("@foxglove/schemas/dist/internal/generateOmgIdl.js");
+const { channelDecoder, loadIdl, plain } = require("./decoders.js");
 
 const decompressHandlers = {
   zstd: (buffer, size) => fzstd.decompress(buffer, new Uint8Array(Number(size))),
@@ -27,52 +26,14 @@ function fail(message) {
   process.exit(1);
 }
 
-// BigInt -> Number (exact below 2^53, which every firefleet value is) and typed arrays -> arrays.
-function plain(value) {
-  return JSON.parse(
-    JSON.stringify(value, (_k, v) => {
-      if (typeof v === "bigint") return Number(v);
-      if (ArrayBuffer.isView(v)) return Array.from(v);
-      return v;
-    }),
-  );
-}
-
-// The OMG IDL that @foxglove/schemas publishes for `name` and everything it refers to, each
-// definition once, as parsed definitions keyed by their full name.
-function publishedDefinitions(name) {
-  const all = { ...foxgloveSchemas.foxgloveMessageSchemas, ...foxgloveSchemas.foxgloveEnumSchemas };
-  const order = [];
-  const seen = new Set();
-  const visit = (schema) => {
-    if (seen.has(schema.name)) return;
-    seen.add(schema.name);
-    if (schema.type === "message") {
-      for (const f of schema.fields) {
-        if (f.type.type === "nested") visit(f.type.schema);
-        if (f.type.type === "enum") visit(f.type.enum);
-      }
-    }
-    order.push(schema);
-  };
-  visit(all[name]);
-  const text = order.map((s) => generateOmgIdl(s).replace(/^#include.*$/gm, "")).join("\n");
-  return new Map(parseIDL(text).map((d) => [d.name, d]));
-}
-
-// The wire-relevant shape of a parsed definition: field names, types, arrays, enum values.
-function shape(def) {
-  return JSON.stringify(
-    (def.definitions ?? []).map((f) => [f.name, f.type, !!f.isArray, f.arrayLength ?? null,
-      !!f.isComplex, f.isConstant ? f.value : null]),
-  );
-}
-
 async function main() {
   const args = process.argv.slice(2);
   const partial = args.includes("--partial");
-  const path = args.find((a) => !a.startsWith("--"));
-  if (!path) fail("usage: check_mcap.js FILE [--partial]");
+  const idlAt = args.indexOf("--idl");
+  const idlDir = idlAt >= 0 ? args[idlAt + 1] : null;
+  const path = args.find((a, i) => !a.startsWith("--") && (idlAt < 0 || i !== idlAt + 1));
+  if (!path || (idlAt >= 0 && !idlDir)) fail("usage: check_mcap.js FILE [--idl DIR] [--partial]");
+  const idlTypes = idlDir ? loadIdl(idlDir) : null;
   const bytes = new Uint8Array(fs.readFileSync(path));
 
   // 1. Every record, in order.
@@ -141,35 +102,26 @@ async function main() {
     };
   }
 
-  // 3. Every channel's schema parsed, every message decoded with it.
+  // 3. Every channel decoded as a viewer decodes it.
   const readers = new Map();
-  const report = { file: path, records: counts, summary, channels: {}, foxglove_schemas_match: {} };
+  const report = { file: path, records: counts, summary, channels: {}, encodings: {} };
   for (const [id, ch] of channels) {
     const schema = schemas.get(ch.schemaId);
     if (!schema) fail(`channel ${ch.topic} has no schema`);
-    if (schema.encoding !== "omgidl" || ch.messageEncoding !== "cdr") {
-      fail(`channel ${ch.topic}: schema ${schema.encoding}, messages ${ch.messageEncoding}`);
-    }
-    let defs;
     try {
-      defs = parseIDL(new TextDecoder().decode(schema.data));
-      readers.set(id, new MessageReader(schema.name, defs));
+      readers.set(id, channelDecoder({
+        topic: ch.topic, encoding: ch.messageEncoding, schemaName: schema.name,
+        schemaEncoding: schema.encoding, schema: new TextDecoder().decode(schema.data),
+        ddsType: ch.metadata.get("dds_type"),
+      }, idlTypes));
     } catch (e) {
-      fail(`channel ${ch.topic}: schema ${schema.name} does not parse: ${e.message}`);
+      fail(e.message);
     }
-    if (schema.name.startsWith("foxglove::")) {
-      const published = publishedDefinitions(schema.name.slice("foxglove::".length));
-      for (const [name, def] of published) {
-        const ours = defs.find((d) => d.name === name);
-        if (!ours) fail(`${schema.name}: our schema lacks ${name}`);
-        if (shape(ours) !== shape(def)) {
-          fail(`${schema.name}: ${name} differs from @foxglove/schemas:\n ours ${shape(ours)}\n theirs ${shape(def)}`);
-        }
-      }
-      report.foxglove_schemas_match[schema.name] = published.size;
-    }
-    report.channels[ch.topic] = { schema: schema.name, messages: 0 };
+    const kind = `${ch.messageEncoding}/${schema.encoding}`;
+    report.encodings[kind] = (report.encodings[kind] ?? 0) + 1;
+    report.channels[ch.topic] = { schema: schema.name, schema_encoding: schema.encoding, messages: 0 };
   }
+  report.compared_with_idl = idlTypes !== null;
   const last = {};
   const results = [];
   const sceneIds = new Set();
@@ -180,7 +132,7 @@ async function main() {
     try {
       value = readers.get(m.channelId).readMessage(m.data);
     } catch (e) {
-      fail(`message ${m.sequence} on ${ch.topic} does not decode: ${e.message}`);
+      fail(`message ${m.sequence} on ${ch.topic} does not decode: ${e.message.split("\n").join(" ")}`);
     }
     report.channels[ch.topic].messages++;
     last[ch.topic] = value;

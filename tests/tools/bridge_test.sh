@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # firefleet bridge --foxglove PORT tested with Foxglove's own client (@foxglove/ws-protocol,
 # tests/npm/check_bridge.js), inside tests/dds/in_netns.sh: during a paced launch the client is
-# advertised every channel with its OMG IDL schema, subscribes, and decodes every message it
-# receives (ticks, forest, cameras, the Foxglove Grid and SceneUpdate); malformed requests (not
+# advertised every channel (the DDS topics with ROS 2 .msg schemas over CDR, the Foxglove Grid and
+# SceneUpdate as JSON with Foxglove's JSON Schemas), subscribes, and decodes every message it
+# receives as a viewer does (the CDR twice: with the .msg and the IDL, equal field for field);
+# malformed requests (not
 # JSON, an unknown channel, a negative id, a binary frame) get error statuses and change
 # nothing; a client that joins after the run gets the kept result and final tick, equal to what
 # launch reports (a paced run is not lock-step: under load an agent may miss a step, so the
@@ -28,7 +30,7 @@ grep -q '^listening:' bridge.log || fail "the bridge does not listen"
 "$F" launch --domain "$D" "${world[@]}" --tau-period 30 --json launch.json > launch.log 2>&1 &
 L=$!
 sleep 1.5
-node "$check" ws://127.0.0.1:8765 3 > live.json 2> live.log || fail "live client: $(cat live.log)"
+node "$check" ws://127.0.0.1:8765 3 "$here/../../idl" > live.json 2> live.log || fail "live client: $(cat live.log)"
 wait $L || fail "launch"
 node "$check" ws://127.0.0.1:8765 1 > late.json 2> late.log || fail "late client: $(cat late.log)"
 
@@ -39,7 +41,9 @@ const errors = [];
 const expect = (ok, what) => { if (!ok) errors.push(what); };
 expect(live.server === "firefleet bridge" && live.subprotocol === "foxglove.websocket.v1", "serverInfo/subprotocol");
 expect(Object.keys(live.channels).length === 15, `${Object.keys(live.channels).length} channels advertised`);
-expect(live.channels["firefleet/world/result"].schema === "firefleet::msg::EpisodeResult", "result schema");
+expect(live.channels["firefleet/world/result"].schema === "firefleet_msgs/msg/EpisodeResult", "result schema");
+expect(live.encodings["cdr/ros2msg"] === 13 && live.encodings["json/jsonschema"] === 2,
+       `encodings ${JSON.stringify(live.encodings)}`);
 for (const t of ["firefleet/world/tick", "firefleet/world/forest", "firefleet/sensor/camera",
                  "firefleet/agent/command", "firefleet/foxglove/forest", "firefleet/foxglove/scene"]) {
   expect(live.channels[t].messages > 0, `no live message on ${t}`);

@@ -37,7 +37,7 @@ grep -q '^format: mcap' rec_mcap.log || fail "the default format is not mcap"
 grep -q '^format: sqlite' rec_sqlite.log || fail "--format sqlite did not write sqlite"
 [ "$(head -c 5 run.mcap | tail -c 4)" = "MCAP" ] || fail "run.mcap has no MCAP magic"
 
-node "$check" run.mcap > report.json 2> check.log || fail "Foxglove's readers rejected run.mcap: $(cat check.log)"
+node "$check" run.mcap --idl "$here/../../idl" > report.json 2> check.log || fail "Foxglove's readers rejected run.mcap: $(cat check.log)"
 
 # The decoded values against what the run published and the in-process run.
 node - sim.json launch.json report.json <<'JS' || fail "decoded values differ"
@@ -65,8 +65,14 @@ expect(g && g.burnt === sim.burnt && g.healthy === sim.healthy && g.on_fire === 
 const agents = ["agent_0", "agent_1", "agent_2", "agent_3", "station"];
 expect(JSON.stringify(report.scene_entities) === JSON.stringify(agents),
        `scene entities ${report.scene_entities}`);
-expect(report.foxglove_schemas_match["foxglove::Grid"] > 0 &&
-       report.foxglove_schemas_match["foxglove::SceneUpdate"] > 0, "foxglove schemas not compared");
+// Every DDS topic as ros2msg over CDR, compared with the IDL reader; the two Foxglove channels
+// as JSON with Foxglove's JSON Schemas.
+const dds = Object.keys(report.channels).filter((t) => !t.startsWith("firefleet/foxglove/")).length;
+expect(report.compared_with_idl && dds >= 13 && report.encodings["cdr/ros2msg"] === dds &&
+       report.encodings["json/jsonschema"] === 2 && Object.keys(report.encodings).length === 2,
+       `encodings ${JSON.stringify(report.encodings)}`);
+expect(report.channels["firefleet/foxglove/forest"].schema === "foxglove.Grid" &&
+       report.channels["firefleet/foxglove/scene"].schema === "foxglove.SceneUpdate", "foxglove schema names");
 const s = report.summary;
 expect(s && s.statistics_messages === report.messages && s.indexed_messages === report.messages &&
        s.chunk_indexes === report.records.Chunk && s.summary_channels === Object.keys(report.channels).length,
@@ -96,7 +102,8 @@ cmp -s mcap.png replayed.png || fail "the replayed MCAP recording draws a differ
 
 # 2. A recorder killed with SIGKILL mid-run (lz4 chunks this time): a 50 x 50 episode, killed once
 # a few chunks are out.
-"$F" record --domain "$D" --out killed.mcap --compression lz4 --commit-ms 100 > rec_killed.log 2>&1 &
+"$F" record --domain "$D" --out killed.mcap --compression lz4 --commit-ms 100 --schema-encoding omgidl \
+  > rec_killed.log 2>&1 &
 RK=$!
 "$F" launch --domain "$D" --seed 1 --json launch2.json > launch2.log 2>&1 &
 L=$!
@@ -116,6 +123,7 @@ if (!(r.records.Chunk >= 1)) errors.push("no complete chunk");
 if (r.records.Footer || r.records.DataEnd) errors.push("a killed recorder wrote a footer");
 if (JSON.stringify(r.compression) !== '["lz4"]') errors.push(`chunks compressed ${r.compression}`);
 if (!(r.channels["firefleet/world/tick"].messages > 0)) errors.push("no tick decoded");
+if (!(r.encodings["cdr/omgidl"] >= 13) || r.encodings["cdr/ros2msg"]) errors.push(`--schema-encoding omgidl gave ${JSON.stringify(r.encodings)}`);
 if (errors.length) { console.error(errors.join("\n")); process.exit(1); }
 JS
 "$F" render --recording killed.mcap --png killed.png > render_killed.log 2>&1 || fail "render of the killed recording"

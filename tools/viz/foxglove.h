@@ -1,8 +1,10 @@
-// Messages that Foxglove's panels draw, CDR-encoded against the OMG IDL schemas of the npm
-// package @foxglove/schemas: the forest as a foxglove::Grid (a 3D-panel image of the lattice)
-// and agents and station as a foxglove::SceneUpdate. Both live in the frame "forest": the agent
-// frame of SPEC §2 (x = col + 1, y = H - row, one cell = 1 m), z up. No DDS: plain data in,
-// bytes out; tools/viz/dds/foxglove_view.h feeds them from recorded samples.
+// Messages that Foxglove's panels draw, as JSON (message encoding "json") against JSON Schemas
+// (schema encoding "jsonschema") of Foxglove's published schema set (npm @foxglove/schemas):
+// the forest as a foxglove.Grid (a 3D-panel image of the lattice) and agents and station as a
+// foxglove.SceneUpdate. JSON Schema is the one encoding of those schemas that Foxglove Studio
+// 1.x, Lichtblick and current Foxglove all decode (docs/recordings.md). Both live in the frame
+// "forest": the agent frame of SPEC §2 (x = col + 1, y = H - row, one cell = 1 m), z up. No
+// DDS: plain data in, bytes out; tools/viz/dds/foxglove_view.h feeds them from recorded samples.
 #pragma once
 
 #include <cstdint>
@@ -11,23 +13,29 @@
 
 namespace firefleet::viz::foxglove {
 
-// Schema names Foxglove recognises for OMG IDL (foxglove::<Name>), and the frame id used.
-inline constexpr const char* kGridSchema = "foxglove::Grid";
-inline constexpr const char* kSceneUpdateSchema = "foxglove::SceneUpdate";
+// Schema names as Foxglove publishes them (foxglove.<Name>), their encodings, and the frame id.
+inline constexpr const char* kGridSchema = "foxglove.Grid";
+inline constexpr const char* kSceneUpdateSchema = "foxglove.SceneUpdate";
+inline constexpr const char* kMessageEncoding = "json";
+inline constexpr const char* kSchemaEncoding = "jsonschema";
 inline constexpr const char* kFrameId = "forest";
 
-// Self-contained OMG IDL text (every nested type first, in `module foxglove`) of the two
-// schemas, field for field as @foxglove/schemas defines them (tests/npm checks that).
-const std::string& GridIdl();
-const std::string& SceneUpdateIdl();
+// The JSON Schema text of a Foxglove message type, generated from one table of its fields (and
+// of every type it nests), field for field as @foxglove/schemas defines them (tests/npm checks
+// that); descriptions are left out. `name` is "Grid" or "SceneUpdate" (or any type they nest).
+// Throws firefleet::Error for a type the table does not hold.
+const std::string& JsonSchemaOf(const std::string& name);
+const std::string& GridJsonSchema();
+const std::string& SceneUpdateJsonSchema();
 
 // Bytes per cell of the grid: red, green, blue, alpha (the colour Foxglove paints) and the cell
 // state code (0 healthy, 1 on fire, 2 burnt) as the field "state".
 inline constexpr int kGridCellStride = 5;
 
-// A forest lattice as a Grid at `stamp_ns` (ns since the Unix epoch). `cells` is row-major with
-// row 0 at the top (highest y), one state code per cell, as in ForestFrame; the grid's rows go
-// the other way (row 0 at y = 0.5), as Grid's data does. Unknown codes are drawn magenta.
+// A forest lattice as a Grid at `stamp_ns` (ns since the Unix epoch), as JSON text (its `data`
+// in base64, as the schema says). `cells` is row-major with row 0 at the top (highest y), one
+// state code per cell, as in ForestFrame; the grid's rows go the other way (row 0 at y = 0.5),
+// as Grid's data does. Unknown codes are drawn magenta.
 std::vector<std::uint8_t> EncodeForestGrid(std::uint64_t stamp_ns, int height, int width,
                                            const std::vector<std::uint8_t>& cells);
 
@@ -39,7 +47,11 @@ struct SceneThing {
   std::string label;  // text drawn above it ("" = none)
 };
 
-// A SceneUpdate at `stamp_ns` adding or replacing `things`.
+// A SceneUpdate at `stamp_ns` adding or replacing `things`, as JSON text.
 std::vector<std::uint8_t> EncodeSceneUpdate(std::uint64_t stamp_ns, const std::vector<SceneThing>& things);
+
+// RFC 4648 base64 (with padding) of `data`: how JSON Schema's `contentEncoding: base64` carries
+// bytes.
+std::string Base64(const std::uint8_t* data, size_t size);
 
 }  // namespace firefleet::viz::foxglove

@@ -23,22 +23,39 @@ McapRecordingWriter::McapRecordingWriter(
   writer_.AddMetadata(kMcapMetadataName, m);
 }
 
-std::uint16_t McapRecordingWriter::SchemaFor(const std::string& name, const std::string& idl) {
-  auto it = schema_ids_.find(name);
-  if (it == schema_ids_.end()) it = schema_ids_.emplace(name, writer_.AddSchema(name, "omgidl", idl)).first;
+std::uint16_t McapRecordingWriter::SchemaFor(const std::string& name, const std::string& encoding,
+                                             const std::string& text) {
+  auto it = schema_ids_.find({encoding, name});
+  if (it == schema_ids_.end()) {
+    it = schema_ids_.emplace(std::pair{encoding, name}, writer_.AddSchema(name, encoding, text)).first;
+  }
   return it->second;
 }
 
 int McapRecordingWriter::AddTopic(const std::string& name, const std::string& type,
                                   const std::string& idl) {
-  channel_ids_.push_back(writer_.AddChannel(SchemaFor(type, idl), name, "cdr", {{kMcapDdsTypeKey, type}}));
+  return AddTopic(name, type, type, "omgidl", idl);
+}
+
+int McapRecordingWriter::AddTopic(const std::string& name, const std::string& type,
+                                  const std::string& schema_name, const std::string& schema_encoding,
+                                  const std::string& schema) {
+  channel_ids_.push_back(writer_.AddChannel(SchemaFor(schema_name, schema_encoding, schema), name,
+                                            "cdr", {{kMcapDdsTypeKey, type}}));
   sequence_.push_back(0);
   return static_cast<int>(channel_ids_.size() - 1);
 }
 
 int McapRecordingWriter::AddChannel(const std::string& topic, const std::string& schema_name,
                                     const std::string& idl) {
-  channel_ids_.push_back(writer_.AddChannel(SchemaFor(schema_name, idl), topic, "cdr"));
+  return AddChannel(topic, "cdr", schema_name, "omgidl", idl);
+}
+
+int McapRecordingWriter::AddChannel(const std::string& topic, const std::string& message_encoding,
+                                    const std::string& schema_name, const std::string& schema_encoding,
+                                    const std::string& schema) {
+  channel_ids_.push_back(writer_.AddChannel(SchemaFor(schema_name, schema_encoding, schema), topic,
+                                            message_encoding));
   sequence_.push_back(0);
   return static_cast<int>(channel_ids_.size() - 1);
 }

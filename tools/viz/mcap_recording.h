@@ -34,8 +34,17 @@ class McapRecordingWriter {
   // A firefleet DDS topic: `type` is its IDL type name (the schema name), `idl` the OMG IDL text
   // that defines it. Returns the channel index (0, 1, ... in call order, shared with AddChannel).
   int AddTopic(const std::string& name, const std::string& type, const std::string& idl);
+  // The same with another schema: `schema_name` of encoding `schema_encoding` (e.g.
+  // "firefleet_msgs/msg/WorldTick", "ros2msg") with text `schema`; messages are still CDR.
+  int AddTopic(const std::string& name, const std::string& type, const std::string& schema_name,
+               const std::string& schema_encoding, const std::string& schema);
   // A derived channel (no DDS topic): CDR messages of schema `schema_name` defined by `idl`.
   int AddChannel(const std::string& topic, const std::string& schema_name, const std::string& idl);
+  // A derived channel with messages of `message_encoding` (e.g. "json") and a schema of
+  // `schema_encoding` (e.g. "jsonschema").
+  int AddChannel(const std::string& topic, const std::string& message_encoding,
+                 const std::string& schema_name, const std::string& schema_encoding,
+                 const std::string& schema);
   // Appends one message received `t_ns` after the start.
   void Append(int channel, std::int64_t t_ns, const std::uint8_t* data, size_t size);
   // Writes the open chunk and flushes it: everything appended survives a kill of this process.
@@ -50,11 +59,11 @@ class McapRecordingWriter {
   size_t open_chunk_bytes() const { return writer_.open_chunk_bytes(); }
 
  private:
-  std::uint16_t SchemaFor(const std::string& name, const std::string& idl);
+  std::uint16_t SchemaFor(const std::string& name, const std::string& encoding, const std::string& text);
 
   std::uint64_t start_ns_;
   mcap::Writer writer_;
-  std::map<std::string, std::uint16_t> schema_ids_;
+  std::map<std::pair<std::string, std::string>, std::uint16_t> schema_ids_;  // (encoding, name)
   std::vector<std::uint16_t> channel_ids_;
   std::vector<std::uint32_t> sequence_;
 };

@@ -13,6 +13,7 @@ configure_file(idl_texts.cc.in ${CMAKE_CURRENT_BINARY_DIR}/idl_texts_data.cc @ON
 
 add_library(firefleet_viz_dds
   ${CMAKE_CURRENT_BINARY_DIR}/idl_texts_data.cc
+  ${FIREFLEET_ROS2MSG_CC}
   foxglove_view.cc
   idl_texts.cc
   monitor_state.cc
@@ -24,3 +25,4 @@ add_library(firefleet_viz_dds
 target_link_libraries(firefleet_viz_dds
   PUBLIC firefleet_viz firefleet_dds Boost::program_options
   PRIVATE fastrtps fastcdr)
+add_dependencies(firefleet_viz_dds firefleet_msgs)

@@ -1,7 +1,9 @@
 #include "tools/viz/dds/foxglove_view.h"
 
+#include "runtime/core/check.h"
 #include "runtime/dds/topics.h"
 #include "tools/viz/dds/idl_texts.h"
+#include "tools/viz/dds/ros2msg_texts.h"
 #include "tools/viz/dds/topic_bridge.h"
 #include "tools/viz/foxglove.h"
 
@@ -19,17 +21,33 @@ bool Plausible(double x, double y) {
 
 }  // namespace
 
-const std::vector<FoxgloveChannel>& FoxgloveChannels() {
-  static const std::vector<FoxgloveChannel> kChannels = [] {
+RawSchema ParseRawSchema(const std::string& text) {
+  if (text == "ros2msg") return RawSchema::kRos2Msg;
+  if (text == "omgidl") return RawSchema::kOmgIdl;
+  FIREFLEET_THROW("--schema-encoding must be ros2msg or omgidl, got '", text, "'");
+}
+
+const std::vector<FoxgloveChannel>& FoxgloveChannels(RawSchema raw) {
+  auto make = [](RawSchema r) {
     std::vector<FoxgloveChannel> v;
     for (const TopicSpec& t : AllTopics()) {
-      v.push_back({t.name, t.type, IdlTextOf(t.type), static_cast<int>(v.size())});
+      const int index = static_cast<int>(v.size());
+      if (r == RawSchema::kRos2Msg) {
+        const Ros2Msg& m = Ros2MsgOf(t.type);
+        v.push_back({t.name, m.name, m.schema, "ros2msg", "cdr", index, t.type});
+      } else {
+        v.push_back({t.name, t.type, IdlTextOf(t.type), "omgidl", "cdr", index, t.type});
+      }
     }
-    v.push_back({kFoxgloveGridTopic, foxglove::kGridSchema, foxglove::GridIdl(), -1});
-    v.push_back({kFoxgloveSceneTopic, foxglove::kSceneUpdateSchema, foxglove::SceneUpdateIdl(), -1});
+    for (const auto& [topic, schema] : {std::pair{kFoxgloveGridTopic, "Grid"}, std::pair{kFoxgloveSceneTopic, "SceneUpdate"}}) {
+      v.push_back({topic, std::string("foxglove.") + schema, foxglove::JsonSchemaOf(schema),
+                   foxglove::kSchemaEncoding, foxglove::kMessageEncoding, -1, ""});
+    }
     return v;
-  }();
-  return kChannels;
+  };
+  static const std::vector<FoxgloveChannel> kRos2 = make(RawSchema::kRos2Msg);
+  static const std::vector<FoxgloveChannel> kIdl = make(RawSchema::kOmgIdl);
+  return raw == RawSchema::kRos2Msg ? kRos2 : kIdl;
 }
 
 int GridChannel() { return static_cast<int>(AllTopics().size()); }

@@ -1,6 +1,6 @@
-// What Foxglove draws of firefleet's samples: every forest frame becomes a foxglove::Grid, every
+// What Foxglove draws of firefleet's samples: every forest frame becomes a foxglove.Grid (JSON), every
 // camera image (the true pose the server gives an agent at each step) and the station's info a
-// foxglove::SceneUpdate (tools/viz/foxglove.h). Used by the recorder's MCAP channels; samples are
+// foxglove.SceneUpdate (tools/viz/foxglove.h). Used by the recorder's MCAP channels; samples are
 // decoded and checked first, and a sample that fails is counted, never drawn.
 #pragma once
 
@@ -14,16 +14,27 @@ namespace firefleet::viz {
 inline constexpr const char* kFoxgloveGridTopic = "firefleet/foxglove/forest";
 inline constexpr const char* kFoxgloveSceneTopic = "firefleet/foxglove/scene";
 
-// A channel as Foxglove sees it (MCAP channel or WebSocket advertisement): topic, schema name
-// and OMG IDL text (schema encoding "omgidl"; messages are CDR).
+// The schema given to the DDS topics' channels; their messages are the CDR bytes of the wire
+// either way. kRos2Msg: the type as ROS 2 .msg text (firefleet_msgs/msg/WorldTick), which every
+// Foxglove-compatible viewer decodes; kOmgIdl: the IDL file that defines it
+// (firefleet::msg::WorldTick), which only newer Foxglove releases read.
+enum class RawSchema { kRos2Msg, kOmgIdl };
+// "ros2msg" or "omgidl" (the --schema-encoding values). Throws firefleet::Error otherwise.
+RawSchema ParseRawSchema(const std::string& text);
+
+// A channel as Foxglove sees it (MCAP channel or WebSocket advertisement).
 struct FoxgloveChannel {
   std::string topic, schema_name, schema;
-  int dds_topic = -1;  // its index in AllTopics(), or -1 for a derived channel
+  std::string schema_encoding;   // "ros2msg" / "omgidl" (DDS topics) or "jsonschema" (derived)
+  std::string encoding;          // message encoding: "cdr" (DDS topics) or "json" (derived)
+  int dds_topic = -1;            // its index in AllTopics(), or -1 for a derived channel
+  std::string dds_type;          // the IDL type name of a DDS topic ("" for a derived channel)
 };
 
-// Every channel, in a fixed order: channel i < AllTopics().size() is DDS topic i, then the grid
-// (kGridChannel) and the scene (kSceneChannel) that FoxgloveView derives.
-const std::vector<FoxgloveChannel>& FoxgloveChannels();
+// Every channel, in a fixed order: channel i < AllTopics().size() is DDS topic i (its schema as
+// `raw` says), then the grid (GridChannel()) and the scene (SceneChannel()) that FoxgloveView
+// derives, as JSON with Foxglove's JSON Schemas.
+const std::vector<FoxgloveChannel>& FoxgloveChannels(RawSchema raw = RawSchema::kRos2Msg);
 int GridChannel();
 int SceneChannel();
 
@@ -31,7 +42,7 @@ class FoxgloveView {
  public:
   struct Message {
     int channel;  // an index into FoxgloveChannels()
-    std::vector<std::uint8_t> cdr;
+    std::vector<std::uint8_t> data;  // the channel's encoding (JSON text)
   };
 
   // The derived messages of one sample of AllTopics()[topic] (CDR with encapsulation), stamped

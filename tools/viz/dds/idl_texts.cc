@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "runtime/core/check.h"
+#include "tools/viz/dds/ros2msg_texts.h"
 
 namespace firefleet::viz {
 
@@ -20,6 +21,17 @@ const std::string& IdlTextOf(const std::string& type_name) {
     if (std::regex_search(f.text, defines)) return cache.emplace(type_name, f.text).first->second;
   }
   FIREFLEET_THROW("no IDL file of this build defines ", type_name);
+}
+
+}  // namespace firefleet::viz
+
+namespace firefleet::viz {
+
+const Ros2Msg& Ros2MsgOf(const std::string& idl_type) {
+  for (const Ros2Msg& m : Ros2Msgs()) {
+    if (idl_type == m.idl_type) return m;
+  }
+  FIREFLEET_THROW("no ROS 2 interface of this build for ", idl_type);
 }
 
 }  // namespace firefleet::viz
