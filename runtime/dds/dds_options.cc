@@ -28,7 +28,10 @@ void AddDdsOptions(po::options_description& desc, ParticipantOptions& out,
        "process authenticates as its role's identity in --security-dir (docs/security.md)")
       ("security-dir", po::value(&out.security_dir),
        "directory made by deploy/security/make-security.sh (CA, identities, signed governance "
-       "and permissions); implies --secure (default: $FIREFLEET_SECURITY_DIR)");
+       "and permissions); implies --secure (default: $FIREFLEET_SECURITY_DIR)")
+      ("ros2-names", po::bool_switch(&out.ros2_names),
+       "ROS 2's DDS names: topics rt/firefleet/..., types firefleet_msgs::msg::dds_::<Type>_ "
+       "(ROS 2 tools then read the fleet; every process of a fleet must agree)");
   if (with_discovery_server) {
     desc.add_options()
         ("discovery-server", po::value(&out.discovery_server),
@@ -47,13 +50,15 @@ std::vector<std::string> DdsArgs(const ParticipantOptions& o) {
   if (o.secure) a.push_back("--secure");
   if (!o.security_dir.empty()) a.insert(a.end(), {"--security-dir", o.security_dir});
   if (!o.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", o.discovery_server});
+  if (o.ros2_names) a.push_back("--ros2-names");
   return a;
 }
 
 bool SameDdsOptions(const ParticipantOptions& a, const ParticipantOptions& b) {
   return a.domain_id == b.domain_id && a.profile_file == b.profile_file &&
          a.profile_name == b.profile_name && a.faults == b.faults && a.secure == b.secure &&
-         a.security_dir == b.security_dir && a.discovery_server == b.discovery_server;
+         a.security_dir == b.security_dir && a.discovery_server == b.discovery_server &&
+         a.ros2_names == b.ros2_names;
 }
 
 int RunMain(const char* program, int (*body)(int, char**), int argc, char** argv) {

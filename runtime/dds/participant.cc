@@ -181,8 +181,9 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
 };
 
 struct Participant::Impl {
-  explicit Impl(const std::string& who) : discovery(who) {}
+  Impl(const std::string& who, bool ros2) : discovery(who), ros2_names(ros2) {}
   DiscoveryListener discovery;
+  bool ros2_names = false;
   bool secure = false;
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
@@ -191,7 +192,9 @@ struct Participant::Impl {
   std::map<std::string, fdds::Topic*> topics;
 
   // The topic `name` of type `type` (registered on first use). Takes ownership of `type`.
+  // With ros2_names the topic and the type get ROS 2's names (WireTopicName, WireTypeName).
   fdds::Topic* GetTopic(const std::string& name, fdds::TopicDataType* type) {
+    if (ros2_names) type->setName(WireTypeName(type->getName(), true).c_str());
     fdds::TypeSupport support(type);
     std::lock_guard<std::mutex> lock(mutex);
     auto it = topics.find(name);
@@ -205,13 +208,25 @@ struct Participant::Impl {
       FIREFLEET_THROW_UNLESS(support.register_type(participant) == ReturnCode_t::RETCODE_OK,
                              "cannot register DDS type ", support.get_type_name());
     }
-    fdds::Topic* topic =
-        participant->create_topic(name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* topic = participant->create_topic(WireTopicName(name, ros2_names),
+                                                   support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     FIREFLEET_THROW_UNLESS(topic != nullptr, "cannot create DDS topic ", name);
     topics[name] = topic;
     return topic;
   }
 };
+
+std::string WireTopicName(const std::string& name, bool ros2_names) {
+  return ros2_names ? "rt/" + name : name;
+}
+
+std::string WireTypeName(const std::string& idl_type, bool ros2_names) {
+  if (!ros2_names) return idl_type;
+  // firefleet::msg::WorldTick -> firefleet_msgs::msg::dds_::WorldTick_ (rosidl's DDS type name).
+  const size_t colon = idl_type.rfind("::");
+  const std::string short_name = colon == std::string::npos ? idl_type : idl_type.substr(colon + 2);
+  return "firefleet_msgs::msg::dds_::" + short_name + "_";
+}
 
 namespace {
 
@@ -254,7 +269,7 @@ void UseDiscoveryServer(const std::string& address, fdds::DomainParticipantQos& 
 Participant::Participant(const ParticipantOptions& options)
     : domain_id_(options.domain_id),
       identity_(options.identity.empty() ? IdentityForName(options.name) : options.identity),
-      impl_(std::make_unique<Impl>(options.name)) {
+      impl_(std::make_unique<Impl>(options.name, options.ros2_names)) {
   FIREFLEET_THROW_UNLESS(options.domain_id >= 0 && options.domain_id <= 232,
                          "DDS domain id must be in [0, 232], got ", options.domain_id);
   const std::string file =

@@ -51,7 +51,16 @@ struct ParticipantOptions {
   // The DDS partition of this participant's writers; unset = WriterPartitionFor(identity).
   // Tests only: an honest node never overrides it.
   std::optional<std::string> writer_partition;
+  // ROS 2's DDS names (--ros2-names): every topic as "rt/" + its name (rt/firefleet/world/tick)
+  // and every type as ROS 2's middleware names the type of a .msg of package firefleet_msgs
+  // (firefleet_msgs::msg::dds_::WorldTick_); the CDR bytes are the same. Every process of a
+  // fleet must agree (launch passes it on).
+  bool ros2_names = false;
 };
+
+// The names a topic and its type have on the wire: as given, or ROS 2's (ros2_names).
+std::string WireTopicName(const std::string& name, bool ros2_names);
+std::string WireTypeName(const std::string& idl_type, bool ros2_names);
 
 // `options` with the participant name set to `name` (what monitors see).
 inline ParticipantOptions Named(ParticipantOptions options, std::string name) {

@@ -130,7 +130,7 @@ async function main() {
     const ch = channels.get(m.channelId);
     let value;
     try {
-      value = readers.get(m.channelId).readMessage(m.data);
+      value = readers.get(m.channelId)(m.data);
     } catch (e) {
       fail(`message ${m.sequence} on ${ch.topic} does not decode: ${e.message.split("\n").join(" ")}`);
     }

@@ -45,3 +45,6 @@ firefleet_netns_test(bridge_foxglove bridge_test.sh 224 120 NPM)
 add_test(NAME cli_output
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:firefleet>)
 set_tests_properties(cli_output PROPERTIES TIMEOUT 120)
+
+# --ros2-names: launch equals sim; the topics under ROS 2's names and types, recorded and decoded.
+firefleet_netns_test(ros2_names ros2_names_test.sh 176 240 NPM)

@@ -7,7 +7,7 @@
 
 namespace firefleet::viz {
 
-// Adds --domain, --profile, --profile-name and --discovery-server, bound to `out`.
+// Adds --domain, --profile, --profile-name, --discovery-server and --ros2-names, bound to `out`.
 inline void AddParticipantOptions(boost::program_options::options_description& desc,
                                   dds::ParticipantOptions& out) {
   namespace po = boost::program_options;
@@ -20,7 +20,10 @@ inline void AddParticipantOptions(boost::program_options::options_description& d
        "participant profile in that file")
       ("discovery-server", po::value(&out.discovery_server),
        "HOST:PORT of the Discovery Server the fleet discovers through (a large `firefleet "
-       "launch` prints it)");
+       "launch` prints it)")
+      ("ros2-names", po::bool_switch(&out.ros2_names),
+       "read and write the fleet under ROS 2's DDS names (topics rt/firefleet/..., types "
+       "firefleet_msgs::msg::dds_::<Type>_), as a fleet started with --ros2-names");
   // clang-format on
 }
 
