@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config git
   # DDS: Fast DDS 2.9 (fastrtps), Fast-CDR 1.0, the IDL code generator and the CLI tools
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libtinyxml2-dev libasio-dev libssl-dev openssl
+  # another vendor's DDS (Cyclone DDS 0.10 and its idlc) reads a --ros2-names fleet in the tests
+  cyclonedds-dev cyclonedds-tools
   # numerics, CLI, JSON
   libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
   # pictures and recordings

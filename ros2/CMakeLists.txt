@@ -21,16 +21,23 @@ foreach(idl ${FIREFLEET_IDL_FILES})
 endforeach()
 set(FIREFLEET_ROS2MSG_CC ${CMAKE_CURRENT_BINARY_DIR}/ros2msg_texts_data.cc)
 set(FIREFLEET_ROS2MSG_CC ${FIREFLEET_ROS2MSG_CC} PARENT_SCOPE)
+# The types under ROS 2's DDS names, for another vendor's reader (tests/ros2).
+set(FIREFLEET_ROS2_DDS_IDL ${CMAKE_CURRENT_BINARY_DIR}/firefleet_msgs_dds.idl)
+set(FIREFLEET_ROS2_DDS_IDL ${FIREFLEET_ROS2_DDS_IDL} PARENT_SCOPE)
+set(FIREFLEET_ROS2_DDS_TABLE ${CMAKE_CURRENT_BINARY_DIR}/firefleet_msgs_dds_types.c)
+set(FIREFLEET_ROS2_DDS_TABLE ${FIREFLEET_ROS2_DDS_TABLE} PARENT_SCOPE)
 
 add_custom_command(
   OUTPUT ${FIREFLEET_ROS2MSG_CC} ${msg_outputs} ${pkg_out}/package.xml ${pkg_out}/CMakeLists.txt
+         ${FIREFLEET_ROS2_DDS_IDL} ${FIREFLEET_ROS2_DDS_TABLE}
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${pkg_out}/msg
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/idl_to_ros2msg.py
-          --msg-dir ${pkg_out}/msg --cc ${FIREFLEET_ROS2MSG_CC} ${idl_inputs}
+          --msg-dir ${pkg_out}/msg --cc ${FIREFLEET_ROS2MSG_CC} --dds-idl ${FIREFLEET_ROS2_DDS_IDL}
+          --dds-table ${FIREFLEET_ROS2_DDS_TABLE} ${idl_inputs}
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/firefleet_msgs/package.xml
           ${CMAKE_CURRENT_SOURCE_DIR}/firefleet_msgs/CMakeLists.txt ${pkg_out}/
   DEPENDS ${idl_inputs} idl_to_ros2msg.py firefleet_msgs/package.xml firefleet_msgs/CMakeLists.txt
   COMMENT "idl_to_ros2msg: firefleet_msgs from ${FIREFLEET_IDL_FILES}"
   VERBATIM
 )
-add_custom_target(firefleet_msgs ALL DEPENDS ${FIREFLEET_ROS2MSG_CC} ${msg_outputs})
+add_custom_target(firefleet_msgs ALL DEPENDS ${FIREFLEET_ROS2MSG_CC} ${msg_outputs} ${FIREFLEET_ROS2_DDS_IDL})
