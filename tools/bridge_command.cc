@@ -54,8 +54,8 @@ int RunBridge(int argc, char** argv) {
   const viz::RawSchema raw_schema = viz::ParseRawSchema(schema_encoding);
   std::vector<bridge::WsChannel> channels;
   for (const viz::FoxgloveChannel& c : viz::FoxgloveChannels(raw_schema)) {
-    channels.push_back({static_cast<std::uint32_t>(channels.size()), c.topic, c.encoding, c.schema_name,
-                        c.schema, c.schema_encoding});
+    channels.push_back({static_cast<std::uint32_t>(channels.size()), c.topic, c.encoding,
+                        c.schema_name, c.schema, c.schema_encoding});
   }
   dds::StopSignal stop;  // before any thread exists
   bridge::FoxgloveWsServer server(address, port, "firefleet bridge", channels);

@@ -33,6 +33,7 @@ std::vector<FieldCase<X>> DdsCases() {
       {"dds.secure", [](X& x) { x.dds.secure = true; }},
       {"dds.security_dir", [](X& x) { x.dds.security_dir = "/tmp/sec"; }},
       {"dds.discovery_server", [](X& x) { x.dds.discovery_server = "127.0.0.1:11901"; }},
+      {"dds.ros2_names", [](X& x) { x.dds.ros2_names = true; }},
   };
 }
 

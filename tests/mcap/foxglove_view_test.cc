@@ -1,11 +1,12 @@
 // What the recorder and the bridge derive from samples, and how they treat bad ones: the IDL
 // text of every topic's type resolves, FoxgloveView draws valid samples and counts bad ones,
 // SampleToJson gives the IDL fields or nothing.
+#include "tools/viz/dds/foxglove_view.h"
+
 #include <gtest/gtest.h>
 
 #include "runtime/dds/topics.h"
 #include "tests/viz/error_of.h"
-#include "tools/viz/dds/foxglove_view.h"
 #include "tools/viz/dds/idl_texts.h"
 #include "tools/viz/dds/ros2msg_texts.h"
 #include "tools/viz/dds/sample_json.h"
@@ -76,12 +77,15 @@ TEST(Ros2Msgs, NestedTypesFollowTheMainTextOnceEach) {
   const size_t dep = schema.find("\nMSG: firefleet_msgs/BeaconPosition\n");
   ASSERT_NE(dep, std::string::npos);
   EXPECT_EQ(schema.find("MSG:", dep + 5), std::string::npos);
-  EXPECT_EQ(std::string(Ros2MsgOf("firefleet::msg::WorldTick").schema).find("MSG:"), std::string::npos);
-  EXPECT_NE(testing::ErrorOf([] { Ros2MsgOf("firefleet::msg::Nope"); }).find("Nope"), std::string::npos);
+  EXPECT_EQ(std::string(Ros2MsgOf("firefleet::msg::WorldTick").schema).find("MSG:"),
+            std::string::npos);
+  EXPECT_NE(testing::ErrorOf([] { Ros2MsgOf("firefleet::msg::Nope"); }).find("Nope"),
+            std::string::npos);
 }
 
 TEST(FoxgloveJson, AGridCarriesItsCellsInBase64AndTheSceneItsEntities) {
-  const nlohmann::json g = nlohmann::json::parse(foxglove::EncodeForestGrid(3'000'000'007ull, 1, 2, {0, 2}));
+  const nlohmann::json g =
+      nlohmann::json::parse(foxglove::EncodeForestGrid(3'000'000'007ull, 1, 2, {0, 2}));
   EXPECT_EQ(g["timestamp"]["sec"], 3);
   EXPECT_EQ(g["timestamp"]["nsec"], 7);
   EXPECT_EQ(g["column_count"], 2);
@@ -90,7 +94,8 @@ TEST(FoxgloveJson, AGridCarriesItsCellsInBase64AndTheSceneItsEntities) {
   const std::vector<std::uint8_t> cells = {46, 139, 58, 255, 0, 60, 52, 48, 255, 2};
   EXPECT_EQ(g["data"], foxglove::Base64(cells.data(), cells.size()));
   EXPECT_EQ(g["data"], "Los6/wA8NDD/Ag==");
-  const nlohmann::json s = nlohmann::json::parse(foxglove::EncodeSceneUpdate(1, {{"station", 2, 3, true, ""}}));
+  const nlohmann::json s =
+      nlohmann::json::parse(foxglove::EncodeSceneUpdate(1, {{"station", 2, 3, true, ""}}));
   ASSERT_EQ(s["entities"].size(), 1u);
   EXPECT_EQ(s["entities"][0]["id"], "station");
   EXPECT_EQ(s["entities"][0]["cubes"].size(), 1u);
@@ -98,7 +103,8 @@ TEST(FoxgloveJson, AGridCarriesItsCellsInBase64AndTheSceneItsEntities) {
   EXPECT_EQ(s["entities"][0]["cubes"][0]["pose"]["position"]["y"], 3.0);
   const std::uint8_t one[] = {'M'};
   EXPECT_EQ(foxglove::Base64(one, 1), "TQ==");
-  EXPECT_NE(testing::ErrorOf([] { foxglove::JsonSchemaOf("Nope"); }).find("Nope"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([] { foxglove::JsonSchemaOf("Nope"); }).find("Nope"),
+            std::string::npos);
 }
 
 TEST(FoxgloveView, AForestFrameBecomesAGridAndABadOneIsCounted) {

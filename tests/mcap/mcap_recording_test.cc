@@ -17,8 +17,10 @@ TEST(McapRecording, ReadsBackAsARecordingWithoutTheDerivedChannels) {
   {
     McapRecordingWriter w(path, {{"domain", "9"}}, true, mcap::WriterOptions{});
     EXPECT_EQ(w.AddTopic("firefleet/world/tick", "firefleet::msg::WorldTick", "module x {};"), 0);
-    EXPECT_EQ(w.AddChannel("firefleet/foxglove/forest", foxglove::kMessageEncoding, foxglove::kGridSchema,
-                           foxglove::kSchemaEncoding, foxglove::GridJsonSchema()), 1);
+    EXPECT_EQ(
+        w.AddChannel("firefleet/foxglove/forest", foxglove::kMessageEncoding, foxglove::kGridSchema,
+                     foxglove::kSchemaEncoding, foxglove::GridJsonSchema()),
+        1);
     EXPECT_EQ(w.AddTopic("firefleet/world/result", "firefleet::msg::EpisodeResult", "module y {};"), 2);
     const std::uint8_t a[] = {0, 1, 0, 0, 7}, b[] = {0, 1, 0, 0, 8, 9};
     w.Append(0, 1'000, a, sizeof a);

@@ -16,7 +16,18 @@ using Json = nlohmann::ordered_json;
 // The facts: every Foxglove type that Grid and SceneUpdate use, its fields in order, as
 // @foxglove/schemas (internal/schemas.ts) defines them. The JSON Schemas are generated from this
 // table by the rules of that package's generateJsonSchema.
-enum class Kind { kUint32, kInt32, kFloat64, kBool, kString, kBytes, kTime, kDuration, kNested, kEnum };
+enum class Kind {
+  kUint32,
+  kInt32,
+  kFloat64,
+  kBool,
+  kString,
+  kBytes,
+  kTime,
+  kDuration,
+  kNested,
+  kEnum
+};
 
 struct Field {
   const char* name;
@@ -31,11 +42,13 @@ const std::map<std::string, std::vector<Field>>& Messages() {
       {"Vector2", {{"x", K::kFloat64}, {"y", K::kFloat64}}},
       {"Vector3", {{"x", K::kFloat64}, {"y", K::kFloat64}, {"z", K::kFloat64}}},
       {"Point3", {{"x", K::kFloat64}, {"y", K::kFloat64}, {"z", K::kFloat64}}},
-      {"Quaternion", {{"x", K::kFloat64}, {"y", K::kFloat64}, {"z", K::kFloat64}, {"w", K::kFloat64}}},
+      {"Quaternion",
+       {{"x", K::kFloat64}, {"y", K::kFloat64}, {"z", K::kFloat64}, {"w", K::kFloat64}}},
       {"Color", {{"r", K::kFloat64}, {"g", K::kFloat64}, {"b", K::kFloat64}, {"a", K::kFloat64}}},
       {"Pose", {{"position", K::kNested, "Vector3"}, {"orientation", K::kNested, "Quaternion"}}},
       {"KeyValuePair", {{"key", K::kString}, {"value", K::kString}}},
-      {"PackedElementField", {{"name", K::kString}, {"offset", K::kUint32}, {"type", K::kEnum, "NumericType"}}},
+      {"PackedElementField",
+       {{"name", K::kString}, {"offset", K::kUint32}, {"type", K::kEnum, "NumericType"}}},
       {"Grid",
        {{"timestamp", K::kTime},
         {"frame_id", K::kString},
@@ -47,7 +60,9 @@ const std::map<std::string, std::vector<Field>>& Messages() {
         {"fields", K::kNested, "PackedElementField", true},
         {"data", K::kBytes}}},
       {"SceneEntityDeletion",
-       {{"timestamp", K::kTime}, {"type", K::kEnum, "SceneEntityDeletionType"}, {"id", K::kString}}},
+       {{"timestamp", K::kTime},
+        {"type", K::kEnum, "SceneEntityDeletionType"},
+        {"id", K::kString}}},
       {"ArrowPrimitive",
        {{"pose", K::kNested, "Pose"},
         {"shaft_length", K::kFloat64},
@@ -55,8 +70,14 @@ const std::map<std::string, std::vector<Field>>& Messages() {
         {"head_length", K::kFloat64},
         {"head_diameter", K::kFloat64},
         {"color", K::kNested, "Color"}}},
-      {"CubePrimitive", {{"pose", K::kNested, "Pose"}, {"size", K::kNested, "Vector3"}, {"color", K::kNested, "Color"}}},
-      {"SpherePrimitive", {{"pose", K::kNested, "Pose"}, {"size", K::kNested, "Vector3"}, {"color", K::kNested, "Color"}}},
+      {"CubePrimitive",
+       {{"pose", K::kNested, "Pose"},
+        {"size", K::kNested, "Vector3"},
+        {"color", K::kNested, "Color"}}},
+      {"SpherePrimitive",
+       {{"pose", K::kNested, "Pose"},
+        {"size", K::kNested, "Vector3"},
+        {"color", K::kNested, "Color"}}},
       {"CylinderPrimitive",
        {{"pose", K::kNested, "Pose"},
         {"size", K::kNested, "Vector3"},
@@ -109,14 +130,16 @@ const std::map<std::string, std::vector<Field>>& Messages() {
         {"texts", K::kNested, "TextPrimitive", true},
         {"models", K::kNested, "ModelPrimitive", true}}},
       {"SceneUpdate",
-       {{"deletions", K::kNested, "SceneEntityDeletion", true}, {"entities", K::kNested, "SceneEntity", true}}},
+       {{"deletions", K::kNested, "SceneEntityDeletion", true},
+        {"entities", K::kNested, "SceneEntity", true}}},
   };
   return kMessages;
 }
 
 const std::map<std::string, std::vector<const char*>>& Enums() {
   static const std::map<std::string, std::vector<const char*>> kEnums = {
-      {"NumericType", {"UNKNOWN", "UINT8", "INT8", "UINT16", "INT16", "UINT32", "INT32", "FLOAT32", "FLOAT64"}},
+      {"NumericType",
+       {"UNKNOWN", "UINT8", "INT8", "UINT16", "INT16", "UINT32", "INT32", "FLOAT32", "FLOAT64"}},
       {"SceneEntityDeletionType", {"MATCHING_ID", "ALL"}},
       {"LineType", {"LINE_STRIP", "LINE_LOOP", "LINE_LIST"}},
   };
@@ -148,14 +171,16 @@ Json ValueSchema(const Field& f) {
       return {{"type", "object"},
               {"title", time ? "time" : "duration"},
               {"properties",
-               {{"sec", sec}, {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}}}};
+               {{"sec", sec},
+                {"nsec", {{"type", "integer"}, {"minimum", 0}, {"maximum", 999999999}}}}}};
     }
     case Kind::kNested:
       return MessageSchema(f.type);
     case Kind::kEnum: {
       Json one_of = Json::array();
       const std::vector<const char*>& values = Enums().at(f.type);
-      for (size_t i = 0; i < values.size(); ++i) one_of.push_back({{"title", values[i]}, {"const", i}});
+      for (size_t i = 0; i < values.size(); ++i)
+        one_of.push_back({{"title", values[i]}, {"const", i}});
       return {{"title", std::string("foxglove.") + f.type}, {"oneOf", one_of}};
     }
   }
@@ -168,10 +193,14 @@ Json MessageSchema(const std::string& name) {
   Json properties = Json::object();
   Json required = Json::array();
   for (const Field& f : it->second) {
-    properties[f.name] = f.array ? Json{{"type", "array"}, {"items", ValueSchema(f)}} : ValueSchema(f);
+    properties[f.name] =
+        f.array ? Json{{"type", "array"}, {"items", ValueSchema(f)}} : ValueSchema(f);
     required.push_back(f.name);
   }
-  return {{"title", "foxglove." + name}, {"type", "object"}, {"properties", properties}, {"required", required}};
+  return {{"title", "foxglove." + name},
+          {"type", "object"},
+          {"properties", properties},
+          {"required", required}};
 }
 
 Json Time(std::uint64_t ns) { return {{"sec", ns / 1'000'000'000}, {"nsec", ns % 1'000'000'000}}; }
@@ -182,7 +211,9 @@ Json Pose(double x, double y, double z) {
           {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}}};
 }
 
-Json Color(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
+Json Color(double r, double g, double b, double a) {
+  return {{"r", r}, {"g", g}, {"b", b}, {"a", a}};
+}
 
 std::vector<std::uint8_t> Bytes(const Json& j) {
   const std::string text = j.dump();
@@ -210,11 +241,13 @@ const std::string& GridJsonSchema() { return JsonSchemaOf("Grid"); }
 const std::string& SceneUpdateJsonSchema() { return JsonSchemaOf("SceneUpdate"); }
 
 std::string Base64(const std::uint8_t* data, size_t size) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((size + 2) / 3 * 4);
   for (size_t i = 0; i < size; i += 3) {
-    const std::uint32_t n = (std::uint32_t{data[i]} << 16) | (i + 1 < size ? std::uint32_t{data[i + 1]} << 8 : 0) |
+    const std::uint32_t n = (std::uint32_t{data[i]} << 16) |
+                            (i + 1 < size ? std::uint32_t{data[i + 1]} << 8 : 0) |
                             (i + 2 < size ? std::uint32_t{data[i + 2]} : 0);
     out.push_back(kAlphabet[(n >> 18) & 63]);
     out.push_back(kAlphabet[(n >> 12) & 63]);
@@ -240,7 +273,8 @@ std::vector<std::uint8_t> EncodeForestGrid(std::uint64_t stamp_ns, int height, i
   }
   Json fields = Json::array();
   const std::array<const char*, kGridCellStride> names = {"red", "green", "blue", "alpha", "state"};
-  for (size_t i = 0; i < names.size(); ++i) fields.push_back({{"name", names[i]}, {"offset", i}, {"type", kUint8}});
+  for (size_t i = 0; i < names.size(); ++i)
+    fields.push_back({{"name", names[i]}, {"offset", i}, {"type", kUint8}});
   return Bytes({{"timestamp", Time(stamp_ns)},
                 {"frame_id", kFrameId},
                 // The grid's corner is the outer corner of the cell (row H-1, col 0): (0.5, 0.5).

@@ -27,7 +27,8 @@ std::uint16_t McapRecordingWriter::SchemaFor(const std::string& name, const std:
                                              const std::string& text) {
   auto it = schema_ids_.find({encoding, name});
   if (it == schema_ids_.end()) {
-    it = schema_ids_.emplace(std::pair{encoding, name}, writer_.AddSchema(name, encoding, text)).first;
+    it = schema_ids_.emplace(std::pair{encoding, name}, writer_.AddSchema(name, encoding, text))
+             .first;
   }
   return it->second;
 }
@@ -38,8 +39,8 @@ int McapRecordingWriter::AddTopic(const std::string& name, const std::string& ty
 }
 
 int McapRecordingWriter::AddTopic(const std::string& name, const std::string& type,
-                                  const std::string& schema_name, const std::string& schema_encoding,
-                                  const std::string& schema) {
+                                  const std::string& schema_name,
+                                  const std::string& schema_encoding, const std::string& schema) {
   channel_ids_.push_back(writer_.AddChannel(SchemaFor(schema_name, schema_encoding, schema), name,
                                             "cdr", {{kMcapDdsTypeKey, type}}));
   sequence_.push_back(0);
@@ -52,10 +53,10 @@ int McapRecordingWriter::AddChannel(const std::string& topic, const std::string&
 }
 
 int McapRecordingWriter::AddChannel(const std::string& topic, const std::string& message_encoding,
-                                    const std::string& schema_name, const std::string& schema_encoding,
-                                    const std::string& schema) {
-  channel_ids_.push_back(writer_.AddChannel(SchemaFor(schema_name, schema_encoding, schema), topic,
-                                            message_encoding));
+                                    const std::string& schema_name,
+                                    const std::string& schema_encoding, const std::string& schema) {
+  channel_ids_.push_back(
+      writer_.AddChannel(SchemaFor(schema_name, schema_encoding, schema), topic, message_encoding));
   sequence_.push_back(0);
   return static_cast<int>(channel_ids_.size() - 1);
 }

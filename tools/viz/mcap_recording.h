@@ -59,7 +59,8 @@ class McapRecordingWriter {
   size_t open_chunk_bytes() const { return writer_.open_chunk_bytes(); }
 
  private:
-  std::uint16_t SchemaFor(const std::string& name, const std::string& encoding, const std::string& text);
+  std::uint16_t SchemaFor(const std::string& name, const std::string& encoding,
+                          const std::string& text);
 
   std::uint64_t start_ns_;
   mcap::Writer writer_;

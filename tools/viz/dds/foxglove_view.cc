@@ -39,7 +39,8 @@ const std::vector<FoxgloveChannel>& FoxgloveChannels(RawSchema raw) {
         v.push_back({t.name, t.type, IdlTextOf(t.type), "omgidl", "cdr", index, t.type});
       }
     }
-    for (const auto& [topic, schema] : {std::pair{kFoxgloveGridTopic, "Grid"}, std::pair{kFoxgloveSceneTopic, "SceneUpdate"}}) {
+    for (const auto& [topic, schema] :
+         {std::pair{kFoxgloveGridTopic, "Grid"}, std::pair{kFoxgloveSceneTopic, "SceneUpdate"}}) {
       v.push_back({topic, std::string("foxglove.") + schema, foxglove::JsonSchemaOf(schema),
                    foxglove::kSchemaEncoding, foxglove::kMessageEncoding, -1, ""});
     }

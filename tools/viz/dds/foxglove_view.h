@@ -1,6 +1,6 @@
-// What Foxglove draws of firefleet's samples: every forest frame becomes a foxglove.Grid (JSON), every
-// camera image (the true pose the server gives an agent at each step) and the station's info a
-// foxglove.SceneUpdate (tools/viz/foxglove.h). Used by the recorder's MCAP channels; samples are
+// What Foxglove draws of firefleet's samples: every forest frame becomes a foxglove.Grid (JSON),
+// every camera image (the true pose the server gives an agent at each step) and the station's info
+// a foxglove.SceneUpdate (tools/viz/foxglove.h). Used by the recorder's MCAP channels; samples are
 // decoded and checked first, and a sample that fails is counted, never drawn.
 #pragma once
 
@@ -25,10 +25,10 @@ RawSchema ParseRawSchema(const std::string& text);
 // A channel as Foxglove sees it (MCAP channel or WebSocket advertisement).
 struct FoxgloveChannel {
   std::string topic, schema_name, schema;
-  std::string schema_encoding;   // "ros2msg" / "omgidl" (DDS topics) or "jsonschema" (derived)
-  std::string encoding;          // message encoding: "cdr" (DDS topics) or "json" (derived)
-  int dds_topic = -1;            // its index in AllTopics(), or -1 for a derived channel
-  std::string dds_type;          // the IDL type name of a DDS topic ("" for a derived channel)
+  std::string schema_encoding;  // "ros2msg" / "omgidl" (DDS topics) or "jsonschema" (derived)
+  std::string encoding;         // message encoding: "cdr" (DDS topics) or "json" (derived)
+  int dds_topic = -1;           // its index in AllTopics(), or -1 for a derived channel
+  std::string dds_type;         // the IDL type name of a DDS topic ("" for a derived channel)
 };
 
 // Every channel, in a fixed order: channel i < AllTopics().size() is DDS topic i (its schema as
