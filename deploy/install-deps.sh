@@ -10,6 +10,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools libtinyxml2-dev libasio-dev libssl-dev openssl
   # another vendor's DDS (Cyclone DDS 0.10 and its idlc) reads a --ros2-names fleet in the tests
   cyclonedds-dev cyclonedds-tools
+  # headless Chromium runs Foxglove Studio 1.48 (npm @foxglove/studio-base) in the viewer test
+  chromium
   # numerics, CLI, JSON
   libeigen3-dev libboost-program-options-dev nlohmann-json3-dev
   # pictures and recordings

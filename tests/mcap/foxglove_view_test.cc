@@ -122,26 +122,58 @@ TEST(FoxgloveView, AForestFrameBecomesAGridAndABadOneIsCounted) {
   EXPECT_EQ(view.rejected(), 3);
 }
 
-TEST(FoxgloveView, CameraImagesPlaceAgentsAndImplausiblePositionsAreCounted) {
+TEST(FoxgloveView, CameraImagesPlaceAgentsInTheNextTicksSceneAndImplausibleOnesAreCounted) {
   FoxgloveView view;
   const int camera = TopicIndex(dds::kCameraTopic);
+  const int tick = TopicIndex(dds::kTickTopic);
   msg::CameraImage c;
   c.agent_id(7);
   c.x(12);
   c.y(30);
-  const std::vector<FoxgloveView::Message> ok = view.OnSample(camera, EncodeSample(c), 9);
-  ASSERT_EQ(ok.size(), 1u);
-  EXPECT_EQ(ok[0].channel, SceneChannel());
-  EXPECT_EQ(ok[0].data, foxglove::EncodeSceneUpdate(9, {{"agent_7", 12, 30, false, "7"}}));
+  EXPECT_TRUE(view.OnSample(camera, EncodeSample(c), 9).empty());
+  c.agent_id(2);
+  c.x(4);
+  EXPECT_TRUE(view.OnSample(camera, EncodeSample(c), 9).empty());
+  const std::vector<FoxgloveView::Message> scene = view.OnSample(tick, EncodeSample(msg::WorldTick{}), 10);
+  ASSERT_EQ(scene.size(), 1u);
+  EXPECT_EQ(scene[0].channel, SceneChannel());
+  // Both agents in one message, by id.
+  EXPECT_EQ(scene[0].data, foxglove::EncodeSceneUpdate(10, {{"agent_2", 4, 30, false, "2"},
+                                                           {"agent_7", 12, 30, false, "7"}}));
   c.x(1'000'000);
   EXPECT_TRUE(view.OnSample(camera, EncodeSample(c), 9).empty());
   c.x(12);
   c.agent_id(0xFFFFFFFFu);
   EXPECT_TRUE(view.OnSample(camera, EncodeSample(c), 9).empty());
   EXPECT_EQ(view.rejected(), 2);
-  // Other topics give nothing and are not rejects.
-  EXPECT_TRUE(view.OnSample(TopicIndex(dds::kTickTopic), EncodeSample(msg::WorldTick{}), 9).empty());
-  EXPECT_EQ(view.rejected(), 2);
+  // A tick of the next episode draws no agent of the last one; the station stays.
+  msg::StationInfo s;
+  s.x(1);
+  s.y(1);
+  EXPECT_EQ(view.OnSample(TopicIndex(dds::kStationInfoTopic), EncodeSample(s), 11).size(), 1u);
+  msg::WorldTick next;
+  next.episode(1);
+  const std::vector<FoxgloveView::Message> later = view.OnSample(tick, EncodeSample(next), 12);
+  ASSERT_EQ(later.size(), 1u);
+  EXPECT_EQ(later[0].data, foxglove::EncodeSceneUpdate(12, {{"station", 1, 1, true, "station"}}));
+  // Undecodable ticks are counted; other topics give nothing and are not rejects.
+  EXPECT_TRUE(view.OnSample(tick, {0, 1, 0, 0}, 9).empty());
+  EXPECT_EQ(view.rejected(), 3);
+  EXPECT_TRUE(view.OnSample(TopicIndex(dds::kResultTopic), EncodeSample(msg::EpisodeResult{}), 9).empty());
+  EXPECT_EQ(view.rejected(), 3);
+}
+
+TEST(FoxgloveView, AtMostKMaxAgentsAreKept) {
+  FoxgloveView view;
+  msg::CameraImage c;
+  for (std::uint32_t id = 0; id <= FoxgloveView::kMaxAgents; ++id) {
+    c.agent_id(id);
+    view.OnSample(TopicIndex(dds::kCameraTopic), EncodeSample(c), 1);
+  }
+  EXPECT_EQ(view.rejected(), 1);
+  c.agent_id(3);  // a known one still moves
+  view.OnSample(TopicIndex(dds::kCameraTopic), EncodeSample(c), 1);
+  EXPECT_EQ(view.rejected(), 1);
 }
 
 TEST(SampleJson, ATickHasItsIdlFieldsAndGarbageHasNone) {

@@ -48,3 +48,12 @@ set_tests_properties(cli_output PROPERTIES TIMEOUT 120)
 
 # --ros2-names: launch equals sim; the topics under ROS 2's names and types, recorded and decoded.
 firefleet_netns_test(ros2_names ros2_names_test.sh 176 240 NPM)
+
+# Foxglove Studio 1.48 in headless Chromium opens a recording and a live bridge (issue 23 part 4);
+# the screenshots stay in build/test-outputs/viewer. Skipped when chromium is not installed.
+add_test(NAME viewer_foxglove_studio
+  COMMAND sh ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:firefleet>
+          ${CMAKE_BINARY_DIR}/npm/node_modules 179 ${CMAKE_BINARY_DIR}/test-outputs/viewer)
+set_tests_properties(viewer_foxglove_studio PROPERTIES LABELS dds TIMEOUT 300
+  FIXTURES_REQUIRED npm_readers SKIP_RETURN_CODE 77)

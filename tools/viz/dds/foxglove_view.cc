@@ -54,41 +54,63 @@ const std::vector<FoxgloveChannel>& FoxgloveChannels(RawSchema raw) {
 int GridChannel() { return static_cast<int>(AllTopics().size()); }
 int SceneChannel() { return static_cast<int>(AllTopics().size()) + 1; }
 
+std::vector<FoxgloveView::Message> FoxgloveView::Scene(std::uint64_t stamp_ns) const {
+  std::vector<foxglove::SceneThing> things;
+  for (const auto& [id, pose] : agents_) {
+    if (pose.episode != episode_) continue;  // not seen in this episode
+    const std::string name = std::to_string(id);
+    things.push_back({"agent_" + name, pose.x, pose.y, false, name});
+  }
+  if (station_) things.push_back(*station_);
+  if (things.empty()) return {};
+  return {{SceneChannel(), foxglove::EncodeSceneUpdate(stamp_ns, things)}};
+}
+
 std::vector<FoxgloveView::Message> FoxgloveView::OnSample(int topic, const std::vector<std::uint8_t>& cdr,
                                                           std::uint64_t stamp_ns) {
   static const int kForest = TopicIndex(dds::kForestTopic);
   static const int kCamera = TopicIndex(dds::kCameraTopic);
   static const int kStation = TopicIndex(dds::kStationInfoTopic);
-  std::vector<Message> out;
+  static const int kTick = TopicIndex(dds::kTickTopic);
   if (topic == kForest) {
     msg::ForestFrame f;
     if (!DecodeSample(cdr, &f) || f.height() == 0 || f.width() == 0 || f.height() > kMaxSide ||
         f.width() > kMaxSide || f.cells().size() != static_cast<size_t>(f.height()) * f.width()) {
       ++rejected_;
-      return out;
+      return {};
     }
-    out.push_back({GridChannel(), foxglove::EncodeForestGrid(stamp_ns, f.height(), f.width(), f.cells())});
-  } else if (topic == kCamera) {
+    return {{GridChannel(), foxglove::EncodeForestGrid(stamp_ns, f.height(), f.width(), f.cells())}};
+  }
+  if (topic == kCamera) {
     msg::CameraImage c;
-    if (!DecodeSample(cdr, &c) || c.agent_id() > kMaxAgentId || !Plausible(c.x(), c.y())) {
+    if (!DecodeSample(cdr, &c) || c.agent_id() > kMaxAgentId || !Plausible(c.x(), c.y()) ||
+        (agents_.size() >= kMaxAgents && !agents_.contains(c.agent_id()))) {
       ++rejected_;
-      return out;
+      return {};
     }
-    const std::string id = std::to_string(c.agent_id());
-    out.push_back({SceneChannel(), foxglove::EncodeSceneUpdate(
-                               stamp_ns, {{"agent_" + id, static_cast<double>(c.x()),
-                                           static_cast<double>(c.y()), false, id}})});
-  } else if (topic == kStation) {
+    agents_[c.agent_id()] = {c.episode(), static_cast<double>(c.x()), static_cast<double>(c.y())};
+    return {};
+  }
+  if (topic == kTick) {
+    msg::WorldTick t;
+    if (!DecodeSample(cdr, &t)) {
+      ++rejected_;
+      return {};
+    }
+    episode_ = t.episode();
+    return Scene(stamp_ns);
+  }
+  if (topic == kStation) {
     msg::StationInfo s;
     if (!DecodeSample(cdr, &s) || !Plausible(s.x(), s.y())) {
       ++rejected_;
-      return out;
+      return {};
     }
-    out.push_back({SceneChannel(), foxglove::EncodeSceneUpdate(
-                               stamp_ns, {{"station", static_cast<double>(s.x()),
-                                           static_cast<double>(s.y()), true, "station"}})});
+    station_ = foxglove::SceneThing{"station", static_cast<double>(s.x()), static_cast<double>(s.y()), true,
+                                    "station"};
+    return Scene(stamp_ns);
   }
-  return out;
+  return {};
 }
 
 }  // namespace firefleet::viz

@@ -5,8 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "tools/viz/foxglove.h"
 
 namespace firefleet::viz {
 
@@ -46,14 +50,30 @@ class FoxgloveView {
   };
 
   // The derived messages of one sample of AllTopics()[topic] (CDR with encapsulation), stamped
-  // `stamp_ns` (ns since the Unix epoch). Samples of other topics give nothing.
+  // `stamp_ns` (ns since the Unix epoch): a forest frame gives its Grid; a camera image moves its
+  // agent and gives nothing; a tick, and the station's info, give one SceneUpdate with the whole
+  // scene (every agent seen in the tick's episode, at its latest pose, and the station). Each
+  // scene message is complete, so a viewer that seeks (and shows the last message of a topic)
+  // draws every UAV. Samples of other topics give nothing.
   std::vector<Message> OnSample(int topic, const std::vector<std::uint8_t>& cdr, std::uint64_t stamp_ns);
 
-  // Samples that did not decode or failed a check (sizes, ids, positions).
+  // Samples that did not decode or failed a check (sizes, ids, positions, too many agents).
   std::int64_t rejected() const { return rejected_; }
 
+  // Agents kept for the scene at most (the IDL's radio frame bound); more ids are rejected.
+  static constexpr size_t kMaxAgents = 1024;
+
  private:
+  struct Pose {
+    std::uint32_t episode;
+    double x, y;
+  };
+  std::vector<Message> Scene(std::uint64_t stamp_ns) const;
+
   std::int64_t rejected_ = 0;
+  std::uint32_t episode_ = 0;           // of the latest tick
+  std::map<std::uint32_t, Pose> agents_;  // by agent id
+  std::optional<foxglove::SceneThing> station_;
 };
 
 }  // namespace firefleet::viz
