@@ -1406,9 +1406,9 @@ def load_experiment(path):
 # The episode inside rps.
 # ------------------------------------------------------------------------------------------------
 
-STAGING_SPACING_M = 0.3  # rps's initial conditions: at least this far apart
+STAGING_SPACING_M = 0.5  # rps's initial conditions: at least this far apart
 STAGING_INSET_M = 0.25   # the fallback grid's distance from the walls
-STAGING_GRID_M = 0.3
+STAGING_GRID_M = 0.5
 
 
 def staging_points(arena, slots):
@@ -1416,7 +1416,7 @@ def staging_points(arena, slots):
 
     In id order, robot k keeps its start slot if that is at least STAGING_SPACING_M from every
     staging point chosen so far and from the start slots of every robot j > k; else it takes the
-    nearest point of the grid x_min + 0.25 + 0.3 i, y_min + 0.25 + 0.3 j (ties: the first in
+    nearest point of the grid x_min + 0.25 + 0.5 i, y_min + 0.25 + 0.5 j (ties: the first in
     order of i, then j) that is that far from them.
     """
     chosen = []

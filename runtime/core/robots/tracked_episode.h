@@ -128,7 +128,7 @@ class TrackedFleet {
 // spacing * j inside the bounds shrunk by `inset_m` with the same clearances. Heading pi/2. The
 // fleet then drives from there to its starts (TrackedFleet::DriveToStarts). Throws
 // firefleet::Error when the grid has no free point left.
-inline constexpr double kStagingSpacingM = 0.3;
+inline constexpr double kStagingSpacingM = 0.5;
 inline constexpr double kStagingInsetM = 0.25;
 std::vector<Pose2> StagingPoses(const Arena& arena, std::span<const Pose2> starts,
                                 double spacing_m = kStagingSpacingM,
