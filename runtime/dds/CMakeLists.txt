@@ -1,6 +1,7 @@
 # firefleet_dds: the only library that includes Fast DDS. Participant from an XML profile, typed
 # RAII readers and writers, topic names and QoS, conversions and validation of messages.
 add_library(firefleet_dds
+  cdr_codec.cc
   convert.cc
   fault_transport.cc
   participant.cc

@@ -1,45 +1,17 @@
 #include "tools/viz/dds/topic_bridge.h"
 
 #include <algorithm>
-#include <cstring>
-
-#include <fastdds/dds/topic/TopicDataType.hpp>
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "runtime/core/check.h"
+#include "runtime/dds/cdr_codec.h"
 
 namespace firefleet::viz {
 namespace {
-
-using eprosima::fastdds::dds::TopicDataType;
-using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 // Recorders and players use a deeper history than the nodes; everything else is the topic's QoS.
 dds::TopicQos Deeper(dds::TopicQos q, int depth) {
   q.depth = std::max(q.depth, depth);
   return q;
-}
-
-template <typename T>
-std::vector<std::uint8_t> Encode(TopicDataType& type, const T& sample) {
-  SerializedPayload_t payload(type.m_typeSize);
-  FIREFLEET_THROW_UNLESS(type.serialize(const_cast<T*>(&sample), &payload),
-                         "cannot serialize a ", type.getName(), " sample");
-  return {payload.data, payload.data + payload.length};
-}
-
-template <typename T>
-bool Decode(TopicDataType& type, const std::vector<std::uint8_t>& cdr, T* out) {
-  if (cdr.size() < 4 || cdr.size() > type.m_typeSize) return false;
-  SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));
-  std::memcpy(payload.data, cdr.data(), cdr.size());
-  payload.length = static_cast<std::uint32_t>(cdr.size());
-  try {
-    return type.deserialize(&payload, out);
-  } catch (...) {
-    // Fast-CDR throws on truncated or inconsistent data: a corrupt sample, not a crash.
-    return false;
-  }
 }
 
 }  // namespace
@@ -61,12 +33,12 @@ class ReaderChannel final : public Channel {
  public:
   ReaderChannel(dds::Participant& p, const char* topic, dds::TopicQos qos,
                 const std::string& partition)
-      : type_(dds::NewTopicType<T>()), reader_(p, topic, qos, partition) {}
+      : codec_(dds::CdrCodec::For<T>()), reader_(p, topic, qos, partition) {}
   int Drain(int topic, const TopicTap::Sink& sink) override {
     int n = 0;
     dds::SampleMeta meta;
     while (reader_.Take(sample_, &meta)) {
-      sink(topic, meta.writer_guid, Encode(*type_, sample_));
+      sink(topic, meta.writer_guid, codec_.Encode(&sample_));
       ++n;
     }
     return n;
@@ -75,7 +47,7 @@ class ReaderChannel final : public Channel {
   int matched() const override { return reader_.matched(); }
 
  private:
-  std::unique_ptr<TopicDataType> type_;  // for serializing taken samples
+  dds::CdrCodec codec_;  // for serializing taken samples
   dds::Reader<T> reader_;
   T sample_;
 };
@@ -85,10 +57,10 @@ class WriterChannel final : public Channel {
  public:
   WriterChannel(dds::Participant& p, const char* topic, dds::TopicQos qos,
                 const std::string& partition)
-      : type_(dds::NewTopicType<T>()), writer_(p, topic, qos, partition) {}
+      : codec_(dds::CdrCodec::For<T>()), writer_(p, topic, qos, partition) {}
   int Drain(int, const TopicTap::Sink&) override { return 0; }
   bool Publish(const std::vector<std::uint8_t>& cdr) override {
-    FIREFLEET_THROW_UNLESS(Decode(*type_, cdr, &sample_), "corrupt ", type_->getName(),
+    FIREFLEET_THROW_UNLESS(codec_.Decode(cdr, &sample_), "corrupt ", codec_.type_name(),
                            " sample (", cdr.size(), " bytes)");
     return writer_.Write(sample_);
   }
@@ -96,7 +68,7 @@ class WriterChannel final : public Channel {
   bool WaitForAcks(int timeout_ms) override { return writer_.WaitForAcks(timeout_ms); }
 
  private:
-  std::unique_ptr<TopicDataType> type_;
+  dds::CdrCodec codec_;
   dds::Writer<T> writer_;
   T sample_;
 };
@@ -133,8 +105,7 @@ const std::vector<TopicSpec>& AllTopics() {
   static const std::vector<TopicSpec> kTopics = [] {
     std::vector<TopicSpec> v;
     ForEachTopic([&]<typename T>(const char* name, dds::TopicQos) {
-      std::unique_ptr<TopicDataType> t(dds::NewTopicType<T>());
-      v.push_back({name, t->getName()});
+      v.push_back({name, dds::CdrCodec::For<T>().type_name()});
     });
     return v;
   }();
@@ -248,13 +219,13 @@ bool TopicPlayer::WaitForAcks(int topic, int timeout_ms) {
 #define FIREFLEET_VIZ_CODEC(T)                                                     \
   template <>                                                                      \
   bool DecodeSample<msg::T>(const std::vector<std::uint8_t>& cdr, msg::T* out) {   \
-    static thread_local std::unique_ptr<TopicDataType> type(dds::NewTopicType<msg::T>()); \
-    return Decode(*type, cdr, out);                                                \
+    static thread_local const dds::CdrCodec codec = dds::CdrCodec::For<msg::T>(); \
+    return codec.Decode(cdr, out);                                                 \
   }                                                                                \
   template <>                                                                      \
   std::vector<std::uint8_t> EncodeSample<msg::T>(const msg::T& sample) {           \
-    static thread_local std::unique_ptr<TopicDataType> type(dds::NewTopicType<msg::T>()); \
-    return Encode(*type, sample);                                                  \
+    static thread_local const dds::CdrCodec codec = dds::CdrCodec::For<msg::T>(); \
+    return codec.Encode(&sample);                                                  \
   }
 
 FIREFLEET_VIZ_CODEC(WorldTick)
