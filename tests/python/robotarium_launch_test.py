@@ -17,26 +17,11 @@ import pytest
 
 from conftest import BIN, cli
 
-ROOT = os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "../.."))
-RPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "thirdparty", "robotarium_python_simulator"))
-if not os.path.isdir(os.path.join(RPS, "rps")):
-    pytest.skip(f"the Robotarium simulator is not at {RPS} (../shared/thirdparty of the checkout)",
-                allow_module_level=True)
-for needed in ("matplotlib", "cvxopt"):
-    try:
-        __import__(needed)
-    except ImportError:
-        pytest.skip(f"rps needs {needed} (apt-get install python3-{needed})", allow_module_level=True)
+from rps_judge import HARDWARE, ROBOTARIUM_MODEL as MODEL, ROOT, Judge  # skips without rps
+
 if not os.path.exists(os.path.join(BIN, "fire_server")):
     pytest.skip("built without DDS (no fire_server)", allow_module_level=True)
-sys.path.insert(0, RPS)
-os.environ.setdefault("MPLBACKEND", "Agg")
-from rps.robotarium_abc import ARobotarium  # noqa: E402
-
 AGENTS = 4
-HARDWARE = ["--agents", str(AGENTS), "--forest", "10", "--fires", "2", "--u-limit", "2",
-            "--starts", "uniform", "--bounds", "rim"]
-MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
 
 # Echo the pose topic, then the launch; the echo stops a second after the launch has ended.
 _SCRIPT = """
@@ -51,22 +36,6 @@ kill $echo_pid 2>/dev/null
 wait $echo_pid 2>/dev/null
 exit $status
 """
-
-
-class _Judge(ARobotarium):
-    """rps's validity check on the poses and velocities of the samples."""
-
-    def get_poses(self):
-        return self._poses
-
-    def initialize(self, initial_conditions):
-        pass
-
-    def step(self):
-        pass
-
-    def debug(self):
-        pass
 
 
 def _judge(samples_path):
@@ -86,8 +55,7 @@ def _judge(samples_path):
         samples += len(ordered)
         judge = judges.get(len(ordered))
         if judge is None:
-            judge = judges[len(ordered)] = _Judge(number_of_robots=len(ordered))
-            judge.initializing = False
+            judge = judges[len(ordered)] = Judge(number_of_robots=len(ordered))
         judge._poses = np.array([[s["x"] for s in ordered], [s["y"] for s in ordered],
                                  [s["theta"] for s in ordered]])
         judge._velocities = np.array([[s["v"] for s in ordered], [s["omega"] for s in ordered]])

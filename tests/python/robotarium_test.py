@@ -14,26 +14,10 @@ import pytest
 
 from conftest import cli
 
-ROOT = os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(os.path.dirname(__file__), "../.."))
-RPS = os.path.abspath(os.path.join(ROOT, "..", "shared", "thirdparty", "robotarium_python_simulator"))
-if not os.path.isdir(os.path.join(RPS, "rps")):
-    pytest.skip(f"the Robotarium simulator is not at {RPS} (../shared/thirdparty of the checkout)",
-                allow_module_level=True)
-for needed in ("matplotlib", "cvxopt"):
-    try:
-        __import__(needed)
-    except ImportError:
-        pytest.skip(f"rps needs {needed} (apt-get install python3-{needed})", allow_module_level=True)
-sys.path.insert(0, RPS)
-os.environ.setdefault("MPLBACKEND", "Agg")
-from rps.robotarium_abc import ARobotarium  # noqa: E402
+from rps_judge import HARDWARE, RPS, ROBOTARIUM_MODEL, ARobotarium, Judge  # skips without rps
 
 import firefleet  # noqa: E402,F401  (build/python on PYTHONPATH)
 from firefleet import _core  # noqa: E402
-
-HARDWARE = ["--agents", "4", "--forest", "10", "--fires", "2", "--u-limit", "2", "--starts", "uniform",
-            "--bounds", "rim"]
-ROBOTARIUM_MODEL = os.path.join(ROOT, "models", "madqn_robotarium.ffm")
 
 
 def driver(*args, check=True):
@@ -44,28 +28,11 @@ def driver(*args, check=True):
                           capture_output=True, text=True, env=env, check=check, timeout=600)
 
 
-class _Judge(ARobotarium):
-    """rps's validity check on poses and velocities we set: only _validate is used."""
-
-    def get_poses(self):
-        return self._poses
-
-    def initialize(self, initial_conditions):
-        pass
-
-    def step(self):
-        pass
-
-    def debug(self):
-        pass
-
-
 def test_the_validity_counters_count_what_rps_validate_counts():
     # Random control steps of 5 robots crowded on and around the floor, with commands near and
     # over the wheel limits: every counter equals rps's after every step.
     rng = np.random.default_rng(7)
-    judge = _Judge(number_of_robots=5)
-    judge.initializing = False
+    judge = Judge(number_of_robots=5)
     ours = _core.ValidityMonitor()
     errors = {}
     for step in range(3000):
