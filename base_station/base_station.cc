@@ -144,11 +144,13 @@ struct BaseStation::Impl {
       ++stats.refused;
     }
     answered[key] = g;
-    grant_writer.Write(g);
+    // The record goes first: a station killed between the two leaves a record of a grant no
+    // agent received, never a grant an agent applied without a record.
     events.Emit(g.granted() ? "granted" : "refused", {{"agent", req.agent_id()},
                                                       {"episode", req.episode()},
                                                       {"seq", req.request_seq()},
                                                       {"tau", req.tau()}});
+    grant_writer.Write(g);
     PublishInfo();
   }
 };
