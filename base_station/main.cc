@@ -29,7 +29,7 @@ int Main(int argc, char** argv) {
   }
   cli::SetLogLevel(cli::ParseLogLevel(c.log_level));
   BaseStationOptions o;
-  o.position = {c.station_x, c.station_y};
+  o.position = {c.world.station_x, c.world.station_y};
   o.capacity = c.capacity;
   o.stock = c.stock;
   o.idle_timeout_ms = c.idle_timeout_ms;

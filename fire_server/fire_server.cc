@@ -628,6 +628,7 @@ struct FireServer::Impl {
     alert.episode(episode);
     alert.qx(world.q_fire().x);
     alert.qy(world.q_fire().y);
+    alert.world(options.world_match);
     alert_writer.Write(alert);
     forest_writer.Write(dds::ToForestFrame(episode, 0, world.forest()));
     alert_sent = Clock::now();

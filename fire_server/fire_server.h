@@ -25,6 +25,8 @@ namespace firefleet::fire_server {
 
 struct FireServerOptions {
   core::WorldConfig world;
+  // What the agents must share of `world` (cli::MatchText), sent with every fire alert.
+  std::string world_match;
   std::uint64_t seed = 0;       // episode i uses seed + i
   int episodes = 1;
   dds::ParticipantOptions dds;

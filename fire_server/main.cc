@@ -38,6 +38,7 @@ int Main(int argc, char** argv) {
   firefleet::cli::FinishWorldOptions(world);
   FireServerOptions o;
   o.world = world.world;
+  o.world_match = firefleet::cli::MatchText(world);
   o.seed = static_cast<std::uint64_t>(world.seed);
   o.dds = c.dds;
   o.episodes = c.episodes;

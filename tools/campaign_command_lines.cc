@@ -32,9 +32,8 @@ CellCommandLines MakeCellCommandLines(const cli::CommonOptions& world,
   };
   server.events = events_file("fire_server");
 
+  lines.station = cli::StationCommandLine(world);
   cli::BaseStationCommandLine& station = lines.station;
-  station.station_x = world.station_x;
-  station.station_y = world.station_y;
   if (config.capacity > 0) station.capacity = config.capacity;  // a grant fills the tank
   station.dds.domain_id = s.domain;
   station.events = events_file("base_station");

@@ -387,9 +387,7 @@ int RunLaunch(int argc, char** argv) {
                    process::ExitPolicy::kRespawn});
       usleep(500000);
     }
-    cli::BaseStationCommandLine station;
-    station.station_x = o.world.station.x;
-    station.station_y = o.world.station.y;
+    cli::BaseStationCommandLine station = cli::StationCommandLine(o);
     station.capacity = o.world.capacity > 0 ? o.world.capacity : 1;
     station.stock = l.stock;
     station.dds = child_dds;

@@ -33,15 +33,18 @@ int Main(int argc, char** argv) {
   }
   // --verbose is --log-level debug (the episodes, discovery and the end-of-run summary).
   cli::SetLogLevel(c.verbose ? cli::LogLevel::kDebug : cli::ParseLogLevel(c.log_level));
+  cli::FinishWorldOptions(c.world);
+  const firefleet::core::WorldConfig& w = c.world.world;
   UavAgentOptions o;
   o.id = c.id;
-  o.agents = c.agents;
-  o.policy = c.policy;
-  o.model = c.model;
-  o.capacity = c.capacity;
-  o.u_limit = c.u_limit;
-  o.refill = firefleet::core::ParseRefillMode(c.refill);
-  o.bounds = firefleet::core::ParseBounds(c.bounds);
+  o.agents = w.agents;
+  o.policy = c.world.policy;
+  o.model = c.world.model;
+  o.capacity = w.capacity;
+  o.u_limit = w.u_limit;
+  o.refill = w.refill;
+  o.bounds = w.bounds;
+  o.world_match = cli::MatchText(c.world);
   o.radio = firefleet::dds::ParseRadio(c.radio);
   o.beacon_wait_ms = c.beacon_wait_ms;
   o.peer_timeout_ms = c.peer_timeout_ms;
@@ -53,8 +56,8 @@ int Main(int argc, char** argv) {
   o.idle_timeout_ms = c.idle_timeout_ms;
   o.events = c.events;
   o.vehicle = c.vehicle;
-  o.forest_side = c.forest;
-  o.station = {c.station_x, c.station_y};
+  o.forest_side = w.forest.height;
+  o.station = w.station;
   o.time_scale = c.time_scale;
   o.pose_wait_ms = c.pose_wait_ms;
   o.noise.pose_xy = c.pose_noise;

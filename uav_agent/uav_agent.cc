@@ -1,5 +1,6 @@
 #include "uav_agent/uav_agent.h"
 #include "runtime/cli/log.h"
+#include "runtime/cli/world_option_table.h"
 
 #include <algorithm>
 #include <array>
@@ -359,6 +360,10 @@ struct UavAgent::Impl {
         rejects.Count(r, dds::kFireAlertTopic, "episode " + std::to_string(alert.episode()));
         continue;
       }
+      const std::string mismatch =
+          options.world_match.empty() ? "" : cli::FirstMismatch(alert.world().to_string(), options.world_match);
+      FIREFLEET_THROW_UNLESS(mismatch.empty(), mismatch,
+                             " (give both the same world options: firefleet launch does)");
       const std::pair<std::uint32_t, core::Vec2d> a{alert.episode(), {alert.qx(), alert.qy()}};
       const bool known = std::any_of(alerts.begin(), alerts.end(), [&](const auto& b) {
         return b.first == a.first && b.second.x == a.second.x && b.second.y == a.second.y;

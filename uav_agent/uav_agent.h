@@ -29,6 +29,9 @@ struct UavAgentOptions {
   core::Bounds bounds = core::Bounds::kNone;
   std::string policy = "heuristic";  // heuristic | madqn
   std::string model;           // madqn model file; empty = shipped default
+  // The world this agent runs (cli::MatchText of its world options); a fire alert whose world
+  // differs stops the agent with one error naming the option ("" = no check).
+  std::string world_match;
   int camera_h = 3;
   int camera_w = 3;
   dds::ParticipantOptions dds;

@@ -3,6 +3,7 @@
 # and its launchers turn back into argv (ToArgs).
 add_library(firefleet_cli
   log.cc
+  world_option_table.cc
   world_options.cc
 )
 target_link_libraries(firefleet_cli

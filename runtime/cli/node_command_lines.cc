@@ -111,11 +111,9 @@ std::vector<std::string> ToArgs(const FireServerCommandLine& x) {
 
 bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
   const auto fields = [](const UavAgentCommandLine& x) {
-    return std::tie(x.id, x.agents, x.policy, x.model, x.capacity, x.u_limit, x.refill, x.bounds,
-                    x.radio, x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms,
+    return std::tie(x.id, x.world, x.radio, x.beacon_wait_ms, x.peer_timeout_ms, x.refill_wait_ms,
                     x.station_timeout_ms, x.paced, x.resend_ms, x.join_timeout_ms,
-                    x.idle_timeout_ms, x.verbose, x.vehicle, x.arena, x.forest, x.station_x,
-                    x.station_y, x.time_scale, x.pose_wait_ms, x.pose_noise, x.heading_noise,
+                    x.idle_timeout_ms, x.verbose, x.vehicle, x.arena, x.time_scale, x.pose_wait_ms, x.pose_noise, x.heading_noise,
                     x.actuation_noise, x.noise_seed, x.events, x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
@@ -124,19 +122,10 @@ bool UavAgentCommandLine::operator==(const UavAgentCommandLine& o) const {
 void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
   const UavAgentCommandLine d;
   // clang-format off
+  desc.add_options()("id", po::value(&o.id)->required(), "this agent's id K (0 <= K < agents)");
+  AddWorldOptions(desc, o.world, kAgent);
+  // clang-format off
   desc.add_options()
-      ("id", po::value(&o.id)->required(), "this agent's id K (0 <= K < agents)")
-      ("agents", po::value(&o.agents)->default_value(d.agents), "number of UAVs C in the fleet")
-      ("policy", po::value(&o.policy)->default_value(d.policy), "heuristic | madqn")
-      ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
-      ("capacity", po::value(&o.capacity)->default_value(d.capacity),
-       "retardant capacity d (0 = unlimited)")
-      ("u-limit", po::value(&o.u_limit)->default_value(d.u_limit),
-       "agent steps per model update (the world's; must match fire_server --u-limit)")
-      ("refill", po::value(&o.refill)->default_value(d.refill), "station | never | legacy")
-      ("bounds", po::value(&o.bounds)->default_value(d.bounds),
-       "where this agent may go: none | rim | forest (the world's; must match fire_server "
-       "--bounds, with --forest)")
       ("radio", po::value(&o.radio)->default_value(d.radio),
        "relay: peers' beacons arrive in fire_server's radio frame (fire_server --radio relay); "
        "fused: the frame comes with the camera image in one sample and no beacon is sent "
@@ -164,12 +153,6 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
        "that drives to its cell, avoids the others and publishes its pose")
       ("arena", po::value(&o.arena), "arena file (INI, deploy/arenas/robotarium.ini); needed "
        "by --vehicle unicycle")
-      ("forest", po::value(&o.forest)->default_value(d.forest),
-       "the world's forest side N (places the lattice in the arena)")
-      ("station-x", po::value(&o.station_x)->default_value(d.station_x),
-       "base station x (agent frame)")
-      ("station-y", po::value(&o.station_y)->default_value(d.station_y),
-       "base station y (agent frame)")
       ("time-scale", po::value(&o.time_scale)->default_value(d.time_scale),
        "run the simulated robot K times faster than real time (1 = real time, 0 = unpaced)")
       ("pose-wait", po::value(&o.pose_wait_ms)->default_value(d.pose_wait_ms),
@@ -191,31 +174,21 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
 }
 
 UavAgentCommandLine AgentCommandLine(const CommonOptions& world, int id) {
-  const core::WorldConfig& w = world.world;
   UavAgentCommandLine a;
   a.id = id;
-  a.agents = w.agents;
-  a.policy = world.policy;
-  a.model = world.model;
-  a.capacity = w.capacity;
-  a.u_limit = w.u_limit;
-  a.refill = world.refill;
-  a.bounds = world.bounds;
-  a.forest = w.forest.height;
-  a.station_x = world.station_x;
-  a.station_y = world.station_y;
+  a.world = world;
   return a;
+}
+
+BaseStationCommandLine StationCommandLine(const CommonOptions& world) {
+  BaseStationCommandLine s;
+  s.world = world;
+  return s;
 }
 
 std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
   std::vector<std::string> a = {
       "--id",           std::to_string(x.id),
-      "--agents",       std::to_string(x.agents),
-      "--policy",       x.policy,
-      "--capacity",     std::to_string(x.capacity),
-      "--u-limit",      std::to_string(x.u_limit),
-      "--refill",       x.refill,
-      "--bounds",       x.bounds,
       "--radio",        x.radio,
       "--beacon-wait",  std::to_string(x.beacon_wait_ms),
       "--peer-timeout", std::to_string(x.peer_timeout_ms),
@@ -225,16 +198,13 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
       "--join-timeout", std::to_string(x.join_timeout_ms),
       "--idle-timeout", std::to_string(x.idle_timeout_ms),
       "--vehicle",      x.vehicle,
-      "--forest",       std::to_string(x.forest),
-      "--station-x",    std::to_string(x.station_x),
-      "--station-y",    std::to_string(x.station_y),
       "--time-scale",   ExactText(x.time_scale),
       "--pose-wait",    std::to_string(x.pose_wait_ms),
       "--pose-noise",   ExactText(x.pose_noise),
       "--heading-noise", ExactText(x.heading_noise),
       "--actuation-noise", ExactText(x.actuation_noise),
       "--noise-seed",   std::to_string(x.noise_seed)};
-  AppendIfSet(a, "--model", x.model);
+  Append(a, ToArgs(x.world, kAgent));
   AppendIfSet(a, "--arena", x.arena);
   AppendIfSet(a, "--events", x.events);
   AppendLogLevel(a, x.log_level);
@@ -248,7 +218,7 @@ std::vector<std::string> ToArgs(const UavAgentCommandLine& x) {
 
 bool BaseStationCommandLine::operator==(const BaseStationCommandLine& o) const {
   const auto fields = [](const BaseStationCommandLine& x) {
-    return std::tie(x.station_x, x.station_y, x.capacity, x.stock, x.idle_timeout_ms,
+    return std::tie(x.world, x.capacity, x.stock, x.idle_timeout_ms,
                     x.events, x.log_level);
   };
   return fields(*this) == fields(o) && dds::SameDdsOptions(dds, o.dds);
@@ -256,10 +226,9 @@ bool BaseStationCommandLine::operator==(const BaseStationCommandLine& o) const {
 
 void AddOptions(po::options_description& desc, BaseStationCommandLine& o) {
   const BaseStationCommandLine d;
+  AddWorldOptions(desc, o.world, kStation);
   // clang-format off
   desc.add_options()
-      ("station-x", po::value(&o.station_x)->default_value(d.station_x), "station x (agent frame)")
-      ("station-y", po::value(&o.station_y)->default_value(d.station_y), "station y (agent frame)")
       ("capacity", po::value(&o.capacity)->default_value(d.capacity), "retardant units per refill")
       ("stock", po::value(&o.stock)->default_value(d.stock), "refills it can grant (-1 = unlimited)")
       ("idle-timeout", po::value(&o.idle_timeout_ms)->default_value(d.idle_timeout_ms),
@@ -273,11 +242,9 @@ void AddOptions(po::options_description& desc, BaseStationCommandLine& o) {
 }
 
 std::vector<std::string> ToArgs(const BaseStationCommandLine& x) {
-  std::vector<std::string> a = {"--station-x",    std::to_string(x.station_x),
-                                "--station-y",    std::to_string(x.station_y),
-                                "--capacity",     std::to_string(x.capacity),
-                                "--stock",        std::to_string(x.stock),
-                                "--idle-timeout", std::to_string(x.idle_timeout_ms)};
+  std::vector<std::string> a = ToArgs(x.world, kStation);
+  Append(a, {"--capacity", std::to_string(x.capacity), "--stock", std::to_string(x.stock),
+             "--idle-timeout", std::to_string(x.idle_timeout_ms)});
   AppendIfSet(a, "--events", x.events);
   AppendLogLevel(a, x.log_level);
   Append(a, dds::DdsArgs(x.dds));

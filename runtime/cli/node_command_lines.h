@@ -45,13 +45,9 @@ struct FireServerCommandLine {
 // uav_agent: one UAV.
 struct UavAgentCommandLine {
   int id = -1;  // required on the command line
-  int agents = 10;
-  std::string policy = "heuristic";  // heuristic | madqn
-  std::string model;                 // "" = the shipped model
-  int capacity = 0;                  // retardant capacity d (0 = unlimited)
-  int u_limit = core::kDefaultULimit;
-  std::string refill = "station";  // station | never | legacy
-  std::string bounds = "none";     // none | rim | forest (the world's --bounds)
+  // The world as the agent needs it: the table's kAgent rows (agents, forest, policy, model,
+  // capacity, refill, u-limit, station, bounds); the other fields keep their defaults.
+  CommonOptions world;
   std::string radio = "fused";     // fused | relay | direct
   int beacon_wait_ms = 500;
   int peer_timeout_ms = 2000;
@@ -64,9 +60,6 @@ struct UavAgentCommandLine {
   bool verbose = false;
   std::string vehicle = "lattice";  // lattice | unicycle
   std::string arena;                // arena file ("" = none)
-  int forest = 10;                  // the world's forest side N
-  int station_x = 5;                // agent frame
-  int station_y = 5;
   double time_scale = 1.0;  // simulated s per wall s (0 = unpaced)
   int pose_wait_ms = 20;
   double pose_noise = 0.0;       // m, standard deviation on x and y
@@ -82,8 +75,7 @@ struct UavAgentCommandLine {
 
 // base_station: the refill service.
 struct BaseStationCommandLine {
-  int station_x = 5;  // agent frame
-  int station_y = 5;
+  CommonOptions world;      // the table's kStation rows: where the station is (agent frame)
   int capacity = 10;        // retardant units per refill
   int stock = -1;           // refills it can grant (-1 = unlimited)
   int idle_timeout_ms = 0;  // 0 = never
@@ -94,10 +86,11 @@ struct BaseStationCommandLine {
   bool operator==(const BaseStationCommandLine& other) const;
 };
 
-// The world side of agent `id`'s command line, from the world options fire_server runs
-// (`world` after FinishWorldOptions): agents, policy, model, capacity, u_limit, refill, bounds,
-// forest and station. The rest keeps its defaults.
+// Agent `id`'s command line with the world fire_server runs (`world` after FinishWorldOptions);
+// the rest keeps its defaults.
 UavAgentCommandLine AgentCommandLine(const CommonOptions& world, int id);
+// The station's command line at the world's station; the rest keeps its defaults.
+BaseStationCommandLine StationCommandLine(const CommonOptions& world);
 
 // The node's whole option table (its main's), bound to `out`; defaults are the struct's.
 void AddOptions(po::options_description& desc, FireServerCommandLine& out);

@@ -16,82 +16,10 @@
 namespace firefleet::cli {
 
 void AddWorldOptions(po::options_description& desc, CommonOptions& o) {
-  core::WorldConfig& w = o.world;
-  // clang-format off
-  desc.add_options()
-      ("forest", po::value(&w.forest.height)->default_value(50), "forest side N (N x N lattice)")
-      ("fires", po::value(&w.fires)->default_value(4), "initial fire: centred F x F block")
-      ("agents", po::value(&w.agents)->default_value(10), "number of UAVs C")
-      ("policy", po::value(&o.policy)->default_value("heuristic"), "none | heuristic | madqn")
-      ("model", po::value(&o.model), "MADQN model file (default: the shipped model)")
-      ("capacity", po::value(&w.capacity)->default_value(0), "retardant capacity d (0 = unlimited)")
-      ("refill", po::value(&o.refill)->default_value("station"), "station | never | legacy")
-      ("p-spread", po::value(&w.forest.p_spread)->default_value(0.2763, "0.2763"),
-       "P(one burning neighbour ignites a healthy tree)")
-      ("beta", po::value(&w.forest.beta)->default_value(0.9048, "0.9048"),
-       "P(a burning tree keeps burning)")
-      ("delta-beta", po::value(&w.forest.delta_beta)->default_value(0.54289, "0.54289"),
-       "reduction of beta by retardant")
-      ("u-limit", po::value(&w.u_limit)->default_value(6), "agent steps per model update")
-      ("station-x", po::value(&o.station_x)->default_value(5), "base station x (agent frame)")
-      ("station-y", po::value(&o.station_y)->default_value(5), "base station y (agent frame)")
-      ("t-limit", po::value(&w.t_limit)->default_value(0),
-       "stop after this many model updates (0 = when no tree burns)")
-      ("starts", po::value(&o.starts)->default_value("reference"),
-       "agent starts: reference (SPEC, for 50 x 50) | uniform (on the forest) | FILE of 'x y' "
-       "lines (agent frame, one per agent)")
-      ("bounds", po::value(&o.bounds)->default_value("none"),
-       "where agents may go: none (anywhere, SPEC) | rim (the forest and its one-cell rim) | "
-       "forest (the forest cells); a move that would leave is replaced by the best allowed one")
-      ("seed", po::value(&o.seed)->default_value(0), "world seed S")
-      ("json", po::value(&o.json), "write the result as JSON to FILE ('-' = stdout)");
-  // clang-format on
+  AddWorldOptions(desc, o, kServer);
 }
 
-namespace {
-
-// The fields the world options set, in one place for operator==.
-auto CommandLineFields(const CommonOptions& o) {
-  const core::WorldConfig& w = o.world;
-  return std::tie(w.forest.height, w.fires, w.agents, o.policy, o.model, w.capacity, o.refill,
-                  w.forest.p_spread, w.forest.beta, w.forest.delta_beta, w.u_limit, o.station_x,
-                  o.station_y, w.t_limit, o.starts, o.bounds, o.seed, o.json);
-}
-
-}  // namespace
-
-bool operator==(const CommonOptions& a, const CommonOptions& b) {
-  return CommandLineFields(a) == CommandLineFields(b);
-}
-
-std::string ExactText(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::vector<std::string> ToArgs(const CommonOptions& o) {
-  const core::WorldConfig& w = o.world;
-  std::vector<std::string> a = {"--forest",     std::to_string(w.forest.height),
-                                "--fires",      std::to_string(w.fires),
-                                "--agents",     std::to_string(w.agents),
-                                "--policy",     o.policy,
-                                "--capacity",   std::to_string(w.capacity),
-                                "--refill",     o.refill,
-                                "--p-spread",   ExactText(w.forest.p_spread),
-                                "--beta",       ExactText(w.forest.beta),
-                                "--delta-beta", ExactText(w.forest.delta_beta),
-                                "--u-limit",    std::to_string(w.u_limit),
-                                "--station-x",  std::to_string(o.station_x),
-                                "--station-y",  std::to_string(o.station_y),
-                                "--t-limit",    std::to_string(w.t_limit),
-                                "--starts",     o.starts,
-                                "--bounds",     o.bounds,
-                                "--seed",       std::to_string(o.seed)};
-  if (!o.model.empty()) a.insert(a.end(), {"--model", o.model});
-  if (!o.json.empty()) a.insert(a.end(), {"--json", o.json});
-  return a;
-}
+std::vector<std::string> ToArgs(const CommonOptions& o) { return ToArgs(o, kServer); }
 
 const char* VersionText() { return "firefleet " FIREFLEET_VERSION; }
 
@@ -241,14 +169,13 @@ void ParseArgs(const std::vector<std::string>& args, const po::options_descripti
 
 void FinishWorldOptions(CommonOptions& o) {
   core::WorldConfig& w = o.world;
+  CheckChoices(o);
   FIREFLEET_THROW_UNLESS(w.forest.height > 0, "--forest must be positive, got ", w.forest.height);
   w.forest.width = w.forest.height;
   FIREFLEET_THROW_UNLESS(o.seed >= 0, "--seed must be >= 0, got ", o.seed);
   w.refill = core::ParseRefillMode(o.refill);
   w.bounds = core::ParseBounds(o.bounds);
   w.station = {o.station_x, o.station_y};
-  FIREFLEET_THROW_UNLESS(o.policy == "none" || o.policy == "heuristic" || o.policy == "madqn",
-                         "unknown --policy '", o.policy, "' (expected none, heuristic or madqn)");
   if (o.policy == "none") w.agents = 0;
   if (o.starts == "reference" || o.starts == "uniform") {
     w.start_mode = core::ParseStartMode(o.starts);
@@ -316,15 +243,17 @@ nlohmann::json ToJson(const core::EpisodeResult& r) {
 }
 
 nlohmann::json WorldToJson(const CommonOptions& o) {
-  const core::WorldConfig& w = o.world;
-  nlohmann::json j = {{"forest", w.forest.height}, {"fires", w.fires},
-          {"agents", w.agents},        {"policy", o.policy},
-          {"capacity", w.capacity},    {"refill", core::RefillModeName(w.refill)},
-          {"p_spread", w.forest.p_spread}, {"beta", w.forest.beta},
-          {"delta_beta", w.forest.delta_beta}, {"u_limit", w.u_limit},
-          {"station", {w.station.x, w.station.y}}, {"t_limit", w.t_limit},
-          {"starts", o.starts}, {"bounds", core::BoundsName(w.bounds)}, {"seed", o.seed}};
-  if (!o.model.empty()) j["model"] = o.model;
+  nlohmann::json j = nlohmann::json::object();
+  for (const WorldOption& row : WorldOptionTable()) {
+    if ((row.needed_by & kResult) == 0) continue;
+    if (row.optional && OptionText(row, o).empty()) continue;
+    if (row.pair_index < 0) {
+      j[row.key] = OptionJson(row, o);
+    } else {
+      if (!j.contains(row.key)) j[row.key] = {nullptr, nullptr};
+      j[row.key][row.pair_index] = OptionJson(row, o);
+    }
+  }
   return j;
 }
 

@@ -13,40 +13,22 @@
 
 #include "runtime/core/evaluator.h"
 #include "runtime/core/simulator.h"
+#include "runtime/cli/world_option_table.h"
 #include "runtime/core/world.h"
 
 namespace firefleet::cli {
 
 namespace po = boost::program_options;
 
-struct CommonOptions {
-  core::WorldConfig world;
-  std::string policy = "heuristic";  // none | heuristic | madqn
-  std::string model;                 // madqn model file; empty = shipped default
-  std::string refill = "station";
-  long long seed = 0;
-  std::string json;  // output file; "-" = stdout; empty = none
-  int station_x = 5;
-  int station_y = 5;
-  std::string starts = "reference";  // reference | uniform | FILE of "x y" lines
-  std::string bounds = "none";       // none | rim | forest (core::Bounds)
-};
-
-// Equal when every field the command line sets is equal (world.forest.height, not .width, which
-// FinishWorldOptions derives; nothing of `world` that no option sets).
-bool operator==(const CommonOptions& a, const CommonOptions& b);
-
-// Adds --forest --fires --agents --policy --model --capacity --refill --p-spread --beta
-// --delta-beta --u-limit --station-x --station-y --t-limit --starts --bounds --seed --json,
+// Adds every world option of fire_server and the in-process commands (the table's kServer
+// rows: --forest --fires --agents --policy --model --capacity --refill --p-spread --beta
+// --delta-beta --u-limit --station-x --station-y --t-limit --starts --bounds --seed --json),
 // bound to `out`.
 void AddWorldOptions(po::options_description& desc, CommonOptions& out);
 
 // The options of AddWorldOptions as argv words (every option written out, doubles exactly;
 // --model and --json only when set), so that parsing them gives back `o` (operator==).
 std::vector<std::string> ToArgs(const CommonOptions& o);
-
-// `v` as text that parses back to the same double ("%.17g"; std::to_string keeps 6 decimals).
-std::string ExactText(double v);
 
 // Parses argv into `vm` (unknown options are errors). Every command and node also gets:
 //   --help          prints `usage` and the option descriptions;
@@ -94,8 +76,8 @@ void ReserveStdoutForJson();
 void WriteJson(const nlohmann::json& j, const std::string& path);
 
 nlohmann::json ToJson(const core::EpisodeResult& r);
-// The world options as the `config` block of a JSON result; `--config RESULT.json` reads it back
-// (`model` only when --model was given).
+// The world options as the `config` block of a JSON result (the table's kResult rows, the
+// station as [x, y]); `--config RESULT.json` reads it back (`model` only when --model was given).
 nlohmann::json WorldToJson(const CommonOptions& o);
 
 // --quiet of the commands that show a Progress line, bound to `quiet`.

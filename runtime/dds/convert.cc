@@ -250,6 +250,7 @@ Reject CheckFireAlert(const msg::FireAlert& m) {
       std::abs(m.qy()) > kMaxCoordinate) {
     return Reject::kBadValue;
   }
+  if (m.world().size() > 512) return Reject::kBadValue;  // the IDL bound
   return Reject::kNone;
 }
 

@@ -3,6 +3,7 @@
 if(FIREFLEET_WITH_DDS)
   add_executable(cli_command_line_test
     command_line_test.cc
+    world_option_table_test.cc
   )
   target_link_libraries(cli_command_line_test PRIVATE firefleet_cli GTest::gtest_main)
   gtest_discover_tests(cli_command_line_test)

@@ -90,13 +90,13 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
   using X = UavAgentCommandLine;
   std::vector<FieldCase<X>> cases = {
       {"id", [](X& x) { x.id = 7; }},
-      {"agents", [](X& x) { x.agents = 50; }},
-      {"policy", [](X& x) { x.policy = "madqn"; }},
-      {"model", [](X& x) { x.model = "/tmp/m.ffm"; }},
-      {"capacity", [](X& x) { x.capacity = 10; }},
-      {"u_limit", [](X& x) { x.u_limit = 3; }},
-      {"refill", [](X& x) { x.refill = "never"; }},
-      {"bounds", [](X& x) { x.bounds = "forest"; }},
+      {"world.agents", [](X& x) { x.world.world.agents = 50; }},
+      {"world.policy", [](X& x) { x.world.policy = "madqn"; }},
+      {"world.model", [](X& x) { x.world.model = "/tmp/m.ffm"; }},
+      {"world.capacity", [](X& x) { x.world.world.capacity = 10; }},
+      {"world.u_limit", [](X& x) { x.world.world.u_limit = 3; }},
+      {"world.refill", [](X& x) { x.world.refill = "never"; }},
+      {"world.bounds", [](X& x) { x.world.bounds = "forest"; }},
       {"radio", [](X& x) { x.radio = "direct"; }},
       {"beacon_wait_ms", [](X& x) { x.beacon_wait_ms = 40; }},
       {"peer_timeout_ms", [](X& x) { x.peer_timeout_ms = 12000; }},
@@ -109,9 +109,9 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"verbose", [](X& x) { x.verbose = true; }},
       {"vehicle", [](X& x) { x.vehicle = "unicycle"; }},
       {"arena", [](X& x) { x.arena = "/tmp/arena.ini"; }},
-      {"forest", [](X& x) { x.forest = 20; }},
-      {"station_x", [](X& x) { x.station_x = 1; }},
-      {"station_y", [](X& x) { x.station_y = 8; }},
+      {"world.forest", [](X& x) { x.world.world.forest.height = 20; }},
+      {"world.station_x", [](X& x) { x.world.station_x = 1; }},
+      {"world.station_y", [](X& x) { x.world.station_y = 8; }},
       {"time_scale", [](X& x) { x.time_scale = 0.1; }},
       {"pose_wait_ms", [](X& x) { x.pose_wait_ms = 5; }},
       {"pose_noise", [](X& x) { x.pose_noise = 0.003; }},
@@ -128,8 +128,8 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
 std::vector<FieldCase<BaseStationCommandLine>> BaseStationCases() {
   using X = BaseStationCommandLine;
   std::vector<FieldCase<X>> cases = {
-      {"station_x", [](X& x) { x.station_x = 0; }},
-      {"station_y", [](X& x) { x.station_y = 19; }},
+      {"world.station_x", [](X& x) { x.world.station_x = 0; }},
+      {"world.station_y", [](X& x) { x.world.station_y = 19; }},
       {"capacity", [](X& x) { x.capacity = 1; }},
       {"stock", [](X& x) { x.stock = 3; }},
       {"idle_timeout_ms", [](X& x) { x.idle_timeout_ms = 500; }},
@@ -273,18 +273,22 @@ TEST(NodeCommandLines, AnAgentGetsTheWorldSideOfTheWorldOptions) {
              "madqn", "--model", "/tmp/m.ffm"},
             desc);
   FinishWorldOptions(o);
-  const UavAgentCommandLine a = AgentCommandLine(o, 3);
+  const UavAgentCommandLine a = Parse<UavAgentCommandLine>(ToArgs(AgentCommandLine(o, 3)));
   EXPECT_EQ(a.id, 3);
-  EXPECT_EQ(a.agents, 4);
-  EXPECT_EQ(a.forest, 10);
-  EXPECT_EQ(a.u_limit, 2);
-  EXPECT_EQ(a.capacity, 3);
-  EXPECT_EQ(a.refill, "legacy");
-  EXPECT_EQ(a.bounds, "rim");
-  EXPECT_EQ(a.station_x, 2);
-  EXPECT_EQ(a.station_y, 3);
-  EXPECT_EQ(a.policy, "madqn");
-  EXPECT_EQ(a.model, "/tmp/m.ffm");
+  EXPECT_EQ(a.world.world.agents, 4);
+  EXPECT_EQ(a.world.world.forest.height, 10);
+  EXPECT_EQ(a.world.world.u_limit, 2);
+  EXPECT_EQ(a.world.world.capacity, 3);
+  EXPECT_EQ(a.world.refill, "legacy");
+  EXPECT_EQ(a.world.bounds, "rim");
+  EXPECT_EQ(a.world.station_x, 2);
+  EXPECT_EQ(a.world.station_y, 3);
+  EXPECT_EQ(a.world.policy, "madqn");
+  EXPECT_EQ(a.world.model, "/tmp/m.ffm");
+  // And what the agent checks against fire_server's alert is the same.
+  CommonOptions agent_world = a.world;
+  FinishWorldOptions(agent_world);
+  EXPECT_EQ(MatchText(agent_world), MatchText(o));
   EXPECT_EQ(o.world.bounds, core::Bounds::kRim);
 }
 

@@ -90,6 +90,13 @@ foreach(name ${dds_multiprocess_tests})
   set_tests_properties(DdsRuntime.${name} PROPERTIES TIMEOUT 240 LABELS dds)
 endforeach()
 
+# An agent with another world than fire_server's stops with one error naming the option.
+add_test(NAME DdsRuntime.AnAgentOfAnotherWorldStopsWithOneError
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/in_netns.sh ${CMAKE_CURRENT_SOURCE_DIR}/world_mismatch.sh
+          $<TARGET_FILE_DIR:uav_agent> 195)
+set_tests_properties(DdsRuntime.AnAgentOfAnotherWorldStopsWithOneError
+  PROPERTIES TIMEOUT 120 LABELS dds)
+
 # DDS Security: secure launch, intruders, an agent identity speaking for another, wire capture.
 add_executable(dds_security_test
   security_test.cc

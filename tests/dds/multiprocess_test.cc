@@ -65,17 +65,24 @@ struct Timeouts {
   int join_timeout = 30000;
 };
 
+// The world options of InProcess(w).
+cli::CommonOptions WorldOptions(const World& w) {
+  cli::CommonOptions o;
+  o.world.forest.height = 20;
+  o.world.fires = 2;
+  o.world.agents = w.agents;
+  o.world.capacity = w.capacity;
+  o.bounds = w.bounds;
+  o.seed = w.seed;
+  return o;
+}
+
 // `events`: a directory for the node's <node>.events.jsonl ("" = none).
 std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& t,
                                     const std::string& json, const std::string& events = "") {
   cli::FireServerCommandLine s;
   if (!events.empty()) s.events = events + "/fire_server.events.jsonl";
-  s.world.world.forest.height = 20;
-  s.world.world.fires = 2;
-  s.world.world.agents = w.agents;
-  s.world.world.capacity = w.capacity;
-  s.world.bounds = w.bounds;
-  s.world.seed = w.seed;
+  s.world = WorldOptions(w);
   s.world.json = json;
   s.dds.domain_id = domain;
   s.command_timeout_ms = t.command_timeout;
@@ -89,13 +96,8 @@ std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& 
 
 std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Timeouts& t,
                                    const std::string& events = "") {
-  cli::UavAgentCommandLine a;
+  cli::UavAgentCommandLine a = cli::AgentCommandLine(WorldOptions(w), id);
   if (!events.empty()) a.events = events + "/uav_agent_" + std::to_string(id) + ".events.jsonl";
-  a.id = id;
-  a.agents = w.agents;
-  a.capacity = w.capacity;
-  a.forest = 20;
-  a.bounds = w.bounds;
   a.dds.domain_id = domain;
   a.beacon_wait_ms = t.beacon_wait;
   a.peer_timeout_ms = t.peer_timeout;

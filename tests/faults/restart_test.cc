@@ -40,14 +40,21 @@ core::EpisodeResult Uninterrupted() {
   return core::RunEpisode(c, kSeed, &policy);
 }
 
+// The world of Uninterrupted() as the processes run it.
+cli::CommonOptions TestWorld() {
+  cli::CommonOptions w;
+  w.world.forest.height = 20;
+  w.world.fires = 2;
+  w.world.agents = kAgents;
+  w.seed = kSeed;
+  return w;
+}
+
 // `tau_period_ms` > 0: paced, with short beacon waits (agents 40 ms, relay 30 ms).
 std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::string& json,
                                     int tau_period_ms = 0) {
   cli::FireServerCommandLine s;
-  s.world.world.forest.height = 20;
-  s.world.world.fires = 2;
-  s.world.world.agents = kAgents;
-  s.world.seed = kSeed;
+  s.world = TestWorld();
   s.world.json = json;
   s.dds.domain_id = kDomain;
   s.command_timeout_ms = 4000;
@@ -63,9 +70,7 @@ std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::st
 std::vector<std::unique_ptr<Process>> StartAgents(const std::string& dir, int tau_period_ms = 0) {
   std::vector<std::unique_ptr<Process>> agents;
   for (int k = 0; k < kAgents; ++k) {
-    cli::UavAgentCommandLine a;
-    a.id = k;
-    a.agents = kAgents;
+    cli::UavAgentCommandLine a = cli::AgentCommandLine(TestWorld(), k);
     a.dds.domain_id = kDomain;
     a.beacon_wait_ms = tau_period_ms > 0 ? 40 : 1000;
     a.peer_timeout_ms = 10000;

@@ -140,7 +140,7 @@ TEST_F(InstalledFleet, HandStartedNodesReproduceSimFromInstalledFilesOnly) {
   cli::FinishWorldOptions(options);
   const tools::CellCommandLines lines =
       tools::MakeCellCommandLines(options, {.seed = 5, .domain = 231, .json = dir + "/server.json"});
-  ASSERT_TRUE(lines.agents.at(0).model.empty()) << "the agents must fly the installed default";
+  ASSERT_TRUE(lines.agents.at(0).world.model.empty()) << "the agents must fly the installed default";
   ASSERT_TRUE(lines.server.dds.profile_file.empty());
 
   const std::string bin = Root() + "/usr/bin";

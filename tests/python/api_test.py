@@ -211,3 +211,27 @@ def test_bad_seeds_raise_value_error(seed):
 def test_unknown_agent_space_raises_value_error():
     with pytest.raises(ValueError, match="unknown agent"):
         firefleet.ParallelEnv(agents=2).action_space("uav_2")
+
+
+def test_defaults_are_the_command_lines_own():
+    """DEFAULTS come from the C++ world-option table, so they are what `firefleet sim
+    --dump-config` prints for every shared key; the environment-only keys are the rest."""
+    import os
+    import subprocess
+    from conftest import BIN
+    out = subprocess.run([os.path.join(BIN, "firefleet"), "sim", "--dump-config"], check=True,
+                         capture_output=True, text=True).stdout
+    dumped = dict(line.split(" = ", 1) for line in out.splitlines() if " = " in line)
+    table = {row["name"] for row in firefleet._options.WORLD_OPTIONS}
+    assert table == set(firefleet.DEFAULTS) - {"t_max", "camera", "features", "approach",
+                                               "interval_memory"}
+    for name in table:
+        value = firefleet.DEFAULTS[name]
+        if name == "station":
+            assert (int(dumped["station-x"]), int(dumped["station-y"])) == value
+            continue
+        text = dumped[name.replace("_", "-")]
+        assert type(value)(text) == value, (name, text, value)
+    # The table's choices are the ones the environment checks.
+    with pytest.raises(ValueError, match="bounds must be one of none, rim, forest"):
+        firefleet.ParallelEnv(bounds="moat")

@@ -70,21 +70,21 @@ TEST(CampaignCommandLines, AgentsGetTheWorldTheyNeed) {
     const cli::UavAgentCommandLine a =
         cli::Parse<cli::UavAgentCommandLine>(cli::ToArgs(lines.agents[k]));
     EXPECT_EQ(a.id, k);
-    EXPECT_EQ(a.agents, 5);
-    EXPECT_EQ(a.capacity, 4);
-    EXPECT_EQ(a.u_limit, 3);
-    EXPECT_EQ(a.refill, "legacy");
-    EXPECT_EQ(a.bounds, "rim");
-    EXPECT_EQ(a.forest, 20);
-    EXPECT_EQ(a.station_x, 2);
-    EXPECT_EQ(a.station_y, 7);
-    EXPECT_EQ(a.policy, "heuristic");
+    EXPECT_EQ(a.world.world.agents, 5);
+    EXPECT_EQ(a.world.world.capacity, 4);
+    EXPECT_EQ(a.world.world.u_limit, 3);
+    EXPECT_EQ(a.world.refill, "legacy");
+    EXPECT_EQ(a.world.bounds, "rim");
+    EXPECT_EQ(a.world.world.forest.height, 20);
+    EXPECT_EQ(a.world.station_x, 2);
+    EXPECT_EQ(a.world.station_y, 7);
+    EXPECT_EQ(a.world.policy, "heuristic");
     EXPECT_EQ(a.dds.domain_id, 77);
   }
   const cli::BaseStationCommandLine s =
       cli::Parse<cli::BaseStationCommandLine>(cli::ToArgs(lines.station));
-  EXPECT_EQ(s.station_x, 2);
-  EXPECT_EQ(s.station_y, 7);
+  EXPECT_EQ(s.world.station_x, 2);
+  EXPECT_EQ(s.world.station_y, 7);
   EXPECT_EQ(s.capacity, 4);
   EXPECT_EQ(s.dds.domain_id, 77);
 }
@@ -94,7 +94,7 @@ TEST(CampaignCommandLines, TheCellsCapacityReachesEveryProcessAndTheReference) {
   const CellCommandLines lines = MakeCellCommandLines(world, {.seed = 1, .capacity = 10});
   EXPECT_EQ(CellWorld(world, 10).capacity, 10);
   EXPECT_EQ(AsFireServerSeesIt(lines.server).world.world.capacity, 10);
-  for (const cli::UavAgentCommandLine& a : lines.agents) EXPECT_EQ(a.capacity, 10);
+  for (const cli::UavAgentCommandLine& a : lines.agents) EXPECT_EQ(a.world.world.capacity, 10);
   EXPECT_EQ(lines.station.capacity, 10);
 }
 

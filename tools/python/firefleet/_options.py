@@ -1,37 +1,44 @@
 """World and environment options: names, defaults and type checks.
 
-The names are the CLI's world options with underscores (``--p-spread`` is ``p_spread``); value
-ranges are checked by the C++ core (``WorldConfig::Validate``), so a bad value gives the same
-message as the command line. Every bad option raises ValueError.
+The world options come from the C++ table every command and node is built from
+(runtime/cli/world_option_table.h, through ``_core.world_options()``): their names are the CLI's
+with underscores (``--p-spread`` is ``p_spread``, ``--station-x``/``-y`` are ``station``), their
+defaults, types and choices are the table's. Four keys only an environment has follow them.
+Value ranges are checked by the C++ core (``WorldConfig::Validate``), so a bad value gives the
+same message as the command line. Every bad option raises ValueError.
 """
 
 import numbers
 
-#: Every option an environment takes, with its default (the CLI's defaults, SPEC §1-2).
-DEFAULTS = {
-    "agents": 10,  # number of UAVs C
-    "forest": 50,  # forest side N (N x N lattice)
-    "fires": 4,  # centred F x F initial block, or a list of (row, col) burning cells
-    "capacity": 0,  # retardant capacity d; 0 = unlimited
-    "refill": "station",  # station | never | legacy (SPEC §2)
-    "p_spread": 0.2763,  # P(one burning neighbour ignites a healthy tree)
-    "beta": 0.9048,  # P(a burning tree keeps burning)
-    "delta_beta": 0.54289,  # reduction of beta by retardant
-    "u_limit": 6,  # agent steps per model update
-    "station": (5, 5),  # base station cell (x, y), agent frame
-    "t_limit": 0,  # end (truncate) after this many model updates; 0 = when no tree burns
+from . import _core
+
+#: The rows of the C++ world-option table that an environment takes (name, type, default, unit,
+#: help, choices), in the table's order.
+WORLD_OPTIONS = tuple(_core.world_options())
+
+#: Options only an environment has (not world options of the command line).
+_ENV_ONLY = {
     "t_max": 100000,  # hard cap on model updates (truncates), as the core's
-    "starts": "reference",  # reference | uniform | a list of (x, y) start cells, one per agent
-    "bounds": "none",  # none | rim | forest: where agents may go (the CLI's --bounds)
     "camera": (3, 3),  # camera image h x w (odd)
     "features": "paper",  # observation layout: paper | extended | extended-tank
     "approach": "rule",  # agents with c = false: rule (SPEC's approach rule) | actions (yours)
     "interval_memory": False,  # keep the beacon memory the shipped MADQN's action rule reads
 }
 
+
+def _default(row):
+    return tuple(row["default"]) if row["type"] == "pair" else row["default"]
+
+
+#: Every option an environment takes, with its default (the CLI's defaults, SPEC §1-2).
+#: ``fires`` may also be a list of (row, col) burning cells and ``starts`` a list of (x, y)
+#: start cells, one per agent.
+DEFAULTS = {**{row["name"]: _default(row) for row in WORLD_OPTIONS}, **_ENV_ONLY}
+
+_TYPES = {row["name"]: row["type"] for row in WORLD_OPTIONS}
+
 _CHOICES = {
-    "refill": ("station", "never", "legacy"),
-    "bounds": ("none", "rim", "forest"),
+    **{row["name"]: tuple(row["choices"]) for row in WORLD_OPTIONS if row["choices"]},
     "features": ("paper", "extended", "extended-tank"),
     "approach": ("rule", "actions"),
 }
@@ -79,10 +86,6 @@ def _check_one(name, v):
             raise ValueError(
                 f"option {name} must be one of {', '.join(_CHOICES[name])}, got {v!r}")
         return v
-    if name in ("p_spread", "beta", "delta_beta"):
-        return _real(name, v)
-    if name in ("station", "camera"):
-        return _pair(name, v, "(x, y)" if name == "station" else "(h, w)")
     if name == "fires":
         return _int(name, v) if _is_int(v) else _pairs(name, v, "(row, col) cells")
     if name == "starts":
@@ -92,9 +95,20 @@ def _check_one(name, v):
                     f"option starts must be reference, uniform or a list of (x, y), got {v!r}")
             return v
         return _pairs(name, v, "(x, y) start cells")
+    if name == "camera":
+        return _pair(name, v, "(h, w)")
     if name == "interval_memory":
         if not isinstance(v, bool):
             raise ValueError(f"option interval_memory must be True or False, got {v!r}")
+        return v
+    kind = _TYPES.get(name, "int")
+    if kind == "pair":
+        return _pair(name, v, "(x, y)")
+    if kind == "real":
+        return _real(name, v)
+    if kind == "text":
+        if not isinstance(v, str):
+            raise ValueError(f"option {name} must be a string, got {v!r}")
         return v
     return _int(name, v)
 
@@ -104,8 +118,6 @@ def make_options(base=None, **changes):
 
     Raises ValueError naming the first unknown option, wrong type or (from the core) bad value.
     """
-    from . import _core
-
     out = dict(DEFAULTS if base is None else base)
     for name, v in changes.items():
         if name not in DEFAULTS:

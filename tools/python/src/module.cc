@@ -29,50 +29,103 @@ namespace {
 template <typename T>
 using Array = py::array_t<T, py::array::c_style>;
 
+// The table's Python rows (cli::kPython) as firefleet/_options.py reads them: name (the key),
+// type (int, real or text), default, unit, help and choices; a pair of rows sharing a key
+// (station) is one entry of type "pair".
+py::list WorldOptionRows() {
+  const cli::CommonOptions defaults;
+  py::list rows;
+  py::dict pairs;  // key -> the entry of a pair, filled by its second row
+  for (const cli::WorldOption& row : cli::WorldOptionTable()) {
+    if ((row.needed_by & cli::kPython) == 0) continue;
+    const std::string type = std::visit(
+        [](auto field) -> std::string {
+          using T = std::decay_t<decltype(field(std::declval<cli::CommonOptions&>()))>;
+          if constexpr (std::is_same_v<T, std::string>) return "text";
+          if constexpr (std::is_same_v<T, double>) return "real";
+          return "int";
+        },
+        row.field);
+    const py::object value = py::module_::import("json").attr("loads")(
+        cli::OptionJson(row, defaults).dump());
+    if (row.pair_index >= 0) {
+      if (!pairs.contains(row.key)) {
+        py::dict entry;
+        entry["name"] = row.key;
+        entry["type"] = "pair";
+        entry["default"] = py::list();
+        entry["unit"] = row.unit;
+        entry["help"] = std::string(row.help) + " (and the next)";
+        entry["choices"] = py::list();
+        pairs[row.key] = entry;
+        rows.append(entry);
+      }
+      pairs[row.key]["default"].cast<py::list>().append(value);
+      continue;
+    }
+    py::dict entry;
+    entry["name"] = row.key;
+    entry["type"] = type;
+    entry["default"] = value;
+    entry["unit"] = row.unit;
+    entry["help"] = row.help;
+    entry["choices"] = row.choices;
+    rows.append(entry);
+  }
+  return rows;
+}
+
 // Reads the options dict that firefleet/_options.py has checked (names and types) into
-// EnvOptions; ranges are checked by EnvOptions::Validate.
+// EnvOptions: the table's Python rows through cli::CommonOptions and FinishWorldOptions (the
+// command line's checks and messages), then the forms only Python has (fires and starts as
+// lists of cells) and the environment's own keys. Ranges are checked by EnvOptions::Validate.
 EnvOptions OptionsFromDict(const py::dict& d) {
-  EnvOptions o;
-  core::WorldConfig& w = o.world;
-  w.agents = d["agents"].cast<int>();
-  w.forest.height = w.forest.width = d["forest"].cast<int>();
-  const py::object fires = d["fires"];
-  if (py::isinstance<py::int_>(fires)) {
-    w.fires = fires.cast<int>();
-  } else {
-    for (const auto& cell : fires.cast<std::vector<std::pair<int, int>>>()) {
-      w.initial_fire.push_back({cell.first, cell.second});
+  cli::CommonOptions c;
+  py::object fire_cells = py::none();
+  py::object start_cells = py::none();
+  for (const cli::WorldOption& row : cli::WorldOptionTable()) {
+    if ((row.needed_by & cli::kPython) == 0) continue;
+    py::object v = d[row.key];
+    if (row.pair_index >= 0) v = v.cast<py::tuple>()[row.pair_index];
+    if (std::string(row.key) == "fires" && !py::isinstance<py::int_>(v)) {
+      fire_cells = v;
+      continue;
     }
-    FIREFLEET_THROW_UNLESS(!w.initial_fire.empty(), "fires: the list of burning cells is empty");
-    for (const core::Cell& c : w.initial_fire) {
-      FIREFLEET_THROW_UNLESS(
-          c.row >= 0 && c.row < w.forest.height && c.col >= 0 && c.col < w.forest.width,
-          "fires: cell (", c.row, ", ", c.col, ") is outside the ", w.forest.height, " x ",
-          w.forest.width, " forest");
+    if (std::string(row.key) == "starts" && !py::isinstance<py::str>(v)) {
+      start_cells = v;
+      continue;
+    }
+    const std::string text = py::isinstance<py::str>(v)
+                                 ? v.cast<std::string>()
+                                 : py::str(py::module_::import("json").attr("dumps")(v))
+                                       .cast<std::string>();
+    cli::SetOptionText(row, c, text);
+  }
+  core::WorldConfig& cw = c.world;
+  if (!fire_cells.is_none()) {
+    for (const auto& cell : fire_cells.cast<std::vector<std::pair<int, int>>>()) {
+      cw.initial_fire.push_back({cell.first, cell.second});
+    }
+    FIREFLEET_THROW_UNLESS(!cw.initial_fire.empty(), "fires: the list of burning cells is empty");
+    for (const core::Cell& cell : cw.initial_fire) {
+      FIREFLEET_THROW_UNLESS(cell.row >= 0 && cell.row < cw.forest.height && cell.col >= 0 &&
+                                 cell.col < cw.forest.height,
+                             "fires: cell (", cell.row, ", ", cell.col, ") is outside the ",
+                             cw.forest.height, " x ", cw.forest.height, " forest");
     }
   }
-  w.capacity = d["capacity"].cast<int>();
-  w.refill = core::ParseRefillMode(d["refill"].cast<std::string>());
-  w.forest.p_spread = d["p_spread"].cast<double>();
-  w.forest.beta = d["beta"].cast<double>();
-  w.forest.delta_beta = d["delta_beta"].cast<double>();
-  w.u_limit = d["u_limit"].cast<int>();
-  const auto station = d["station"].cast<std::pair<int, int>>();
-  w.station = {station.first, station.second};
-  w.t_limit = d["t_limit"].cast<int>();
-  w.t_max = d["t_max"].cast<int>();
-  const py::object starts = d["starts"];
-  if (py::isinstance<py::str>(starts)) {
-    w.start_mode = core::ParseStartMode(starts.cast<std::string>());
-  } else {
-    for (const auto& p : starts.cast<std::vector<std::pair<int, int>>>()) {
-      w.starts.push_back({p.first, p.second});
+  if (!start_cells.is_none()) {
+    for (const auto& p : start_cells.cast<std::vector<std::pair<int, int>>>()) {
+      cw.starts.push_back({p.first, p.second});
     }
   }
-  w.bounds = core::ParseBounds(d["bounds"].cast<std::string>());
+  cw.t_max = d["t_max"].cast<int>();
   const auto camera = d["camera"].cast<std::pair<int, int>>();
-  w.camera_h = camera.first;
-  w.camera_w = camera.second;
+  cw.camera_h = camera.first;
+  cw.camera_w = camera.second;
+  cli::FinishWorldOptions(c);
+  EnvOptions o;
+  o.world = c.world;
   o.layout = learning::ParseFeatureLayout(d["features"].cast<std::string>());
   const auto approach = d["approach"].cast<std::string>();
   if (approach == "rule") {
@@ -387,6 +440,9 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("policy"), py::arg("agents"), py::arg("seed"), py::arg("forest"), py::arg("fires"),
       "The header title `firefleet render --policy P --seed S` draws for these settings.");
+  m.def("world_options", &WorldOptionRows,
+        "The world options of the C++ table (runtime/cli/world_option_table.h) that an "
+        "environment takes: a list of dicts with name, type, default, unit, help and choices.");
   m.def(
       "check_options", [](const py::dict& d) { OptionsFromDict(d); },
       "Raises ValueError when the checked options dict describes no valid world.");

@@ -37,7 +37,9 @@ json ToJson(const msg::EpisodeResult& m) {
 json ToJson(const msg::CameraImage& m) {
   return {FIELD(agent_id), FIELD(episode), FIELD(tau), FIELD(x), FIELD(y), FIELD(h), FIELD(w), FIELD(pixels)};
 }
-json ToJson(const msg::FireAlert& m) { return {FIELD(episode), FIELD(qx), FIELD(qy)}; }
+json ToJson(const msg::FireAlert& m) {
+  return {FIELD(episode), FIELD(qx), FIELD(qy), FIELD(world)};
+}
 json ToJson(const msg::Beacon& m) {
   return {FIELD(agent_id), FIELD(episode), FIELD(tau), FIELD(x), FIELD(y)};
 }
