@@ -10,6 +10,7 @@ target_link_libraries(firefleet_fire_server_parts PUBLIC firefleet_core fireflee
 
 add_library(firefleet_fire_server
   fire_server.cc
+  node.cc
 )
 target_link_libraries(firefleet_fire_server
   PUBLIC firefleet_fire_server_parts firefleet_core firefleet_robots firefleet_dds firefleet_cli

@@ -1,6 +1,7 @@
 // firefleet table2: every cell of the paper's Table II (SPEC §4), evaluated here and printed
 // beside the published numbers. Limited-capacity cells run with `refill: legacy`, as the paper's
 // were made, and again with `refill: station` (no published number) as extra rows.
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -65,22 +66,25 @@ int RunTable2(int argc, char** argv) {
   std::string policy = "heuristic";
   std::string model;
   std::string json;
-  std::string bounds = "none";
+  CommonOptions world;  // the world options the cells do not set (u-limit, bounds, ...)
   bool skip_station = false;
   bool quiet = false;
   po::options_description desc("table2 options");
   // clang-format off
   desc.add_options()
       ("episodes,n", po::value(&episodes)->default_value(1000), "episodes per cell")
-      ("policy", po::value(&policy)->default_value("heuristic"), "heuristic | madqn | both")
+      ("policy", po::value(&policy)->default_value("heuristic"),
+       "the policies, comma-separated (heuristic,madqn,central; both = heuristic,madqn)")
       ("model", po::value(&model), "MADQN model file (default: the shipped model)")
       ("seed", po::value(&seed)->default_value(0), "first seed of every cell")
       ("threads", po::value(&threads)->default_value(0), "worker threads (0 = one per core)")
       ("no-station-rows", po::bool_switch(&skip_station), "skip the extra refill: station rows")
-      ("bounds", po::value(&bounds)->default_value("none"),
-       "where agents may go: none (SPEC, the paper's cells) | rim | forest (world --bounds)")
       ("json", po::value(&json), "write the cells as JSON to FILE ('-' = stdout)");
   // clang-format on
+  // Every other world option applies to every cell (the paper's: the defaults).
+  AddWorldOptions(desc, world, kServer,
+                  {"agents", "fires", "capacity", "refill", "p-spread", "beta", "policy", "model",
+                   "seed", "json"});
   AddQuietOption(desc, quiet);
   po::variables_map vm;
   if (!ParseCommandLine(argc, argv, desc,
@@ -92,12 +96,19 @@ int RunTable2(int argc, char** argv) {
   }
   FIREFLEET_THROW_UNLESS(episodes >= 1, "--episodes must be >= 1, got ", episodes);
   FIREFLEET_THROW_UNLESS(seed >= 0, "--seed must be >= 0, got ", seed);
-  const core::Bounds frame = core::ParseBounds(bounds);
-  FIREFLEET_THROW_UNLESS(policy == "heuristic" || policy == "madqn" || policy == "both",
-                         "unknown --policy '", policy, "' (expected heuristic, madqn or both)");
+  FinishWorldOptions(world);
+  const core::Bounds frame = world.world.bounds;
   std::vector<std::string> policies;
-  if (policy == "heuristic" || policy == "both") policies.push_back("heuristic");
-  if (policy == "madqn" || policy == "both") policies.push_back("madqn");
+  for (std::size_t begin = 0; begin <= policy.size();) {
+    const std::size_t end = std::min(policy.find(',', begin), policy.size());
+    const std::string name = policy.substr(begin, end - begin);
+    if (name == "both") {
+      policies.insert(policies.end(), {"heuristic", "madqn"});
+    } else {
+      policies.push_back(name);
+    }
+    begin = end + 1;
+  }
   std::vector<core::PolicyFactory> factories;
   for (const std::string& p : policies) factories.push_back(core::MakePolicyFactory(p, model));
 
@@ -124,21 +135,21 @@ int RunTable2(int argc, char** argv) {
   const double start = NowSeconds();
   for (const Row& row : rows) {
     const PaperCell& c = *row.paper;
-    core::WorldConfig w;
+    core::WorldConfig w = world.world;
     w.forest.p_spread = c.p_spread;
     w.forest.beta = c.beta;
     w.fires = c.fires;
     w.agents = c.agents;
     w.capacity = c.capacity;
     w.refill = row.refill;
-    w.bounds = frame;
     for (size_t p = 0; p < policies.size(); ++p) {
       const core::EvalSummary s = core::Evaluate(
           w, factories[p], static_cast<std::uint64_t>(seed), episodes, threads,
           [&](int done, int) { progress.Update(finished + done); });
       finished += episodes;
       std::optional<Triple> paper;
-      if (row.has_paper) paper = policies[p] == "heuristic" ? c.heuristic : c.madqn;
+      if (row.has_paper && policies[p] == "heuristic") paper = c.heuristic;
+      if (row.has_paper && policies[p] == "madqn") paper = c.madqn;
       char ours[64];
       std::snprintf(ours, sizeof(ours), "%5.1f /%5.1f /%5.1f", 100 * s.loss, 100 * s.limited,
                     100 * s.win);
@@ -173,7 +184,7 @@ int RunTable2(int argc, char** argv) {
   }
   progress.Finish();
   WriteJson({{"episodes", episodes}, {"seed", seed}, {"bounds", core::BoundsName(frame)},
-             {"wall_s", NowSeconds() - start}, {"cells", cells}},
+             {"config", WorldToJson(world)}, {"wall_s", NowSeconds() - start}, {"cells", cells}},
             json);
   return 0;
 }

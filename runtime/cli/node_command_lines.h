@@ -114,6 +114,18 @@ CommandLine Parse(const std::vector<std::string>& args) {
   return x;
 }
 
+// A node main's parse: `argv` against the node's table (AddOptions) into `x`, with --help
+// (`usage`, then "NAME options"), --version, --config and --dump-config (ParseCommandLine).
+// Returns false when the caller exits 0 (one of those was handled).
+template <typename CommandLine>
+bool ParseNode(int argc, char** argv, const std::string& name, const std::string& usage,
+               CommandLine& x) {
+  po::options_description desc(name + " options");
+  AddOptions(desc, x);
+  po::variables_map vm;
+  return ParseCommandLine(argc, argv, desc, usage, vm);
+}
+
 // `binary` followed by ToArgs(x): a whole argv for process::ChildProcess.
 template <typename CommandLine>
 std::vector<std::string> Argv(const std::string& binary, const CommandLine& x) {

@@ -174,9 +174,11 @@ void SetOptionText(const WorldOption& row, CommonOptions& o, const std::string& 
       row.field);
 }
 
-void AddWorldOptions(po::options_description& desc, CommonOptions& out, unsigned mask) {
+void AddWorldOptions(po::options_description& desc, CommonOptions& out, unsigned mask,
+                     const std::vector<std::string>& except) {
   for (const WorldOption& row : Rows()) {
     if ((row.needed_by & mask) == 0) continue;
+    if (std::find(except.begin(), except.end(), row.name) != except.end()) continue;
     const std::string help = HelpOf(row);
     std::visit(
         [&](auto field) {

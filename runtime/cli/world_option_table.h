@@ -96,8 +96,10 @@ nlohmann::json OptionJson(const WorldOption& row, const CommonOptions& o);
 void SetOptionText(const WorldOption& row, CommonOptions& o, const std::string& text);
 
 // Adds the options of the rows whose needed_by has a bit of `mask`, bound to `out`, with the
-// defaults of a default-constructed CommonOptions.
-void AddWorldOptions(po::options_description& desc, CommonOptions& out, unsigned mask);
+// defaults of a default-constructed CommonOptions; `except` names rows to leave out (a command
+// that sets them itself, as table2 its cells' agents and fires).
+void AddWorldOptions(po::options_description& desc, CommonOptions& out, unsigned mask,
+                     const std::vector<std::string>& except = {});
 
 // The options of the rows in `mask` as argv words (every option written out, doubles exactly;
 // optional ones only when set), so that parsing them gives back `o`'s values.
