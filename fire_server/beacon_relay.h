@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/nearest_agents.h"
 
 namespace firefleet::fire_server {
 

@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/brain.h"
 
 namespace firefleet::fire_server {
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/nearest_agents.h"
 #include "uav_agent/rewind_buffer.h"
 
 namespace firefleet::uav_agent {

@@ -8,7 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/bounds.h"
+#include "runtime/core/brain.h"
 #include "runtime/core/robots/arena.h"
 #include "runtime/core/robots/vehicle.h"
 #include "runtime/dds/convert.h"

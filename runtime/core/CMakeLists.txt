@@ -1,10 +1,18 @@
 # firefleet_core: the simulation and learning core. Pure C++ + Eigen, no DDS.
 add_library(firefleet_core
-  agent.cc
+  bounds.cc
+  brain.cc
+  camera_image.cc
+  cell_set.cc
   checkpoint.cc
   data_paths.cc
   evaluator.cc
   forest.cc
+  geometry.cc
+  heuristic.cc
+  nearest_agents.cc
+  observation.cc
+  reward.cc
   simulator.cc
   world.cc
 )

@@ -66,6 +66,14 @@ constexpr Move MoveFromDelta(int dx, int dy) {
 
 constexpr int Index(Move m) { return static_cast<int>(m); }
 
+// Unit vectors of the nine moves' directions (stay: zero), by move index.
+inline constexpr double kInvSqrt2 = 0.70710678118654752440;
+inline constexpr Vec2d kUnitMoves[kNumMoves] = {
+    {-kInvSqrt2, kInvSqrt2}, {0.0, 1.0},  {kInvSqrt2, kInvSqrt2},
+    {-1.0, 0.0},             {0.0, 0.0},  {1.0, 0.0},
+    {-kInvSqrt2, -kInvSqrt2}, {0.0, -1.0}, {kInvSqrt2, -kInvSqrt2}};
+constexpr Vec2d UnitMove(Move m) { return kUnitMoves[Index(m)]; }
+
 // A rectangle of lattice points in the agent frame, edges included (lo <= hi), or the whole
 // plane when `bounded` is false (the default).
 struct Frame {
@@ -84,6 +92,7 @@ struct Frame {
   }
 };
 
+// "up-left", "up", ..., "stay", ..., "down-right" (logs, JSON and pictures).
 std::string_view MoveName(Move m);
 
 }  // namespace firefleet::core

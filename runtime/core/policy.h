@@ -7,7 +7,8 @@
 #include <span>
 #include <string>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/heuristic.h"
+#include "runtime/core/observation.h"
 
 namespace firefleet::core {
 

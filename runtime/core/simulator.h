@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/brain.h"
+#include "runtime/core/nearest_agents.h"
+#include "runtime/core/observation.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/world.h"
 

@@ -9,8 +9,10 @@
 #include <utility>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/brain.h"
+#include "runtime/core/camera_image.h"
 #include "runtime/core/forest.h"
+#include "runtime/core/nearest_agents.h"
 #include "runtime/core/robots/arena.h"
 #include "runtime/core/robots/vehicle.h"
 #include "runtime/dds/topics.h"

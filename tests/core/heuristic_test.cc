@@ -2,7 +2,7 @@
 // Fire centre q = (25.5, 25.5) unless stated; moves are in the agent frame (y up).
 #include <gtest/gtest.h>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/heuristic.h"
 #include "tests/core/test_util.h"
 
 namespace firefleet::core {

@@ -1,7 +1,7 @@
 // The training reward of SPEC §3, branch by branch.
 #include <gtest/gtest.h>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/reward.h"
 #include "runtime/core/world.h"
 #include "tests/core/test_util.h"
 

@@ -4,7 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/bounds.h"
+#include "runtime/core/camera_image.h"
 #include "runtime/core/forest.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"

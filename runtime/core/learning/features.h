@@ -9,7 +9,8 @@
 #include <span>
 #include <string>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/heuristic.h"
+#include "runtime/core/observation.h"
 
 namespace firefleet::learning {
 
