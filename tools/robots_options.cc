@@ -22,15 +22,13 @@ void AddRobotsOptions(po::options_description& desc, RobotsOptions& out) {
 
 core::robots::TrackedOptions MakeTrackedOptions(const RobotsOptions& o, std::uint64_t seed) {
   FIREFLEET_THROW_UNLESS(!o.arena.empty(), "a tracked run needs --arena FILE");
-  FIREFLEET_THROW_UNLESS(o.vehicle == "unicycle" || o.vehicle == "lattice",
-                         "--vehicle must be unicycle or lattice, got '", o.vehicle, "'");
   FIREFLEET_THROW_UNLESS(o.pose_noise_m >= 0 && std::isfinite(o.pose_noise_m),
                          "--pose-noise must be >= 0, got ", o.pose_noise_m);
   FIREFLEET_THROW_UNLESS(o.actuation_noise_mps >= 0 && std::isfinite(o.actuation_noise_mps),
                          "--actuation-noise must be >= 0, got ", o.actuation_noise_mps);
   core::robots::TrackedOptions t;
   t.arena = core::robots::LoadArenaFile(o.arena);
-  t.vehicle = o.vehicle;
+  t.vehicle = core::robots::ParseVehicleKind(o.vehicle);
   t.noise.pose_xy = o.pose_noise_m;
   t.noise.actuation_v = o.actuation_noise_mps;
   t.noise.actuation_omega = o.actuation_noise_mps / (t.arena.vehicle.diameter_m / 2);

@@ -52,7 +52,7 @@ int Main(int argc, char** argv) {
   o.join_timeout_ms = c.join_timeout_ms;
   o.idle_timeout_ms = c.idle_timeout_ms;
   o.events = c.events;
-  o.vehicle = c.vehicle;
+  o.vehicle = firefleet::core::robots::ParseVehicleKind(c.vehicle);
   o.forest_side = c.forest;
   o.station = {c.station_x, c.station_y};
   o.time_scale = c.time_scale;
@@ -63,8 +63,9 @@ int Main(int argc, char** argv) {
   o.noise.actuation_omega = 10.0 * c.actuation_noise;
   o.noise.seed = c.noise_seed;
   o.dds = c.dds;
-  if (o.vehicle != "lattice") {
-    if (c.arena.empty()) throw firefleet::Error("--vehicle " + o.vehicle + " needs --arena FILE");
+  const bool tracked = o.vehicle != firefleet::core::robots::VehicleKind::kLattice;
+  if (tracked) {
+    if (c.arena.empty()) throw firefleet::Error("--vehicle " + c.vehicle + " needs --arena FILE");
     o.arena = firefleet::core::robots::LoadArenaFile(c.arena);
   }
 
@@ -75,7 +76,7 @@ int Main(int argc, char** argv) {
   firefleet::events::EventLog(o.events, "uav_agent_" + std::to_string(o.id))
       .Emit("rejects", {{"total", stats.rejected}, {"by_reason", agent.RejectSummary()}});
   {
-    const bool notable = stats.rejected > 0 || stats.deviations > 0 || o.vehicle != "lattice";
+    const bool notable = stats.rejected > 0 || stats.deviations > 0 || tracked;
     cli::Log(notable ? cli::LogLevel::kInfo : cli::LogLevel::kDebug,
                  "uav_agent %d: %lld steps, %lld deviations, %lld stale beacons, %lld refills, "
                  "%lld hover steps, %lld control steps (%lld without every peer's last pose), "

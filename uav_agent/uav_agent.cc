@@ -172,7 +172,7 @@ struct UavAgent::Impl {
       beacon_writer =
           std::make_unique<dds::Writer<msg::Beacon>>(participant, dds::kBeaconTopic, dds::kBeaconQos);
     }
-    if (o.vehicle != "lattice") {
+    if (o.vehicle != core::robots::VehicleKind::kLattice) {
       VehicleRunnerOptions vo;
       vo.arena = o.arena;
       vo.forest_side = o.forest_side;
@@ -842,9 +842,7 @@ UavAgent::UavAgent(const UavAgentOptions& options) {
                              options.refill_wait_ms >= 0 && options.resend_ms >= 1 &&
                              options.join_timeout_ms >= 0 && options.idle_timeout_ms >= 0,
                          "agent timeouts must be >= 0 ms (resend >= 1)");
-  FIREFLEET_THROW_UNLESS(options.vehicle == "lattice" || options.vehicle == "unicycle",
-                         "unknown --vehicle '", options.vehicle, "' (expected lattice or unicycle)");
-  if (options.vehicle != "lattice") {
+  if (options.vehicle != core::robots::VehicleKind::kLattice) {
     options.arena.Validate(options.forest_side);
     FIREFLEET_THROW_UNLESS(options.time_scale >= 0.0, "--time-scale must be >= 0, got ",
                            options.time_scale);

@@ -52,12 +52,12 @@ struct UavAgentOptions {
   int idle_timeout_ms = 0;     // exit when no camera image arrives this long (0 = never)
   // Structured event records (JSON Lines: replayed, refilled, peer_dropped); "" = none.
   std::string events;
-  // The vehicle below the brain (docs/robots.md). "lattice": the instant move of SPEC §2, no
-  // poses (today's behaviour, bit for bit). "unicycle": a simulated robot in `arena` that drives
+  // The vehicle below the brain (docs/robots.md). kLattice: the instant move of SPEC §2, no
+  // poses (today's behaviour, bit for bit). kUnicycle: a simulated robot in `arena` that drives
   // to the commanded cell, avoids the others with a barrier certificate on the poses it hears
   // and publishes its pose every control step.
-  std::string vehicle = "lattice";
-  core::robots::Arena arena;            // used by vehicle != "lattice"
+  core::robots::VehicleKind vehicle = core::robots::VehicleKind::kLattice;
+  core::robots::Arena arena;            // used by vehicle != kLattice
   int forest_side = 10;                 // the world's forest side (cell -> metres)
   core::Vec2i station{5, 5};            // base station cell: where a to_station command drives
   double time_scale = 1.0;              // simulated seconds per wall second; 0 = unpaced

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <memory>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "runtime/core/policy.h"
@@ -20,7 +19,7 @@ namespace firefleet::core::robots {
 
 struct TrackedOptions {
   Arena arena;
-  std::string vehicle = "unicycle";
+  VehicleKind vehicle = VehicleKind::kUnicycle;
   VehicleNoise noise;  // per robot k the seed is noise.seed + k
 };
 

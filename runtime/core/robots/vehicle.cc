@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "runtime/core/check.h"
+#include "runtime/core/enum_names.h"
 #include "runtime/core/rng.h"
 #include "runtime/core/robots/unicycle.h"
 
@@ -140,7 +141,7 @@ class UnicycleVehicle final : public Vehicle {
                            arena.safety.collision_offset_m);
     peer_points_.reserve(16);
   }
-  std::string_view name() const override { return "unicycle"; }
+  std::string_view name() const override { return VehicleKindName(VehicleKind::kUnicycle); }
   void Reset(const Pose2& start) override {
     plant_->Place(start);
     goal_ = {start.x, start.y};
@@ -231,7 +232,7 @@ class UnicycleVehicle final : public Vehicle {
 class LatticeVehicle final : public Vehicle {
  public:
   explicit LatticeVehicle(const Arena& arena) : period_s_(arena.vehicle.control_period_s) {}
-  std::string_view name() const override { return "lattice"; }
+  std::string_view name() const override { return VehicleKindName(VehicleKind::kLattice); }
   void Reset(const Pose2& start) override {
     pose_ = start;
     goal_ = {start.x, start.y};
@@ -263,11 +264,25 @@ std::unique_ptr<Vehicle> MakeUnicycleVehicle(const Arena& arena, int self_id,
   return std::make_unique<UnicycleVehicle>(arena, self_id, std::move(plant));
 }
 
-std::unique_ptr<Vehicle> MakeVehicle(std::string_view kind, const Arena& arena, int self_id,
+namespace {
+constexpr EnumName<VehicleKind> kVehicleKinds[] = {{VehicleKind::kLattice, "lattice"},
+                                                   {VehicleKind::kUnicycle, "unicycle"}};
+}  // namespace
+
+const char* VehicleKindName(VehicleKind kind) { return NameOf<VehicleKind>(kVehicleKinds, kind); }
+
+VehicleKind ParseVehicleKind(std::string_view name) {
+  return ParseName<VehicleKind>(kVehicleKinds, name, "--vehicle");
+}
+
+std::unique_ptr<Vehicle> MakeVehicle(VehicleKind kind, const Arena& arena, int self_id,
                                      const VehicleNoise& noise) {
-  if (kind == "unicycle") return MakeUnicycleVehicle(arena, self_id, MakeSimulatedUnicycle(noise));
-  if (kind == "lattice") return std::make_unique<LatticeVehicle>(arena);
-  throw Error("unknown vehicle '" + std::string(kind) + "' (expected unicycle or lattice)");
+  switch (kind) {
+    case VehicleKind::kLattice: break;
+    case VehicleKind::kUnicycle:
+      return MakeUnicycleVehicle(arena, self_id, MakeSimulatedUnicycle(noise));
+  }
+  return std::make_unique<LatticeVehicle>(arena);
 }
 
 }  // namespace firefleet::core::robots

@@ -117,10 +117,20 @@ class ExternalPlant final : public UnicyclePlant {
 std::unique_ptr<Vehicle> MakeUnicycleVehicle(const Arena& arena, int self_id,
                                              std::unique_ptr<UnicyclePlant> plant);
 
-// "lattice" (instant: the pose jumps to the goal) or "unicycle" (simulated kinematics, go-to-
-// point control, decentralised barrier certificate). `self_id` identifies this robot among its
-// peers. Throws firefleet::Error for an unknown kind.
-std::unique_ptr<Vehicle> MakeVehicle(std::string_view kind, const Arena& arena, int self_id,
+// The vehicle below an agent's brain (docs/robots.md, option --vehicle).
+enum class VehicleKind {
+  kLattice,   // instant: the pose jumps to the goal (SPEC §2's move; no poses on the wire)
+  kUnicycle,  // simulated kinematics, go-to-point control, decentralised barrier certificate
+};
+// "lattice" or "unicycle".
+const char* VehicleKindName(VehicleKind kind);
+// Parses "lattice" or "unicycle"; throws firefleet::Error "unknown --vehicle 'x' (expected
+// lattice or unicycle)" otherwise.
+VehicleKind ParseVehicleKind(std::string_view name);
+
+// A simulated vehicle of `kind` (the unicycle over MakeSimulatedUnicycle(noise)). `self_id`
+// identifies this robot among its peers.
+std::unique_ptr<Vehicle> MakeVehicle(VehicleKind kind, const Arena& arena, int self_id,
                                      const VehicleNoise& noise = {});
 
 }  // namespace firefleet::core::robots

@@ -120,7 +120,7 @@ TEST(RunTrackedEpisode, WithRimBoundsNoGoalIsOutsideTheArena) {
 TEST(RunTrackedEpisode, TheLatticeVehicleTakesOneControlStepPerMove) {
   TrackedOptions options;
   options.arena = LoadArenaFile(kPreset);
-  options.vehicle = "lattice";
+  options.vehicle = VehicleKind::kLattice;
   std::unique_ptr<Policy> policy = MakePolicy("heuristic");
   const EpisodeResult lattice = RunEpisode(SmallWorld(), 3, policy.get());
   TrackedStats stats;

@@ -23,7 +23,7 @@ struct Fleet {
   explicit Fleet(const Arena& a) : arena(a), monitor(a) {}
   void Add(const Pose2& start) {
     const int id = static_cast<int>(vehicles.size());
-    vehicles.push_back(MakeVehicle("unicycle", arena, id));
+    vehicles.push_back(MakeVehicle(VehicleKind::kUnicycle, arena, id));
     vehicles.back()->Reset(start);
     peers.push_back({id, start, {}, false});
   }
@@ -330,14 +330,26 @@ TEST(ValidityMonitor, CountsAsTheRobotariumCounts) {
 
 TEST(MakeVehicle, TheLatticeVehicleJumpsAtTheFirstTick) {
   const Arena arena;
-  auto v = MakeVehicle("lattice", arena, 0);
+  auto v = MakeVehicle(VehicleKind::kLattice, arena, 0);
   v->Reset({0, 0, 0});
   v->SetGoal({0.5, 0.25});
   EXPECT_FALSE(v->Arrived());
   v->Tick({});
   EXPECT_TRUE(v->Arrived());
   EXPECT_EQ(v->pose().x, 0.5);
-  EXPECT_THROW(MakeVehicle("hovercraft", arena, 0), Error);
+}
+
+TEST(VehicleKind, NamesParseBackAndAnUnknownKindIsOneLine) {
+  for (const VehicleKind k : {VehicleKind::kLattice, VehicleKind::kUnicycle}) {
+    EXPECT_EQ(ParseVehicleKind(VehicleKindName(k)), k);
+  }
+  EXPECT_EQ(MakeVehicle(VehicleKind::kUnicycle, Arena{}, 0)->name(), "unicycle");
+  try {
+    ParseVehicleKind("hovercraft");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "unknown --vehicle 'hovercraft' (expected lattice or unicycle)");
+  }
 }
 
 }  // namespace
