@@ -17,7 +17,7 @@ void AddRobotsOptions(po::options_description& desc, RobotsOptions& out) {
       ("pose-noise", po::value(&out.pose_noise_m)->default_value(0.0),
        "with --arena: sd (m) of the measured x and y")
       ("actuation-noise", po::value(&out.actuation_noise_mps)->default_value(0.0),
-       "with --arena: sd (m/s) added to v (omega: the same over the body radius)");
+       "with --arena: sd (m/s) added to v (omega: the same over half the wheel base)");
 }
 
 core::robots::TrackedOptions MakeTrackedOptions(const RobotsOptions& o, std::uint64_t seed) {
@@ -30,8 +30,7 @@ core::robots::TrackedOptions MakeTrackedOptions(const RobotsOptions& o, std::uin
   t.arena = core::robots::LoadArenaFile(o.arena);
   t.vehicle = core::robots::ParseVehicleKind(o.vehicle);
   t.noise.pose_xy = o.pose_noise_m;
-  t.noise.actuation_v = o.actuation_noise_mps;
-  t.noise.actuation_omega = o.actuation_noise_mps / (t.arena.vehicle.diameter_m / 2);
+  core::robots::SetActuationNoise(t.noise, o.actuation_noise_mps, t.arena.vehicle);
   t.noise.seed = seed;
   return t;
 }

@@ -16,7 +16,7 @@ struct RobotsOptions {
   std::string arena;                 // arena INI file; empty = lattice run (no robots)
   std::string vehicle = "unicycle";  // unicycle | lattice
   double pose_noise_m = 0.0;         // sd of the reported x, y (m)
-  double actuation_noise_mps = 0.0;  // sd added to v (m/s); omega gets it / (diameter / 2)
+  double actuation_noise_mps = 0.0;  // sd added to v (m/s); omega: SetActuationNoise
 };
 
 // Adds --arena --vehicle --pose-noise --actuation-noise, bound to `out`.

@@ -59,8 +59,6 @@ int Main(int argc, char** argv) {
   o.pose_wait_ms = c.pose_wait_ms;
   o.noise.pose_xy = c.pose_noise;
   o.noise.pose_theta = c.heading_noise;
-  o.noise.actuation_v = c.actuation_noise;
-  o.noise.actuation_omega = 10.0 * c.actuation_noise;
   o.noise.seed = c.noise_seed;
   o.dds = c.dds;
   const bool tracked = o.vehicle != firefleet::core::robots::VehicleKind::kLattice;
@@ -68,6 +66,7 @@ int Main(int argc, char** argv) {
     if (c.arena.empty()) throw firefleet::Error("--vehicle " + c.vehicle + " needs --arena FILE");
     o.arena = firefleet::core::robots::LoadArenaFile(c.arena);
   }
+  firefleet::core::robots::SetActuationNoise(o.noise, c.actuation_noise, o.arena.vehicle);
 
   firefleet::dds::StopSignal stop;  // before any DDS thread exists
   UavAgent agent(o);

@@ -264,6 +264,11 @@ std::unique_ptr<Vehicle> MakeUnicycleVehicle(const Arena& arena, int self_id,
   return std::make_unique<UnicycleVehicle>(arena, self_id, std::move(plant));
 }
 
+void SetActuationNoise(VehicleNoise& noise, double v_sd_mps, const VehicleSpec& spec) {
+  noise.actuation_v = v_sd_mps;
+  noise.actuation_omega = v_sd_mps / (spec.base_length_m / 2);
+}
+
 namespace {
 constexpr EnumName<VehicleKind> kVehicleKinds[] = {{VehicleKind::kLattice, "lattice"},
                                                    {VehicleKind::kUnicycle, "unicycle"}};

@@ -68,6 +68,14 @@ struct VehicleNoise {
   std::uint64_t seed = 0;
 };
 
+// Sets `noise`'s actuation noise from one figure, --actuation-noise V (m/s): sd V on v and
+// V / (base_length / 2) rad/s on omega, for a differential drive of `spec`. Why that ratio: the
+// noise is the wheels'. Wheel rims off by independent errors of sd s give v = (r + l) / 2 an sd
+// of s / sqrt(2) and omega = (r - l) / base_length an sd of sqrt(2) s / base_length, which is
+// sd(v) / (base_length / 2) -- 18.2 rad/s per m/s on the GRITSBot (base 0.11 m). `sim --arena`
+// and the uav_agent process both call this, so one V means one noise in-process and over DDS.
+void SetActuationNoise(VehicleNoise& noise, double v_sd_mps, const VehicleSpec& spec);
+
 // The plant below a unicycle vehicle: the one piece a real driver replaces. The controller and
 // the barrier filter (MakeUnicycleVehicle) only send (v, omega) and read the pose, so
 //   - the Robotarium: Apply = set_velocities + step(), MeasuredPose = get_poses();
