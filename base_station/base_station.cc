@@ -72,9 +72,7 @@ struct BaseStation::Impl {
   bool FromAgent(std::uint32_t id, const dds::SampleMeta& meta) {
     const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
-      cli::Log(cli::LogLevel::kWarn,
-                   "base_station: a participant spoke for agent %u after speaking for another "
-                   "agent: a forger; everything it sends is dropped from now on\n", id);
+      cli::Log(cli::LogLevel::kWarn, "%s", dds::ForgerBannedLine("base_station", id).c_str());
       events.Emit("banned", {{"agent", id}});
     }
     return claim == dds::ClaimTable::Verdict::kOk;

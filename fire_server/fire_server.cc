@@ -162,9 +162,7 @@ struct FireServer::Impl {
       case dds::ClaimTable::Verdict::kOk:
         return true;
       case dds::ClaimTable::Verdict::kCaught:
-        cli::Log(cli::LogLevel::kWarn,
-                     "fire_server: a participant spoke for agent %d after speaking for another "
-                     "agent: a forger; everything it sends is dropped from now on\n", id);
+        cli::Log(cli::LogLevel::kWarn, "%s", dds::ForgerBannedLine("fire_server", id).c_str());
         events.Emit("banned", {{"agent", id}, {"topic", topic}, {"tau", tau}});
         [[fallthrough]];
       case dds::ClaimTable::Verdict::kBanned:

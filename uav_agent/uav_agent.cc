@@ -93,14 +93,9 @@ struct UavAgent::Impl {
   std::unique_ptr<VehicleRunner> runner;
   std::unique_ptr<dds::Writer<msg::RobotPose>> pose_writer;
   std::unique_ptr<dds::Reader<msg::RobotPose>> pose_reader;
-  // The participant each peer id's poses come from: the first one heard, re-bound only after
-  // it has been silent for the peer timeout (a restarted agent).
-  struct PoseOwner {
-    bool bound = false;
-    std::array<std::uint8_t, 12> participant{};
-    Clock::time_point last{};
-  };
-  std::vector<PoseOwner> pose_owners;
+  // The participant each peer id's poses come from: the first one heard where that peer's beacon
+  // says it is, re-bound only after it has been silent for the peer timeout (a restarted agent).
+  std::vector<dds::SourceBinding> pose_owners;
   std::unique_ptr<core::Policy> policy;
   core::MoveChooser chooser;
   std::vector<core::Move> moves;
@@ -189,7 +184,7 @@ struct UavAgent::Impl {
                                                                   dds::kPoseQos);
       pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(
           participant, dds::kPoseTopic, dds::Guarded(dds::kPoseQos));
-      pose_owners.resize(o.agents);
+      pose_owners.assign(o.agents, dds::SourceBinding(milliseconds(o.peer_timeout_ms)));
     }
     if (o.radio == dds::Radio::kDirect) {
       beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(
@@ -245,10 +240,8 @@ struct UavAgent::Impl {
     if (id >= static_cast<std::uint32_t>(dds::kMaxAgents)) return true;  // refused by its check
     const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
-      cli::Log(cli::LogLevel::kWarn,
-                   "uav_agent %d: a participant spoke for agent %u after speaking for another "
-                   "agent: a forger; everything it sends is dropped from now on\n",
-                   options.id, id);
+      cli::Log(cli::LogLevel::kWarn, "%s",
+               dds::ForgerBannedLine("uav_agent " + std::to_string(options.id), id).c_str());
       events.Emit("banned", {{"agent", options.id}, {"as", id}, {"topic", topic}});
     }
     bool ok = claim == dds::ClaimTable::Verdict::kOk;
@@ -453,10 +446,8 @@ struct UavAgent::Impl {
       dds::Reject r = dds::CheckPose(m, meta, options.agents, options.arena);
       if (r == dds::Reject::kNone && in_episode && m.episode() != episode) r = dds::Reject::kWrongEpisode;
       if (r == dds::Reject::kNone) {
-        PoseOwner& owner = pose_owners[m.agent_id()];
-        const bool stale_owner =
-            owner.bound && now - owner.last > milliseconds(options.peer_timeout_ms);
-        if (!owner.bound || stale_owner) {
+        dds::SourceBinding& owner = pose_owners[m.agent_id()];
+        if (owner.Open(now)) {
           // Bind the id only to a pose where the radio says that robot is: within one cell of
           // its beacon relayed this episode (fire_server checked that beacon's owner). A forger
           // that is not standing there cannot take the id.
@@ -471,13 +462,9 @@ struct UavAgent::Impl {
                               " pose far from its beacon");
             continue;
           }
-          owner.bound = true;
-          owner.participant = meta.participant();
         }
-        if (owner.participant != meta.participant()) {
+        if (!dds::SourceBinding::Accepted(owner.Hear(meta.participant(), now))) {
           r = dds::Reject::kNotOwner;
-        } else {
-          owner.last = now;
         }
       }
       if (r != dds::Reject::kNone) {
