@@ -59,9 +59,11 @@ struct UavAgent::Impl {
   dds::ReaderBase* radio_in = nullptr;  // whichever of the two exists (none: fused)
   // Relay: the newest frame heard. A frame is final for its step (the server already waited
   // for the step's beacons), so the agent stops waiting once it has the frame of its step.
-  bool frame_heard = false;
-  std::uint32_t frame_episode = 0;
-  std::int64_t frame_tau = -1;
+  struct FrameSeen {
+    bool heard = false;
+    std::uint32_t episode = 0;
+    std::int64_t tau = -1;
+  } frame_seen;
   // The refill service's endpoints, only when the agent uses the station (UsesStation; every
   // endpoint is discovery traffic to all the fleet's participants).
   std::unique_ptr<dds::Reader<msg::RefillGrant>> grant_reader;
@@ -69,33 +71,42 @@ struct UavAgent::Impl {
   // fire_server's keep-alive (not fused: there the step inputs and the re-sent fire alert are).
   std::unique_ptr<dds::Reader<msg::WorldTick>> tick_reader;
   std::unique_ptr<dds::Reader<msg::StationInfo>> station_reader;  // base_station's keep-alive
-  // fire_server's topics (camera, radio frame, fire alert, tick, result) are accepted only from
-  // the participant they were first heard from, base_station's grants likewise; a new
-  // participant only after the old one was silent (a restart). See dds::SourceBinding.
-  dds::SourceBinding server{dds::kServerSilence};
-  dds::SourceBinding station{dds::kStationSilence};
-  // The other agents' own topics (beacons with --radio direct, robot poses): agent K's samples
-  // only from the participant first heard for K (re-bound after the peer timeout), and nothing
-  // more from a participant caught speaking for two ids.
-  dds::ClaimTable claims;
-  std::map<std::uint32_t, dds::SourceBinding> peer_sources;
+  // Who may speak for what (dds::Binding).
+  struct Owners {
+    // fire_server's topics (camera, radio frame, fire alert, tick, result) are accepted only
+    // from the participant they were first heard from, base_station's grants likewise; a new
+    // participant only after the old one was silent (a restart).
+    dds::SourceBinding server{dds::kServerSilence};
+    dds::SourceBinding station{dds::kStationSilence};
+    // The other agents' own topics (beacons with --radio direct, robot poses): agent K's
+    // samples only from the participant first heard for K (re-bound after the peer timeout),
+    // and nothing more from a participant caught speaking for two ids.
+    dds::ClaimTable claims;
+    std::map<std::uint32_t, dds::SourceBinding> beacons;
+    // The participant each peer id's poses come from: the first one heard where that peer's
+    // beacon says it is, re-bound only after it has been silent for the peer timeout.
+    std::vector<dds::SourceBinding> poses;
+  } owners;
   // The newest image refused because it came from a participant other than the bound server:
   // a restarted fire_server's first image, used once the old server has been silent long enough.
-  std::optional<msg::CameraImage> candidate;
-  std::optional<msg::RadioFrame> candidate_frame;  // fused: the frame that came with it
-  dds::SampleMeta candidate_meta;
+  struct Candidate {
+    std::optional<msg::CameraImage> image;
+    std::optional<msg::RadioFrame> frame;  // fused: the frame that came with it
+    dds::SampleMeta meta;
+  } candidate;
   std::unique_ptr<dds::Writer<msg::Beacon>> beacon_writer;  // not fused
   dds::Writer<msg::AgentCommand> command_writer;
   dds::Writer<msg::AgentStatus> status_writer;
   std::unique_ptr<dds::Writer<msg::RefillRequest>> request_writer;
   dds::RejectLog rejects;
   // Vehicle layer (--vehicle unicycle): poses out every control step, the peers' poses in.
-  std::unique_ptr<VehicleRunner> runner;
-  std::unique_ptr<dds::Writer<msg::RobotPose>> pose_writer;
-  std::unique_ptr<dds::Reader<msg::RobotPose>> pose_reader;
-  // The participant each peer id's poses come from: the first one heard where that peer's beacon
-  // says it is, re-bound only after it has been silent for the peer timeout (a restarted agent).
-  std::vector<dds::SourceBinding> pose_owners;
+  struct Robot {
+    std::unique_ptr<VehicleRunner> runner;
+    std::unique_ptr<dds::Writer<msg::RobotPose>> pose_writer;
+    std::unique_ptr<dds::Reader<msg::RobotPose>> pose_reader;
+    std::uint32_t episode = 0;        // the episode the vehicle was placed for
+    std::int64_t late_reported = 0;   // the vehicle's late control steps already counted
+  } robot;
   std::unique_ptr<core::Policy> policy;
   core::MoveChooser chooser;
   std::vector<core::Move> moves;
@@ -112,19 +123,20 @@ struct UavAgent::Impl {
   std::int64_t rewinds = 0;
   Clock::time_point last_camera{};
   PeerTable peers;
-  msg::Beacon beacon;
-  bool have_beacon = false;
-  Clock::time_point last_beacon_send{};
+  // This agent's beacon of its current step, re-sent while it waits.
+  struct OwnBeacon {
+    msg::Beacon sample;
+    bool have = false;
+    Clock::time_point last_send{};
+  } own_beacon;
   RefillClient refill;
   bool last_result = false;
   // The newest episode whose result arrived: the images fire_server sends after it (the end
   // state, for monitors) are no step of the episode, and nothing waits for their commands.
   std::int64_t finished_episode = -1;
   bool EpisodeOver() const { return in_episode && finished_episode >= episode; }
-  std::uint32_t vehicle_episode = 0;  // the episode the vehicle was placed for
   int nearest_id = -1;
-  std::int64_t late_reported = 0;
-  std::optional<msg::AgentCommand> last_command;  // the newest command sent  // the vehicle's late control steps already counted
+  std::optional<msg::AgentCommand> last_command;  // the newest command sent
   UavAgentStats stats;
   StatusThrottle status_throttle;
   PeerTable::Heard heard;  // scratch of HearPeers
@@ -178,13 +190,13 @@ struct UavAgent::Impl {
       vo.peer_timeout = milliseconds(o.peer_timeout_ms);
       core::robots::VehicleNoise noise = o.noise;
       noise.seed = o.noise.seed + static_cast<std::uint64_t>(o.id);
-      runner = std::make_unique<VehicleRunner>(
+      robot.runner = std::make_unique<VehicleRunner>(
           vo, core::robots::MakeVehicle(o.vehicle, o.arena, o.id, noise));
-      pose_writer = std::make_unique<dds::Writer<msg::RobotPose>>(participant, dds::kPoseTopic,
-                                                                  dds::kPoseQos);
-      pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(
+      robot.pose_writer = std::make_unique<dds::Writer<msg::RobotPose>>(
+          participant, dds::kPoseTopic, dds::kPoseQos);
+      robot.pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(
           participant, dds::kPoseTopic, dds::Guarded(dds::kPoseQos));
-      pose_owners.assign(o.agents, dds::SourceBinding(milliseconds(o.peer_timeout_ms)));
+      owners.poses.assign(o.agents, dds::SourceBinding(milliseconds(o.peer_timeout_ms)));
     }
     if (o.radio == dds::Radio::kDirect) {
       beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(
@@ -221,7 +233,7 @@ struct UavAgent::Impl {
   // Whether a sample of one of fire_server's topics comes from the bound fire_server (logs a
   // re-binding to a restarted one).
   bool FromServer(const dds::SampleMeta& meta, const char* topic) {
-    return FromSource(server, "fire_server", meta, topic);
+    return FromSource(owners.server, "fire_server", meta, topic);
   }
   bool FromSource(dds::SourceBinding& binding, const char* node, const dds::SampleMeta& meta,
                   const char* topic) {
@@ -238,7 +250,7 @@ struct UavAgent::Impl {
   // DrainPoses).
   bool FromPeer(std::uint32_t id, const dds::SampleMeta& meta, const char* topic, bool bind) {
     if (id >= static_cast<std::uint32_t>(dds::kMaxAgents)) return true;  // refused by its check
-    const dds::ClaimTable::Verdict claim = claims.Claim(meta.participant(), static_cast<int>(id));
+    const dds::ClaimTable::Verdict claim = owners.claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
       cli::Log(cli::LogLevel::kWarn, "%s",
                dds::ForgerBannedLine("uav_agent " + std::to_string(options.id), id).c_str());
@@ -246,7 +258,7 @@ struct UavAgent::Impl {
     }
     bool ok = claim == dds::ClaimTable::Verdict::kOk;
     if (ok && bind) {
-      auto it = peer_sources.try_emplace(id, milliseconds(options.peer_timeout_ms)).first;
+      auto it = owners.beacons.try_emplace(id, milliseconds(options.peer_timeout_ms)).first;
       ok = dds::SourceBinding::Accepted(it->second.Hear(meta.participant(), Clock::now()));
     }
     if (!ok) rejects.Count(dds::Reject::kNotOwner, topic, "agent_id " + std::to_string(id));
@@ -306,10 +318,10 @@ struct UavAgent::Impl {
       return;
     }
     if (!FromServer(cam_meta, topic)) {
-      candidate = cam;
-      candidate_meta = cam_meta;
-      if (frame != nullptr) candidate_frame = *frame;
-      else candidate_frame.reset();
+      candidate.image = cam;
+      candidate.meta = cam_meta;
+      if (frame != nullptr) candidate.frame = *frame;
+      else candidate.frame.reset();
       return;
     }
     if (frame != nullptr) HearFrame(*frame);
@@ -319,15 +331,28 @@ struct UavAgent::Impl {
   // A checked radio frame from the bound server: its beacons, and the step it is final for.
   void HearFrame(const msg::RadioFrame& f) {
     for (std::size_t i = 0; i < f.beacons().size(); ++i) Hear(dds::BeaconOf(f, i));
-    if (!frame_heard || f.episode() > frame_episode ||
-        (f.episode() == frame_episode && f.tau() > frame_tau)) {
-      frame_heard = true;
-      frame_episode = f.episode();
-      frame_tau = f.tau();
+    if (!frame_seen.heard || f.episode() > frame_seen.episode ||
+        (f.episode() == frame_seen.episode && f.tau() > frame_seen.tau)) {
+      frame_seen = {true, f.episode(), f.tau()};
     }
   }
 
+  // Takes every sample that arrived, reader by reader: the images (with fused radio frames),
+  // fire alerts, direct beacons, relayed frames, the station's info and grants, the peers'
+  // poses, the server's ticks and results; then adopts a restarted server's kept image.
   void Drain() {
+    DrainImages();
+    DrainAlerts();
+    DrainBeacons();
+    DrainFrames();
+    DrainStation();
+    DrainPoses();
+    DrainTicksAndResults();
+    AdoptCandidate();
+  }
+
+  // Camera images (relay, direct) or step inputs (fused: an image and its step's radio frame).
+  void DrainImages() {
     if (camera_reader) {
       msg::CameraImage cam;
       dds::SampleMeta cam_meta;
@@ -343,6 +368,10 @@ struct UavAgent::Impl {
         OnImage(cam, in_meta, dds::kStepInputTopic, &f);
       }
     }
+  }
+
+  // The bound server's fire alerts: the newest few episodes' q_fire, each kept once.
+  void DrainAlerts() {
     msg::FireAlert alert;
     dds::SampleMeta meta;
     while (alert_reader.Take(alert, &meta)) {
@@ -360,44 +389,56 @@ struct UavAgent::Impl {
       alerts.push_back(a);
       if (alerts.size() > 8) alerts.erase(alerts.begin());
     }
-    if (beacon_reader) {
-      msg::Beacon b;
-      dds::SampleMeta beacon_meta;
-      while (beacon_reader->Take(b, &beacon_meta)) {
-        // Secure runs: only agent K's partition may speak for agent K. (Relayed beacons were
-        // checked by fire_server; only fire_server may publish radio frames.)
-        if (!dds::MaySpeakFor(beacon_meta, b.agent_id())) {
-          rejects.Count(dds::Reject::kNotAuthorized, dds::kBeaconTopic,
-                        "agent_id " + std::to_string(b.agent_id()));
-          continue;
-        }
-        if (!FromPeer(b.agent_id(), beacon_meta, dds::kBeaconTopic, true)) continue;
-        Hear(b);
+  }
+
+  // --radio direct: the peers' own beacons, each from the participant bound to its id.
+  void DrainBeacons() {
+    if (!beacon_reader) return;
+    msg::Beacon b;
+    dds::SampleMeta beacon_meta;
+    while (beacon_reader->Take(b, &beacon_meta)) {
+      // Secure runs: only agent K's partition may speak for agent K. (Relayed beacons were
+      // checked by fire_server; only fire_server may publish radio frames.)
+      if (!dds::MaySpeakFor(beacon_meta, b.agent_id())) {
+        rejects.Count(dds::Reject::kNotAuthorized, dds::kBeaconTopic,
+                      "agent_id " + std::to_string(b.agent_id()));
+        continue;
       }
+      if (!FromPeer(b.agent_id(), beacon_meta, dds::kBeaconTopic, true)) continue;
+      Hear(b);
     }
-    if (frame_reader) {
-      msg::RadioFrame f;
-      while (frame_reader->Take(f, &meta)) {
-        if (!FromServer(meta, dds::kRadioFrameTopic)) continue;
-        const dds::Reject r = dds::CheckRadioFrame(f, options.agents);
-        if (r != dds::Reject::kNone) {
-          rejects.Count(r, dds::kRadioFrameTopic,
-                        "episode " + std::to_string(f.episode()) + " tau " +
-                            std::to_string(f.tau()) + " with " +
-                            std::to_string(f.beacons().size()) + " beacons");
-          continue;
-        }
-        HearFrame(f);
+  }
+
+  // --radio relay: the bound server's radio frames.
+  void DrainFrames() {
+    if (!frame_reader) return;
+    msg::RadioFrame f;
+    dds::SampleMeta meta;
+    while (frame_reader->Take(f, &meta)) {
+      if (!FromServer(meta, dds::kRadioFrameTopic)) continue;
+      const dds::Reject r = dds::CheckRadioFrame(f, options.agents);
+      if (r != dds::Reject::kNone) {
+        rejects.Count(r, dds::kRadioFrameTopic,
+                      "episode " + std::to_string(f.episode()) + " tau " +
+                          std::to_string(f.tau()) + " with " +
+                          std::to_string(f.beacons().size()) + " beacons");
+        continue;
       }
+      HearFrame(f);
     }
+  }
+
+  // The station's keep-alive (it binds the station) and its grants of our requests.
+  void DrainStation() {
+    dds::SampleMeta meta;
     msg::StationInfo info;
     while (station_reader && station_reader->Take(info, &meta)) {
-      FromSource(station, "base_station", meta, dds::kStationInfoTopic);
+      FromSource(owners.station, "base_station", meta, dds::kStationInfoTopic);
     }
     msg::RefillGrant g;
     while (grant_reader && grant_reader->Take(g, &meta)) {
       if (g.agent_id() != static_cast<std::uint32_t>(options.id)) continue;  // someone else's
-      if (!FromSource(station, "base_station", meta, dds::kRefillGrantTopic)) continue;
+      if (!FromSource(owners.station, "base_station", meta, dds::kRefillGrantTopic)) continue;
       const dds::Reject r = dds::CheckRefillGrant(g, options.id, episode);
       if (r != dds::Reject::kNone) {
         rejects.Count(r, dds::kRefillGrantTopic, "seq " + std::to_string(g.request_seq()));
@@ -405,7 +446,11 @@ struct UavAgent::Impl {
       }
       refill.OnGrant(g.request_seq(), g.granted());
     }
-    DrainPoses();
+  }
+
+  // The server's keep-alive (it keeps the server bound) and its episode results.
+  void DrainTicksAndResults() {
+    dds::SampleMeta meta;
     msg::WorldTick tick;
     while (tick_reader && tick_reader->Take(tick, &meta)) FromServer(meta, dds::kTickTopic);
     msg::EpisodeResult res;
@@ -414,39 +459,41 @@ struct UavAgent::Impl {
       finished_episode = std::max<std::int64_t>(finished_episode, res.episode());
       if (res.last() && (!in_episode || res.episode() >= episode)) last_result = true;
     }
-    // A restarted fire_server's image, once the old server has been silent long enough.
-    // (Re-checked for staleness: the agent may have moved on since it was kept.)
-    const auto v = candidate ? server.Hear(candidate_meta.participant(), Clock::now())
-                             : dds::SourceBinding::Verdict::kRefused;
-    if (v != dds::SourceBinding::Verdict::kRefused) {
-      if (v == dds::SourceBinding::Verdict::kRebound) NoteRebound("fire_server", dds::kCameraTopic);
-      const msg::CameraImage cam = *candidate;
-      candidate.reset();
-      if (!in_episode || cam.episode() > episode ||
-          (cam.episode() == episode && (cam.tau() > last_tau || IsReplay(cam, candidate_meta)))) {
-        if (candidate_frame) HearFrame(*candidate_frame);
-        Offer(cam, candidate_meta);
-      }
-      candidate_frame.reset();
+  }
+
+  // A restarted fire_server's image, once the old server has been silent long enough.
+  // (Re-checked for staleness: the agent may have moved on since it was kept.)
+  void AdoptCandidate() {
+    const auto v = candidate.image ? owners.server.Hear(candidate.meta.participant(), Clock::now())
+                                   : dds::SourceBinding::Verdict::kRefused;
+    if (v == dds::SourceBinding::Verdict::kRefused) return;
+    if (v == dds::SourceBinding::Verdict::kRebound) NoteRebound("fire_server", dds::kCameraTopic);
+    const msg::CameraImage cam = *candidate.image;
+    candidate.image.reset();
+    if (!in_episode || cam.episode() > episode ||
+        (cam.episode() == episode && (cam.tau() > last_tau || IsReplay(cam, candidate.meta)))) {
+      if (candidate.frame) HearFrame(*candidate.frame);
+      Offer(cam, candidate.meta);
     }
+    candidate.frame.reset();
   }
 
   // The other robots' poses, for the barrier certificate and the shared-cell slots. Each id is
   // bound to the first participant whose pose stands where that robot's relayed beacon says
   // (until it is silent for the peer timeout).
   void DrainPoses() {
-    if (!pose_reader) return;
+    if (!robot.pose_reader) return;
     msg::RobotPose m;
     dds::SampleMeta meta;
     const Clock::time_point now = Clock::now();
-    while (pose_reader->Take(m, &meta)) {
+    while (robot.pose_reader->Take(m, &meta)) {
       // Our own poses come back on the same topic (and nobody else speaks for our robot).
       if (m.agent_id() == static_cast<std::uint32_t>(options.id)) continue;
       if (!FromPeer(m.agent_id(), meta, dds::kPoseTopic, false)) continue;
       dds::Reject r = dds::CheckPose(m, meta, options.agents, options.arena);
       if (r == dds::Reject::kNone && in_episode && m.episode() != episode) r = dds::Reject::kWrongEpisode;
       if (r == dds::Reject::kNone) {
-        dds::SourceBinding& owner = pose_owners[m.agent_id()];
+        dds::SourceBinding& owner = owners.poses[m.agent_id()];
         if (owner.Open(now)) {
           // Bind the id only to a pose where the radio says that robot is: within one cell of
           // its beacon relayed this episode (fire_server checked that beacon's owner). A forger
@@ -471,7 +518,7 @@ struct UavAgent::Impl {
         rejects.Count(r, dds::kPoseTopic, "agent_id " + std::to_string(m.agent_id()));
         continue;
       }
-      runner->Hear(dds::ToPeerPose(m), m.episode(), m.step(), m.arrived(), now);
+      robot.runner->Hear(dds::ToPeerPose(m), m.episode(), m.step(), m.arrived(), now);
       // A robot that drives is alive: its beacon may be a whole drive old.
       peers.Touch(static_cast<int>(m.agent_id()), m.episode(), now);
     }
@@ -479,9 +526,9 @@ struct UavAgent::Impl {
 
   // Runs the vehicle's control step when it is due and publishes the pose.
   void ServiceVehicle() {
-    if (!runner) return;
+    if (!robot.runner) return;
     PoseSample ps;
-    if (!runner->MaybeTick(Clock::now(), &ps)) return;
+    if (!robot.runner->MaybeTick(Clock::now(), &ps)) return;
     msg::RobotPose m;
     m.agent_id(options.id);
     m.episode(ps.episode);
@@ -501,14 +548,14 @@ struct UavAgent::Impl {
     m.from_x(ps.from.x);
     m.from_y(ps.from.y);
     m.has_from(ps.has_from);
-    pose_writer->Write(m);
+    robot.pose_writer->Write(m);
     ++stats.control_steps;
   }
 
   // The latest wall time to wake up at for the vehicle's next control step.
   Clock::time_point VehicleDue(Clock::time_point now) const {
-    if (!runner) return Clock::time_point::max();
-    return runner->NextDue(now);
+    if (!robot.runner) return Clock::time_point::max();
+    return robot.runner->NextDue(now);
   }
 
   // A restarted fire_server (a new camera writer) resuming from its checkpoint sends a step this
@@ -518,11 +565,11 @@ struct UavAgent::Impl {
   }
 
   void SendBeaconIfDue(bool force) {
-    if (!have_beacon || !beacon_writer) return;
+    if (!own_beacon.have || !beacon_writer) return;
     const Clock::time_point now = Clock::now();
-    if (force || now - last_beacon_send >= milliseconds(options.resend_ms)) {
-      beacon_writer->Write(beacon);
-      last_beacon_send = now;
+    if (force || now - own_beacon.last_send >= milliseconds(options.resend_ms)) {
+      beacon_writer->Write(own_beacon.sample);
+      own_beacon.last_send = now;
     }
   }
 
@@ -554,7 +601,7 @@ struct UavAgent::Impl {
 
   // Relay: the frame of step `tau` of the current episode has arrived.
   bool HaveFrameFor(std::int64_t tau) const {
-    return frame_heard && frame_episode == episode && frame_tau >= tau;
+    return frame_seen.heard && frame_seen.episode == episode && frame_seen.tau >= tau;
   }
 
   // Live peers whose beacon of step `tau` has not arrived.
@@ -667,15 +714,15 @@ struct UavAgent::Impl {
   void WaitForLiveStation(std::int64_t tau, const std::atomic<bool>& stop) {
     const auto gone_after = milliseconds(options.station_timeout_ms);
     dds::StallWatch self{milliseconds(300)};
-    Clock::time_point alive = station.last_heard();  // shifted by this agent's own stops
+    Clock::time_point alive = owners.station.last_heard();  // shifted by this agent's own stops
     Clock::time_point asked = Clock::now();
     Clock::time_point told = Clock::now();
     WaitFor(
         [&] {
           if (refill.answered()) return 0;
           const Clock::time_point now = Clock::now();
-          alive = std::max(alive, station.last_heard()) + self.Gap(now);
-          if (!station.bound() || now - alive > gone_after) {
+          alive = std::max(alive, owners.station.last_heard()) + self.Gap(now);
+          if (!owners.station.bound() || now - alive > gone_after) {
             cli::Log(cli::LogLevel::kWarn,
                      "uav_agent %d: base station silent for %d ms: hovering without a refill "
                      "(tau %lld)\n",
@@ -702,12 +749,12 @@ struct UavAgent::Impl {
   void WaitForLiveServerFrame(std::int64_t tau, const std::atomic<bool>& stop) {
     const auto gone_after = milliseconds(options.station_timeout_ms);
     dds::StallWatch self{milliseconds(300)};
-    Clock::time_point alive = server.last_heard();
+    Clock::time_point alive = owners.server.last_heard();
     WaitFor(
         [&] {
-          if (EpisodeOver() || HaveFrameFor(tau) || pending || candidate) return 0;
+          if (EpisodeOver() || HaveFrameFor(tau) || pending || candidate.image) return 0;
           const Clock::time_point now = Clock::now();
-          alive = std::max(alive, server.last_heard()) + self.Gap(now);
+          alive = std::max(alive, owners.server.last_heard()) + self.Gap(now);
           return now - alive > gone_after ? 0 : 1;
         },
         Clock::time_point::max(), stop, radio_in);
@@ -761,8 +808,8 @@ struct UavAgent::Impl {
       s.has_from = true;
       starts.push_back(s);
     }
-    runner->StartEpisode(episode, p, starts, Clock::now());
-    vehicle_episode = episode;
+    robot.runner->StartEpisode(episode, p, starts, Clock::now());
+    robot.episode = episode;
   }
 
   // One step: the image of step tau in, the command out.
@@ -771,7 +818,8 @@ struct UavAgent::Impl {
     EnterStep(cam, Clock::now());
     camera_writer = writer;
     const std::int64_t tau = cam.tau();
-    const bool place_vehicle = runner && (!runner->active() || cam.episode() != vehicle_episode);
+    const bool place_vehicle =
+        robot.runner && (!robot.runner->active() || cam.episode() != robot.episode);
     last_tau = tau;
     snapshots.Save(tau, {*brain, refill.state()});
 
@@ -782,8 +830,8 @@ struct UavAgent::Impl {
     for (const auto& [e, q] : alerts) {
       if (e == episode) obs.q_fire = q;
     }
-    beacon = dds::ToBeacon(options.id, episode, tau, obs.p);
-    have_beacon = true;
+    own_beacon.sample = dds::ToBeacon(options.id, episode, tau, obs.p);
+    own_beacon.have = true;
     SendBeaconIfDue(true);
 
     // The step's peers first: judged by their liveness now, not after a long refill wait.
@@ -803,11 +851,14 @@ struct UavAgent::Impl {
     command_writer.Write(*last_command);
     ++stats.steps;
     // The vehicle drives where the world will expect the robot (World::Target).
-    if (runner) runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));
+    if (robot.runner) {
+      robot.runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));
+    }
     if (refill.OpenIfNeeded(brain->needs_refill())) SendRefillRequest(tau);
-    if (runner) {  // control steps run without a peer's pose (a pose late past --pose-wait)
-      Deviate(events::kLatePose, static_cast<int>(runner->late_steps() - late_reported), tau);
-      late_reported = runner->late_steps();
+    if (robot.runner) {  // control steps run without a peer's pose (a pose late past --pose-wait)
+      Deviate(events::kLatePose,
+              static_cast<int>(robot.runner->late_steps() - robot.late_reported), tau);
+      robot.late_reported = robot.runner->late_steps();
     }
     if (status_throttle.Due(tau, brain->memory(), brain->needs_refill(), brain->tank())) {
       PublishStatus(true, tau);
@@ -860,7 +911,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
       [&] {
         const bool ready = [&] {
           if (m.command_writer.matched() < 1) return false;
-          if (needs_station && !m.station.bound()) return false;
+          if (needs_station && !m.owners.station.bound()) return false;
           // Fused: the step inputs are the radio; nothing else to match.
           if (m.step_reader) return m.step_reader->matched() >= 1;
           if (m.camera_reader->matched() < 1) return false;
@@ -910,8 +961,8 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
     }
     // Idle (waiting for the next image), direct radio: re-broadcast rarely, just often enough
     // that a peer that lost our beacon hears it again before its --beacon-wait runs out.
-    if (m.beacon_reader && m.have_beacon &&
-        now - m.last_beacon_send >= milliseconds(std::max(o.resend_ms, o.beacon_wait_ms / 2))) {
+    if (m.beacon_reader && m.own_beacon.have &&
+        now - m.own_beacon.last_send >= milliseconds(std::max(o.resend_ms, o.beacon_wait_ms / 2))) {
       m.SendBeaconIfDue(true);
     }
     // The world is gone (fire_server restarting): hover, and say "ready" again every second, so
@@ -924,7 +975,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
                                    m.VehicleDue(now)));
   }
   m.command_writer.WaitForAcks(500);
-  if (m.runner) m.stats.late_control_steps = m.runner->late_steps();
+  if (m.robot.runner) m.stats.late_control_steps = m.robot.runner->late_steps();
   m.stats.rejected = m.rejects.total();
   return m.stats;
 }
