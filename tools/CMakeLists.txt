@@ -5,6 +5,26 @@ add_subdirectory(viz)
 add_library(firefleet_tools_common INTERFACE)
 target_link_libraries(firefleet_tools_common INTERFACE firefleet_cli)
 
+# The commands that need DDS (record, replay, monitor, topic, bridge; render --recording), or
+# stand-ins that fail with one clear line when DDS is off. Linked into the firefleet executable.
+if(FIREFLEET_WITH_DDS)
+  add_library(firefleet_viz_commands
+    bridge_command.cc
+    monitor_command.cc
+    record_command.cc
+    replay_command.cc
+    topic_command.cc
+  )
+  target_link_libraries(firefleet_viz_commands
+    PUBLIC firefleet_viz_dds
+    PRIVATE firefleet_tools_common firefleet_foxglove_ws)
+else()
+  add_library(firefleet_viz_commands
+    without_dds.cc
+  )
+  target_link_libraries(firefleet_viz_commands PUBLIC firefleet_viz)
+endif()
+
 # tools/robotarium/main.py, the exported Robotarium experiment, compiled into `firefleet
 # robotarium export` (an installed binary needs no source tree to write it).
 add_custom_command(
@@ -30,7 +50,7 @@ add_executable(firefleet
 )
 target_link_libraries(firefleet PRIVATE firefleet_tools_common firefleet_learning firefleet_robots)
 if(FIREFLEET_WITH_DDS)
-  # launch, campaign, bench-dds (without DDS: stand-ins in viz/without_dds.cc).
+  # launch, campaign, bench-dds (without DDS: stand-ins in without_dds.cc).
   # The command lines of a campaign cell's processes, testable without running them.
   add_library(firefleet_campaign_command_lines
     campaign_command_lines.cc

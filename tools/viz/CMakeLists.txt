@@ -21,23 +21,8 @@ target_link_libraries(firefleet_viz
   PUBLIC firefleet_core firefleet_mcap firefleet_robots nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::CAIRO PkgConfig::SQLITE3)
 
-# The commands that need DDS (record, replay, monitor; render --recording), or stand-ins that
-# fail with one clear line when DDS is off. Linked into the firefleet executable.
+# The DDS side (recordings, the monitor's state, the bridge's topics); the commands on top of it
+# are built in tools/ (firefleet_viz_commands).
 if(FIREFLEET_WITH_DDS)
   add_subdirectory(dds)
-  add_library(firefleet_viz_commands
-    ../bridge_command.cc
-    ../monitor_command.cc
-    ../record_command.cc
-    ../replay_command.cc
-    ../topic_command.cc
-  )
-  target_link_libraries(firefleet_viz_commands
-    PUBLIC firefleet_viz_dds
-    PRIVATE firefleet_tools_common firefleet_foxglove_ws)
-else()
-  add_library(firefleet_viz_commands
-    without_dds.cc
-  )
-  target_link_libraries(firefleet_viz_commands PUBLIC firefleet_viz)
 endif()
