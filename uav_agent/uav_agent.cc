@@ -250,7 +250,8 @@ struct UavAgent::Impl {
   // DrainPoses).
   bool FromPeer(std::uint32_t id, const dds::SampleMeta& meta, const char* topic, bool bind) {
     if (id >= static_cast<std::uint32_t>(dds::kMaxAgents)) return true;  // refused by its check
-    const dds::ClaimTable::Verdict claim = owners.claims.Claim(meta.participant(), static_cast<int>(id));
+    const dds::ClaimTable::Verdict claim =
+        owners.claims.Claim(meta.participant(), static_cast<int>(id));
     if (claim == dds::ClaimTable::Verdict::kCaught) {
       cli::Log(cli::LogLevel::kWarn, "%s",
                dds::ForgerBannedLine("uav_agent " + std::to_string(options.id), id).c_str());

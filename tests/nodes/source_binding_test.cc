@@ -1,5 +1,5 @@
-// dds::SourceBinding and dds::ClaimTable: who may publish a topic one node writes, and who is a
-// caught forger. Header-only and DDS-free.
+// dds::Binding and its uses, SourceBinding and ClaimTable: who may publish a topic one node
+// writes, and who is a caught forger. Header-only and DDS-free.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -45,6 +45,25 @@ TEST(SourceBinding, ARestartedNodeIsTakenAfterTheOldOnesSilence) {
   EXPECT_FALSE(SourceBinding::Accepted(V::kRefused));
 }
 
+TEST(Binding, OpenSaysWhenTheNextSpeakerWouldBeBound) {
+  SourceBinding b(milliseconds(3000));
+  EXPECT_TRUE(b.Open(t0));
+  b.Hear(P(1), t0);
+  EXPECT_FALSE(b.Open(t0 + milliseconds(3000)));
+  EXPECT_TRUE(b.Open(t0 + milliseconds(3001)));
+  // The owner itself heard after its silence: still the owner, and closed again.
+  EXPECT_EQ(b.Hear(P(1), t0 + milliseconds(3001)), V::kAccepted);
+  EXPECT_FALSE(b.Open(t0 + milliseconds(3002)));
+}
+
+TEST(Binding, AForeverBindingNeverPassesOn) {
+  Binding<int> b = Binding<int>::Forever();
+  EXPECT_EQ(b.Hear(4, t0), Binding<int>::Verdict::kBound);
+  EXPECT_EQ(b.Hear(5, t0 + std::chrono::hours(1000)), Binding<int>::Verdict::kRefused);
+  EXPECT_FALSE(b.Open(t0 + std::chrono::hours(1000)));
+  EXPECT_EQ(b.owner(), 4);
+}
+
 TEST(ClaimTable, AParticipantSpeakingForASecondIdIsBannedForGood) {
   ClaimTable c;
   EXPECT_EQ(c.Claim(P(1), 3), ClaimTable::Verdict::kOk);
@@ -58,6 +77,12 @@ TEST(ClaimTable, AParticipantSpeakingForASecondIdIsBannedForGood) {
   EXPECT_EQ(c.banned_count(), 1);
   // A restarted agent is a new participant with the old id: fine.
   EXPECT_EQ(c.Claim(P(9), 3), ClaimTable::Verdict::kOk);
+}
+
+TEST(ForgerBannedLine, IsTheOneWarningEveryNodeLogs) {
+  EXPECT_EQ(ForgerBannedLine("uav_agent 3", 7),
+            "uav_agent 3: a participant spoke for agent 7 after speaking for another agent: a "
+            "forger; everything it sends is dropped from now on\n");
 }
 
 TEST(OwnerBindings, EachOwnerIsBoundApartAndAgentTopicsAreOpen) {
