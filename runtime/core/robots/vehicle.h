@@ -68,6 +68,14 @@ struct VehicleNoise {
   std::uint64_t seed = 0;
 };
 
+// Sets `noise`'s actuation noise from one figure, --actuation-noise V (m/s): sd V on v and
+// V / (base_length / 2) rad/s on omega, for a differential drive of `spec`. Why that ratio: the
+// noise is the wheels'. Wheel rims off by independent errors of sd s give v = (r + l) / 2 an sd
+// of s / sqrt(2) and omega = (r - l) / base_length an sd of sqrt(2) s / base_length, which is
+// sd(v) / (base_length / 2) -- 18.2 rad/s per m/s on the GRITSBot (base 0.11 m). `sim --arena`
+// and the uav_agent process both call this, so one V means one noise in-process and over DDS.
+void SetActuationNoise(VehicleNoise& noise, double v_sd_mps, const VehicleSpec& spec);
+
 // The plant below a unicycle vehicle: the one piece a real driver replaces. The controller and
 // the barrier filter (MakeUnicycleVehicle) only send (v, omega) and read the pose, so
 //   - the Robotarium: Apply = set_velocities + step(), MeasuredPose = get_poses();
@@ -117,10 +125,20 @@ class ExternalPlant final : public UnicyclePlant {
 std::unique_ptr<Vehicle> MakeUnicycleVehicle(const Arena& arena, int self_id,
                                              std::unique_ptr<UnicyclePlant> plant);
 
-// "lattice" (instant: the pose jumps to the goal) or "unicycle" (simulated kinematics, go-to-
-// point control, decentralised barrier certificate). `self_id` identifies this robot among its
-// peers. Throws firefleet::Error for an unknown kind.
-std::unique_ptr<Vehicle> MakeVehicle(std::string_view kind, const Arena& arena, int self_id,
+// The vehicle below an agent's brain (docs/robots.md, option --vehicle).
+enum class VehicleKind {
+  kLattice,   // instant: the pose jumps to the goal (SPEC §2's move; no poses on the wire)
+  kUnicycle,  // simulated kinematics, go-to-point control, decentralised barrier certificate
+};
+// "lattice" or "unicycle".
+const char* VehicleKindName(VehicleKind kind);
+// Parses "lattice" or "unicycle"; throws firefleet::Error "unknown --vehicle 'x' (expected
+// lattice or unicycle)" otherwise.
+VehicleKind ParseVehicleKind(std::string_view name);
+
+// A simulated vehicle of `kind` (the unicycle over MakeSimulatedUnicycle(noise)). `self_id`
+// identifies this robot among its peers.
+std::unique_ptr<Vehicle> MakeVehicle(VehicleKind kind, const Arena& arena, int self_id,
                                      const VehicleNoise& noise = {});
 
 }  // namespace firefleet::core::robots
