@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "runtime/cli/outcome.h"
 #include "runtime/core/learning/policy_factory.h"
 #include "runtime/core/robots/tracked_episode.h"
 #include "tools/commands.h"
@@ -38,7 +39,7 @@ int RunSim(int argc, char** argv) {
                   : core::RunEpisode(o.world, seed, policy.get());
   const double wall = NowSeconds() - start;
 
-  const char* outcome = r.f > 0.8 ? "win" : (r.f > 0.2 ? "limited" : "loss");
+  const char* outcome = OutcomeName(r.f);
   std::printf("seed: %llu\nagents: %d\npolicy: %s\nf: %.4f\noutcome: %s\nhealthy: %d\n"
               "on_fire: %d\nburnt: %d\nt_final: %d\ntau_final: %lld\nforest_digest: %s\n",
               static_cast<unsigned long long>(r.seed), o.world.agents, o.policy.c_str(), r.f,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/cli/outcome.h"
 #include "runtime/cli/world_options.h"
 #include "runtime/core/check.h"
 #include "runtime/core/learning/features.h"
@@ -87,22 +88,10 @@ EnvOptions OptionsFromDict(const py::dict& d) {
   return o;
 }
 
-const char* OutcomeName(double f) {
-  switch (core::Classify(f)) {
-    case core::Outcome::kLoss:
-      return "loss";
-    case core::Outcome::kLimited:
-      return "limited";
-    case core::Outcome::kWin:
-      return "win";
-  }
-  return "loss";
-}
-
 // The result as `firefleet sim` writes it (cli::ToJson, one list of fields) plus the outcome.
 py::dict ResultDict(const core::EpisodeResult& r) {
   nlohmann::json j = cli::ToJson(r);
-  j["outcome"] = OutcomeName(r.f);
+  j["outcome"] = cli::OutcomeName(r.f);
   return py::module_::import("json").attr("loads")(j.dump());
 }
 
