@@ -48,7 +48,7 @@
 
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
-#include "runtime/process/child_process.h"
+#include "runtime/process/supervisor.h"
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
@@ -191,34 +191,6 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
-// A process of one cell (runtime/process's ChildProcess), its output appended to `log`.
-struct Proc {
-  std::string name{};
-  std::vector<std::string> argv;
-  std::string log;
-  std::string netns{};  // lab host's network namespace ("" = the cell's own)
-  bool running = false;
-  process::ChildProcess child{};
-
-  void Start() {
-    child = process::ChildProcess(argv, {.log = log, .append_log = true, .netns = netns});
-    running = true;
-  }
-  void Poll() {
-    if (running) running = child.Running();
-  }
-  void Kill() {
-    if (!running) return;
-    child.Kill();
-    running = false;
-  }
-  void Signal(int sig) {
-    if (running) child.Signal(sig);
-  }
-  // Exited on its own with a signal or a failure status (not killed by the campaign).
-  bool Crashed() const { return !running && child.Failed(); }
-};
-
 int CheckpointT(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return -1;
@@ -289,214 +261,282 @@ class Lab {
   std::vector<std::pair<std::string, std::string>> addresses_;
 };
 
-// Runs one cell in the current (already private) namespace; writes the result JSON to `out`.
-CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long seed,
-                       const std::string& dir) {
-  CellResult r;
-  r.cell = cell.name;
-  r.seed = seed;
-  const core::WorldConfig config = CellWorld(o.world, cell.capacity);
-  core::HeuristicPolicy policy;
-  const core::EpisodeResult ref = core::RunEpisode(config, static_cast<std::uint64_t>(seed), &policy);
-  r.f_ref = ref.f;
-  r.tau_ref = ref.tau_final;
+// The network of one cell: the fault lab's hosts (lab cells, --lab) with their link faults,
+// the DDS profile every process reads, and whether discovery goes through a Discovery Server.
+struct CellNetwork {
+  std::unique_ptr<Lab> lab;  // null: every process in the cell's own namespace
+  std::string profile;
+  bool discovery_server = false;
+};
 
-  const std::string bin = core::ExecutableDir();
-  std::string profile =
-      core::FindSharedFile("faultlab/firefleet_faults.xml", "deploy/faultlab/firefleet_faults.xml");
-  std::unique_ptr<Lab> lab;
-  std::string link_note;
-  const bool with_ds = (o.lab || cell.NeedsLab()) && (o.discovery_server || cell.discovery_server);
-  if (o.lab || cell.NeedsLab()) {
-    lab = std::make_unique<Lab>(dir, config.agents, with_ds);
-    profile = lab->profile();
-    for (int k = 0; k < config.agents; ++k) {
-      if (!cell.cap.empty()) lab->Run("cap " + Lab::AgentHost(k) + " " + cell.cap + " srv");
-      if (cell.link_loss > 0) {
-        lab->Run("loss " + Lab::AgentHost(k) + " " + std::to_string(cell.link_loss));
-      }
+CellNetwork SetUpNetwork(const CampaignOptions& o, const Cell& cell, int agents,
+                         const std::string& dir) {
+  CellNetwork net;
+  net.profile = core::FindSharedFile("faultlab/firefleet_faults.xml",
+                                     "deploy/faultlab/firefleet_faults.xml");
+  if (!o.lab && !cell.NeedsLab()) return net;
+  net.discovery_server = o.discovery_server || cell.discovery_server;
+  net.lab = std::make_unique<Lab>(dir, agents, net.discovery_server);
+  net.profile = net.lab->profile();
+  for (int k = 0; k < agents; ++k) {
+    if (!cell.cap.empty()) net.lab->Run("cap " + Lab::AgentHost(k) + " " + cell.cap + " srv");
+    if (cell.link_loss > 0) {
+      net.lab->Run("loss " + Lab::AgentHost(k) + " " + std::to_string(cell.link_loss));
     }
   }
-  // Paced cells: an agent waits for beacons at most 2/5 of a step, the relay 3/4 of that.
-  const int tau_period = o.tau_period_ms > 0 ? o.tau_period_ms : cell.pace_ms;
-  const int beacon_wait = tau_period > 0 ? std::clamp(tau_period * 2 / 5, 20, 1000) : 1000;
-  const int radio_wait = tau_period > 0 ? beacon_wait * 3 / 4 : beacon_wait - 150;
+  return net;
+}
+
+// The environment every process of the cell inherits: the profile and the cell's send-side
+// faults (seeded by the cell's seed).
+void SetCellEnvironment(const Cell& cell, long long seed, const std::string& profile) {
   setenv("FIREFLEET_DDS_PROFILE", profile.c_str(), 1);
   if (cell.faults.empty()) {
     unsetenv("FIREFLEET_FAULTS");
   } else {
     setenv("FIREFLEET_FAULTS", (cell.faults + ",seed=" + std::to_string(seed)).c_str(), 1);
   }
-  const std::string radio = cell.radio.empty() ? o.radio : cell.radio;
-  // Beacon repeats while waiting: every 50 ms (uav_agent's default); through a capped radio
-  // at most one repeat per step, or the repeats themselves fill the link (10 agents x 9 peers
-  // x 20 repeats/s x ~110 B is four times 64 kbit/s).
-  const int resend = cell.cap.empty() ? 50 : 400;
-  const CellCommandLines lines = MakeCellCommandLines(
-      o.world, {.seed = seed,
-                .capacity = cell.capacity,
-                .domain = o.domain,
-                .radio = radio,
-                .tau_period_ms = tau_period,
-                .beacon_wait_ms = beacon_wait,
-                .radio_wait_ms = radio_wait,
-                .resend_ms = resend,
-                .checkpoint = dir + "/world.ffwc",
-                .json = dir + "/server.json",
-                .events_dir = dir});
-  const std::string& checkpoint = lines.server.checkpoint;
-  const std::string& json = lines.server.world.json;
-  Proc station{"base_station", cli::Argv(bin + "/base_station", lines.station),
-               dir + "/station.log"};
-  Proc server{"fire_server", cli::Argv(bin + "/fire_server", lines.server), dir + "/server.log"};
-  std::vector<Proc> uavs;
-  for (const cli::UavAgentCommandLine& agent : lines.agents) {
-    uavs.push_back({"uav_agent_" + std::to_string(agent.id),
-                    cli::Argv(bin + "/uav_agent", agent),
-                    dir + "/agent" + std::to_string(agent.id) + ".log"});
-  }
-  Proc discovery{"discovery_server",
-                 // The binary, not the `fastdds discovery` wrapper (which left it running).
-                 {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l",
-                  lab ? lab->Address("srv") : "", "-p", "11811"},
-                 dir + "/discovery.log"};
-  if (lab) {
-    discovery.netns = Lab::Netns("srv");
-    server.netns = Lab::Netns("srv");
-    station.netns = Lab::Netns("stn");
-    for (int k = 0; k < config.agents; ++k) uavs[k].netns = Lab::Netns(Lab::AgentHost(k));
-  }
-  if (with_ds) {
-    discovery.Start();
+}
+
+// The cell's processes, as indices into its Supervisor (discovery -1 when not started).
+struct CellFleet {
+  int server = -1;
+  int station = -1;
+  std::vector<int> agents;
+  int discovery = -1;
+};
+
+// "fire_server", "base_station", "uav_agent_3": a cell process's name in its events.log.
+std::string ProcessName(const process::Supervisor& fleet, int index) {
+  const process::ChildSpec& spec = fleet.spec(index);
+  return spec.id < 0 ? spec.role : spec.role + "_" + std::to_string(spec.id);
+}
+
+// Starts the cell's processes (each on its lab host, if any), none of them respawned: the
+// campaign kills and restarts them itself.
+CellFleet StartCell(const cli::FleetPlan& plan, const CellNetwork& net, const std::string& dir,
+                    process::Supervisor& fleet) {
+  const auto host = [&](const std::string& name) {
+    return net.lab ? Lab::Netns(name) : std::string();
+  };
+  const auto spawn = [&](const std::string& log, const std::string& name) {
+    return process::SpawnOptions{.log = dir + "/" + log, .append_log = true, .netns = host(name)};
+  };
+  constexpr process::ExitPolicy kLeft = process::ExitPolicy::kContinue;
+  const std::string bin = core::ExecutableDir();
+  CellFleet cf;
+  if (net.discovery_server) {
+    // The binary, not the `fastdds discovery` wrapper (which left it running).
+    cf.discovery = fleet.Start({"discovery_server", -1,
+                                {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l",
+                                 net.lab->Address("srv"), "-p", "11811"},
+                                spawn("discovery.log", "srv"), kLeft});
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
-  station.Start();
-  for (Proc& a : uavs) a.Start();
-  server.Start();
+  cf.station = fleet.Start({"base_station", -1, cli::Argv(bin + "/base_station", plan.station),
+                            spawn("station.log", "stn"), kLeft});
+  for (const cli::UavAgentCommandLine& a : plan.agents) {
+    cf.agents.push_back(fleet.Start({"uav_agent", a.id, cli::Argv(bin + "/uav_agent", a),
+                                     spawn("agent" + std::to_string(a.id) + ".log",
+                                           Lab::AgentHost(a.id)),
+                                     kLeft}));
+  }
+  cf.server = fleet.Start({"fire_server", -1, cli::Argv(bin + "/fire_server", plan.server),
+                           spawn("server.log", "srv"), kLeft});
+  return cf;
+}
 
-  const Clock::time_point start = Clock::now();
-  const Clock::time_point deadline = start + std::chrono::seconds(o.deadline_s);
+// The cell's timed fault (a kill, a stop, a partition) and its undoing, driven from the
+// cell's loop; what it did goes to the cell's events.log.
+class CellFaults {
+ public:
+  CellFaults(const Cell& cell, long long seed, int ref_t_final, int agents,
+             const std::string& dir)
+      : cell_(cell), events_(dir + "/events.log"), start_(Clock::now()) {
+    // Stall cells: the moment (a model update in the first half) and the length from the seed.
+    std::mt19937_64 stall_rng(static_cast<std::uint64_t>(seed) * 7919 + 21);
+    const int stall_t = 1 + static_cast<int>(stall_rng() % static_cast<std::uint64_t>(
+                                                 std::max(1, ref_t_final / 2)));
+    stall_ms_ = std::array<int, 3>{500, 2000, 5000}[stall_rng() % 3];
+    fault_t_ = cell.stall.empty() ? std::max(1, ref_t_final / 3) : stall_t;
+    timed_ = cell.server_restart || cell.station_down || cell.agent_kill || cell.partition ||
+             !cell.stall.empty();
+    for (int k = 0; k < std::max(1, agents / 3); ++k) (cut_off_ += ' ') += Lab::AgentHost(k);
+  }
+
+  Clock::time_point start() const { return start_; }
+  bool pending() const { return timed_ && !done_; }
+  // A process the campaign took away on purpose and will give back (then the run goes on).
+  bool Holds(int index) const { return index == to_restart_ || index == stalled_; }
+
   // What the campaign did and when (seconds since the start, the world's last checkpointed t).
-  std::ofstream events(dir + "/events.log");
-  const auto event = [&](const std::string& what) {
-    events << std::chrono::duration<double>(Clock::now() - start).count() << " s, t "
-           << CheckpointT(checkpoint) << ": " << what << std::endl;
-  };
-  bool fault_done = false;
-  Clock::time_point restart_at{};
-  Proc* to_restart = nullptr;
-  Clock::time_point heal_at{};
-  bool partitioned = false;
-  bool first_update = false;
-  // Stall cells: the moment (a model update in the first half) and the length from the seed.
-  std::mt19937_64 stall_rng(static_cast<std::uint64_t>(seed) * 7919 + 21);
-  const int stall_t = 1 + static_cast<int>(stall_rng() % static_cast<std::uint64_t>(
-                                               std::max(1, ref.t_final / 2)));
-  const int stall_ms = std::array<int, 3>{500, 2000, 5000}[stall_rng() % 3];
-  Proc* stalled = nullptr;
-  Clock::time_point continue_at{};
-  const int fault_t = cell.stall.empty() ? std::max(1, ref.t_final / 3) : stall_t;
-  const bool timed_fault = cell.server_restart || cell.station_down || cell.agent_kill ||
-                           cell.partition || !cell.stall.empty();
-  std::string cut_off;  // the partitioned agents' hosts
-  for (int k = 0; k < std::max(1, config.agents / 3); ++k) (cut_off += ' ') += Lab::AgentHost(k);
-  while (Clock::now() < deadline) {
-    server.Poll();
-    station.Poll();
-    for (Proc& a : uavs) a.Poll();
-    if (to_restart != nullptr && Clock::now() >= restart_at) {
-      to_restart->argv[0] = to_restart->argv[0];  // same command line
-      to_restart->Start();
-      event(to_restart->name + " restarted");
-      to_restart = nullptr;
+  void Event(const std::string& what, const std::string& checkpoint) {
+    events_ << std::chrono::duration<double>(Clock::now() - start_).count() << " s, t "
+            << CheckpointT(checkpoint) << ": " << what << std::endl;
+  }
+
+  // Gives back what is due: a restart, a SIGCONT, the heal of the partition.
+  void Undo(process::Supervisor& fleet, const Lab* lab, const std::string& checkpoint) {
+    const Clock::time_point now = Clock::now();
+    if (to_restart_ >= 0 && now >= restart_at_) {
+      fleet.Restart(to_restart_);  // the same command line
+      Event(ProcessName(fleet, to_restart_) + " restarted", checkpoint);
+      to_restart_ = -1;
     }
-    if (stalled != nullptr && Clock::now() >= continue_at) {
-      stalled->Signal(SIGCONT);
-      event(stalled->name + " continued");
-      stalled = nullptr;
+    if (stalled_ >= 0 && now >= continue_at_) {
+      fleet.process(stalled_).Signal(SIGCONT);
+      Event(ProcessName(fleet, stalled_) + " continued", checkpoint);
+      stalled_ = -1;
     }
-    if (partitioned && Clock::now() >= heal_at) {
+    if (partitioned_ && now >= heal_at_) {
       lab->Run("heal");
-      partitioned = false;
-      event("healed");
+      partitioned_ = false;
+      Event("healed", checkpoint);
     }
-    if (!server.running && to_restart != &server && stalled != &server) break;
+  }
+
+  // Applies the cell's fault once the world has reached model update `t_now`.
+  void MaybeInject(int t_now, process::Supervisor& fleet, const CellFleet& cf, const Lab* lab,
+                   const std::string& checkpoint) {
+    if (!pending() || t_now < fault_t_) return;
+    done_ = true;
+    const auto middle_agent = [&] { return cf.agents[cf.agents.size() / 2]; };
+    if (!cell_.stall.empty()) {
+      stalled_ = cell_.stall == "server" ? cf.server
+                 : cell_.stall == "station" ? cf.station
+                                            : middle_agent();
+      fleet.process(stalled_).Signal(SIGSTOP);
+      Event(ProcessName(fleet, stalled_) + " stopped for " + std::to_string(stall_ms_) + " ms",
+            checkpoint);
+      continue_at_ = Clock::now() + std::chrono::milliseconds(stall_ms_);
+    } else if (cell_.partition) {
+      Event("partition" + cut_off_, checkpoint);
+      lab->Run("partition 0" + cut_off_);
+      Event("partitioned", checkpoint);
+      partitioned_ = true;
+      heal_at_ = Clock::now() + std::chrono::seconds(kPartitionS);
+    } else if (cell_.server_restart) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // between two updates
+      fleet.process(cf.server).Kill();
+      Event("fire_server killed", checkpoint);
+      to_restart_ = cf.server;
+      restart_at_ = Clock::now() + std::chrono::seconds(2);
+    } else if (cell_.station_down) {
+      fleet.process(cf.station).Kill();
+      Event("base_station killed", checkpoint);
+      to_restart_ = cf.station;
+      restart_at_ = Clock::now() + std::chrono::seconds(5);
+    } else {
+      fleet.process(middle_agent()).Kill();
+      Event(ProcessName(fleet, middle_agent()) + " killed", checkpoint);
+    }
+  }
+
+  // A process still stopped when the cell ends gets its SIGCONT.
+  void ContinueStalled(process::Supervisor& fleet) {
+    if (stalled_ >= 0) fleet.process(stalled_).Signal(SIGCONT);
+  }
+
+  // What was done, for the cell's note ("" when nothing was).
+  std::string Note() const {
+    if (!timed_ || !done_) return "";
+    const std::string at = " at t " + std::to_string(fault_t_);
+    if (!cell_.stall.empty()) return cell_.stall + " stopped " + std::to_string(stall_ms_) + " ms" + at;
+    if (cell_.server_restart) return "server killed" + at;
+    if (cell_.station_down) return "station down 5 s from t " + std::to_string(fault_t_);
+    if (cell_.partition) {
+      return "agents" + cut_off_ + " cut off " + std::to_string(kPartitionS) + " s from t " +
+             std::to_string(fault_t_);
+    }
+    return "agent killed" + at;
+  }
+
+ private:
+  const Cell& cell_;
+  std::ofstream events_;
+  Clock::time_point start_;
+  int stall_ms_ = 0;
+  int fault_t_ = 1;
+  bool timed_ = false;
+  bool done_ = false;
+  std::string cut_off_;  // the partitioned agents' hosts
+  int to_restart_ = -1;
+  Clock::time_point restart_at_{};
+  int stalled_ = -1;
+  Clock::time_point continue_at_{};
+  bool partitioned_ = false;
+  Clock::time_point heal_at_{};
+};
+
+// Runs the cell until fire_server ends (and is not being restarted or stopped by the
+// campaign) or the deadline: the fault at its moment, and on lab hosts the traffic discovery
+// cost. Returns the seconds it ran.
+double DriveCell(const CampaignOptions& o, const CellNetwork& net, const std::string& checkpoint,
+                 const CellFleet& cf, CellFaults& faults, process::Supervisor& fleet) {
+  const Lab* lab = net.lab.get();
+  const Clock::time_point deadline = faults.start() + std::chrono::seconds(o.deadline_s);
+  bool first_update = false;
+  while (Clock::now() < deadline) {
+    fleet.Poll();
+    faults.Undo(fleet, lab, checkpoint);
+    if (!fleet.Running(cf.server) && !faults.Holds(cf.server)) break;
     // The world's last checkpointed model update, read (parsed from disk) at most once a poll.
-    const bool watch_t = (lab && !first_update) || (!fault_done && timed_fault);
+    const bool watch_t = (lab && !first_update) || faults.pending();
     const int t_now = watch_t ? CheckpointT(checkpoint) : -1;
     if (lab && !first_update && t_now >= 1) {
       first_update = true;  // discovery is over: what did it cost?
       const auto [tx, rx] = lab->Bytes(Lab::AgentHost(0));
-      event("first model update; bytes so far: a0 sent " + std::to_string(tx) + " received " +
-            std::to_string(rx));
+      faults.Event("first model update; bytes so far: a0 sent " + std::to_string(tx) +
+                       " received " + std::to_string(rx),
+                   checkpoint);
     }
-    if (!fault_done && timed_fault && t_now >= fault_t) {
-      fault_done = true;
-      if (!cell.stall.empty()) {
-        stalled = cell.stall == "server"    ? &server
-                  : cell.stall == "station" ? &station
-                                            : &uavs[uavs.size() / 2];
-        stalled->Signal(SIGSTOP);
-        event(stalled->name + " stopped for " + std::to_string(stall_ms) + " ms");
-        continue_at = Clock::now() + std::chrono::milliseconds(stall_ms);
-      } else if (cell.partition) {
-        event("partition" + cut_off);
-        lab->Run("partition 0" + cut_off);
-        event("partitioned");
-        partitioned = true;
-        heal_at = Clock::now() + std::chrono::seconds(kPartitionS);
-      } else if (cell.server_restart) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));  // between two updates
-        server.Kill();
-        event("fire_server killed");
-        to_restart = &server;
-        restart_at = Clock::now() + std::chrono::seconds(2);
-      } else if (cell.station_down) {
-        station.Kill();
-        event("base_station killed");
-        to_restart = &station;
-        restart_at = Clock::now() + std::chrono::seconds(5);
-      } else {
-        uavs[uavs.size() / 2].Kill();
-        event(uavs[uavs.size() / 2].name + " killed");
-      }
-    }
+    faults.MaybeInject(t_now, fleet, cf, lab, checkpoint);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  if (stalled != nullptr) stalled->Signal(SIGCONT);  // the deadline came first
-  r.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  r.timed_out = server.running;
-  server.Kill();
-  // Agents leave on the result; give them a moment, then stop whatever is left.
+  faults.ContinueStalled(fleet);  // the deadline came first
+  return std::chrono::duration<double>(Clock::now() - faults.start()).count();
+}
+
+// Stops the cell: fire_server at once, the agents once they left on the result (10 s grace),
+// then the rest. Returns the processes that failed on their own (not killed by the campaign).
+int StopCell(const CellFleet& cf, process::Supervisor& fleet) {
+  fleet.process(cf.server).Kill();
   const Clock::time_point grace = Clock::now() + std::chrono::seconds(10);
-  for (Proc& a : uavs) {
-    while (a.running && Clock::now() < grace) {
-      a.Poll();
+  for (const int a : cf.agents) {
+    while (fleet.Running(a) && Clock::now() < grace) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    a.Kill();
+    fleet.process(a).Kill();
   }
-  station.Kill();
-  discovery.Kill();
-  if (lab) {
-    // What the agents' links carried (discovery included), against an HF radio's 64 kbit/s.
-    long long tx = 0, rx = 0;
-    for (int k = 0; k < config.agents; ++k) {
-      const auto [t, x] = lab->Bytes(Lab::AgentHost(k));
-      tx += t;
-      rx += x;
-    }
-    const auto [stx, srx] = lab->Bytes("srv");
-    event("bytes: agents' links sent " + std::to_string(tx) + " received " + std::to_string(rx) +
-          ", fire_server's sent " + std::to_string(stx) + " received " + std::to_string(srx));
-    const double kbit_s = 8.0 / 1000.0 / std::max(1e-9, r.wall_s) / config.agents;
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "agent link %.1f kbit/s out %.1f in", tx * kbit_s,
-                  rx * kbit_s);
-    link_note = buf;
+  fleet.process(cf.station).Kill();
+  if (cf.discovery >= 0) fleet.process(cf.discovery).Kill();
+  fleet.Poll();
+  return static_cast<int>(fleet.exits().size());
+}
+
+// What the agents' links carried (discovery included), against an HF radio's 64 kbit/s; the
+// totals go to the events.log.
+std::string LinkTraffic(const Lab& lab, int agents, double wall_s, CellFaults& faults,
+                        const std::string& checkpoint) {
+  long long tx = 0, rx = 0;
+  for (int k = 0; k < agents; ++k) {
+    const auto [t, x] = lab.Bytes(Lab::AgentHost(k));
+    tx += t;
+    rx += x;
   }
-  r.crashes = server.Crashed() + station.Crashed() + discovery.Crashed();
-  for (const Proc& a : uavs) r.crashes += a.Crashed();
+  const auto [stx, srx] = lab.Bytes("srv");
+  faults.Event("bytes: agents' links sent " + std::to_string(tx) + " received " +
+                   std::to_string(rx) + ", fire_server's sent " + std::to_string(stx) +
+                   " received " + std::to_string(srx),
+               checkpoint);
+  const double kbit_s = 8.0 / 1000.0 / std::max(1e-9, wall_s) / agents;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "agent link %.1f kbit/s out %.1f in", tx * kbit_s, rx * kbit_s);
+  return buf;
+}
+
+// The nodes' events of the cell: stalls, agents taken back, deviations.
+void ReadCellEvents(const std::string& dir, CellResult& r) {
   const std::vector<nlohmann::json> node_events =
       events::ReadEvents(dir + "/fire_server.events.jsonl");
   r.stalls = events::CountEvents(node_events, "given_up");
@@ -506,21 +546,10 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
     events::AddDeviations(counts, &r.deviations);
   }
   r.exact = r.deviations.empty();
-  if (fault_done && timed_fault) {
-    r.note = !cell.stall.empty() ? cell.stall + " stopped " + std::to_string(stall_ms) +
-                                       " ms at t " + std::to_string(fault_t)
-             : cell.server_restart ? "server killed at t " + std::to_string(fault_t)
-             : cell.station_down ? "station down 5 s from t " + std::to_string(fault_t)
-             : cell.partition    ? "agents" + cut_off + " cut off " + std::to_string(kPartitionS) +
-                                    " s from t " + std::to_string(fault_t)
-                                 : "agent killed at t " + std::to_string(fault_t);
-  }
-  if (r.taken_back > 0) {
-    r.note += (r.note.empty() ? "" : ", ") + std::to_string(r.taken_back) + " taken back";
-  }
-  if (lab) r.note += (r.note.empty() ? "lab hosts, " : ", lab hosts, ") + link_note;
-  if (with_ds) r.note += ", discovery server";
-  if (tau_period > 0) r.note += ", paced " + std::to_string(tau_period) + " ms";
+}
+
+// fire_server's result against the fault-free reference (not completed without one).
+void ReadServerResult(const std::string& json, const core::EpisodeResult& ref, CellResult& r) {
   try {
     const nlohmann::json j = nlohmann::json::parse(ReadText(json));
     const nlohmann::json& e = j.at("episodes").at(0);
@@ -535,6 +564,54 @@ CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long see
   } catch (const std::exception&) {
     r.completed = false;
   }
+}
+
+// Runs one cell in the current (already private) namespace: the fault-free in-process
+// reference, the cell's network and processes, its fault, and what came of it.
+CellResult RunCellHere(const CampaignOptions& o, const Cell& cell, long long seed,
+                       const std::string& dir) {
+  CellResult r;
+  r.cell = cell.name;
+  r.seed = seed;
+  const core::WorldConfig config = CellWorld(o.world, cell.capacity);
+  core::HeuristicPolicy policy;
+  const core::EpisodeResult ref = core::RunEpisode(config, static_cast<std::uint64_t>(seed), &policy);
+  r.f_ref = ref.f;
+  r.tau_ref = ref.tau_final;
+
+  const CellNetwork net = SetUpNetwork(o, cell, config.agents, dir);
+  SetCellEnvironment(cell, seed, net.profile);
+  const int tau_period = o.tau_period_ms > 0 ? o.tau_period_ms : cell.pace_ms;
+  const CellCommandLines plan =
+      MakeCellCommandLines(o.world, {.seed = seed,
+                                     .capacity = cell.capacity,
+                                     .domain = o.domain,
+                                     .radio = cell.radio.empty() ? o.radio : cell.radio,
+                                     .tau_period_ms = tau_period,
+                                     .capped_radio = !cell.cap.empty(),
+                                     .checkpoint = dir + "/world.ffwc",
+                                     .json = dir + "/server.json",
+                                     .events_dir = dir});
+  const std::string& checkpoint = plan.server.checkpoint;
+
+  process::Supervisor fleet({.label = "campaign"});
+  const CellFleet cf = StartCell(plan, net, dir, fleet);
+  CellFaults faults(cell, seed, ref.t_final, config.agents, dir);
+  r.wall_s = DriveCell(o, net, checkpoint, cf, faults, fleet);
+  r.timed_out = fleet.Running(cf.server);
+  r.crashes = StopCell(cf, fleet);
+  const std::string link_note =
+      net.lab ? LinkTraffic(*net.lab, config.agents, r.wall_s, faults, checkpoint) : "";
+  ReadCellEvents(dir, r);
+
+  r.note = faults.Note();
+  if (r.taken_back > 0) {
+    r.note += (r.note.empty() ? "" : ", ") + std::to_string(r.taken_back) + " taken back";
+  }
+  if (net.lab) r.note += (r.note.empty() ? "lab hosts, " : ", lab hosts, ") + link_note;
+  if (net.discovery_server) r.note += ", discovery server";
+  if (tau_period > 0) r.note += ", paced " + std::to_string(tau_period) + " ms";
+  ReadServerResult(plan.server.world.json, ref, r);
   return r;
 }
 

@@ -1,13 +1,13 @@
 // The command lines of one campaign cell's processes (fire_server, base_station, one uav_agent
-// per UAV), built from the campaign's world options through the nodes' command-line structs
-// (runtime/cli/node_command_lines.h), so the processes run the world the in-process reference
-// runs (tests/tools/campaign_command_lines_test.cc).
+// per UAV): the fleet plan (runtime/cli/fleet_plan.h) of the campaign's world with the cell's
+// seed and capacity and a fault study's waits, so the processes run the world the in-process
+// reference runs (tests/tools/campaign_command_lines_test.cc).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/fleet_plan.h"
 #include "runtime/core/world.h"
 
 namespace firefleet::tools {
@@ -19,22 +19,20 @@ struct CellProcessSettings {
   int domain = 90;    // DDS domain of every process
   std::string radio{"relay"};
   int tau_period_ms = 0;      // 0 = lock-step
-  int beacon_wait_ms = 1000;  // the agents' longest wait for a step's beacons
-  int radio_wait_ms = 850;    // the relay's longest wait for a step's beacons
-  int resend_ms = 50;         // the agents' beacon repeats while waiting
+  bool capped_radio = false;  // the agents' links are capped (cli::TimingInputs)
   std::string checkpoint{};   // fire_server's world checkpoint file
   std::string json{};         // fire_server's result file
   std::string events_dir{};   // each node's <node>.events.jsonl goes here ("" = none)
 };
 
-struct CellCommandLines {
-  cli::FireServerCommandLine server;
-  cli::BaseStationCommandLine station;
-  std::vector<cli::UavAgentCommandLine> agents;  // agents[k] has id k
-};
+using CellCommandLines = cli::FleetPlan;
 
 // The world the cell runs: the campaign's (after FinishWorldOptions) with the cell's capacity.
 core::WorldConfig CellWorld(const cli::CommonOptions& world, int capacity);
+
+// The waits of a cell's processes (a fault study's, cli::DeriveTimings).
+cli::FleetTimings CellTimings(const cli::CommonOptions& world,
+                              const CellProcessSettings& settings);
 
 // Every process of the cell gets the whole world of `world` (forest, fires, agents, policy,
 // capacity, refill, p_spread, beta, delta_beta, u_limit, station, t_limit, starts, bounds) and

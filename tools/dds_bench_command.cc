@@ -28,6 +28,7 @@
 #include "runtime/dds/stop_signal.h"
 #include "runtime/dds/topics.h"
 #include "tools/commands.h"
+#include "tools/launch_command.h"
 #include "tools/world_options.h"
 
 namespace firefleet::tools {
@@ -248,26 +249,23 @@ int RunDdsBench(int argc, char** argv) {
         const std::string out = dir + "/launch_" + std::to_string(c) + "_" + radios[ri] + "_" +
                                 std::to_string(rep) + ".json";
         world.json = out;
-        dds::ParticipantOptions fleet_dds = dds_options;
+        CommonOptions launched = world;  // as launch's parser leaves it
+        FinishWorldOptions(launched);
+        LaunchOptions launch;
+        launch.dds = dds_options;
         // A fresh domain per launch: no late sample of one run reaches the next.
-        fleet_dds.domain_id = dds_options.domain_id + 1 + (cell_index++ % 16);
-        std::vector<std::string> a = {"firefleet launch"};
-        for (const std::vector<std::string>& part :
-             {ToArgs(world), dds::DdsArgs(fleet_dds),
-              std::vector<std::string>{"--radio", radios[ri], "--quiet", "--logs",
-                                       dir + "/logs_" + std::to_string(c) + "_" + radios[ri]}}) {
-          a.insert(a.end(), part.begin(), part.end());
-        }
-        if (discovery_server) a.push_back("--discovery-server");
-        std::vector<char*> args;
-        for (auto& s : a) args.push_back(s.data());
+        launch.dds.domain_id = dds_options.domain_id + 1 + (cell_index++ % 16);
+        launch.radio = radios[ri];
+        launch.quiet = true;
+        launch.log_dir = dir + "/logs_" + std::to_string(c) + "_" + radios[ri];
+        launch.discovery_server = discovery_server;
         std::fflush(stdout);
         const double load = LoadAverage();
         // launch prints its outcome on stdout: keep the table clean.
         const int saved = dup(STDOUT_FILENO);
         FILE* sink = std::fopen("/dev/null", "w");
         dup2(fileno(sink), STDOUT_FILENO);
-        const int rc = RunLaunch(static_cast<int>(args.size()), args.data());
+        const int rc = RunLaunch(launched, launch);
         std::fflush(stdout);
         dup2(saved, STDOUT_FILENO);
         close(saved);

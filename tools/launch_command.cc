@@ -21,7 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "runtime/cli/fleet_plan.h"
 #include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/outcome.h"
 #include "runtime/core/check.h"
 #include "runtime/core/data_paths.h"
 #include "runtime/core/checkpoint.h"
@@ -33,6 +35,7 @@
 #include "runtime/dds/dds_options.h"
 #include "runtime/dds/security.h"
 #include "tools/commands.h"
+#include "tools/launch_command.h"
 #include "tools/world_options.h"
 
 namespace firefleet::tools {
@@ -44,48 +47,32 @@ namespace fs = std::filesystem;
 // From this many agents `--discovery auto` uses a Discovery Server (docs/perf.md, "Discovery").
 constexpr int kDiscoveryServerFrom = 30;
 
-struct LaunchOptions {
-  dds::ParticipantOptions dds;
-  int episodes = 1;
-  int tau_period_ms = 0;
-  int beacon_wait_ms = 0;     // 0 = scaled with the number of agents
-  int command_timeout_ms = 0;  // 0 = derived from the beacon wait
-  int join_timeout_ms = 120000;
-  int wait_viewers = 0;
-  int stock = -1;
-  std::string bin_dir;
-  std::string log_dir;
-  std::string discovery = "auto";  // simple | server | auto
-  bool discovery_server = false;     // --discovery-server: the same as --discovery server
-  int discovery_port = 0;            // 0 = 11811 + domain id
-  bool quiet = false;
-  std::string radio = "fused";
-  std::vector<std::string> on_exit;  // ROLE=POLICY
-  bool checkpoint = true;
-  // Robots (docs/robots.md): an arena and a vehicle make the run tracked.
-  std::string arena;
-  std::string vehicle;        // "" = unicycle with an arena, lattice without
-  double time_scale = 1.0;
-  double arrival_timeout_s = -1.0;
-  double pose_noise = 0.0;
-  double heading_noise = 0.0;
-  double actuation_noise = 0.0;
-};
-
 std::string SelfDir() {
   const std::string dir = core::ExecutableDir();
   FIREFLEET_THROW_UNLESS(!dir.empty(), "cannot find the firefleet executable's directory");
   return dir;
 }
 
-sigset_t LaunchSignals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGCHLD);
-  return set;
-}
+// SIGINT, SIGTERM and SIGCHLD blocked while it lives: launch handles them synchronously
+// (sigtimedwait); its children get a clean mask (runtime/process).
+class BlockedSignals {
+ public:
+  BlockedSignals() {
+    sigemptyset(&signals_);
+    sigaddset(&signals_, SIGINT);
+    sigaddset(&signals_, SIGTERM);
+    sigaddset(&signals_, SIGCHLD);
+    sigprocmask(SIG_BLOCK, &signals_, &old_mask_);
+  }
+  ~BlockedSignals() { sigprocmask(SIG_SETMASK, &old_mask_, nullptr); }
+  BlockedSignals(const BlockedSignals&) = delete;
+  BlockedSignals& operator=(const BlockedSignals&) = delete;
+  const sigset_t& signals() const { return signals_; }
+
+ private:
+  sigset_t signals_;
+  sigset_t old_mask_;
+};
 
 nlohmann::json ExitJson(const process::ExitRecord& r) {
   return {{"role", r.role},
@@ -143,8 +130,6 @@ std::string FailureLine(const std::string& log) {
   return last;
 }
 
-}  // namespace
-
 // Reads every file the children would read -- the policy's model, the arena, the DDS profile,
 // the security directory (config and starts files were read by the option parser) -- so that a
 // bad one gets `sim`'s one-line error before anything is spawned.
@@ -160,12 +145,41 @@ void CheckFleetFiles(const CommonOptions& o, const dds::ParticipantOptions& dds,
   dds::CheckParticipantFiles(checked);
 }
 
-int RunLaunch(int argc, char** argv) {
-  CommonOptions o;
-  LaunchOptions l;
-  po::options_description desc("launch options");
-  AddWorldOptions(desc, o);
-  dds::AddDdsOptions(desc, l.dds, /*with_discovery_server=*/false);
+// What each role's failure does (--on-exit).
+struct ExitPolicies {
+  process::ExitPolicy agent = process::ExitPolicy::kRespawn;
+  process::ExitPolicy station = process::ExitPolicy::kRespawn;
+  process::ExitPolicy server = process::ExitPolicy::kRespawn;
+};
+
+// One launch, decided from its options before anything starts.
+struct Launch {
+  CommonOptions world;
+  LaunchOptions options;
+  ExitPolicies on_exit;
+  bool tracked = false;     // robots: fire_server tracks their poses
+  bool use_server = false;  // discovery through a Discovery Server
+  int discovery_port = 0;
+  std::string bin;   // where the node binaries are
+  std::string work;  // logs, the server's result, its checkpoint, the nodes' events
+  dds::ParticipantOptions child_dds;  // every child's DDS options
+  std::string security_dir;           // "" = not secure
+
+  std::string ServerJson() const { return work + "/fire_server.json"; }
+  std::string Checkpoint() const { return work + "/fire_server.ckpt"; }
+};
+
+// What the supervised fleet did.
+struct FleetRun {
+  int exit_code = 0;
+  bool completed = false;
+  nlohmann::json memory;
+  nlohmann::json exits = nlohmann::json::array();
+  nlohmann::json respawns = nlohmann::json::array();
+};
+
+// Binds launch's own options (beside the world and DDS options) to `l`.
+void AddLaunchOptions(po::options_description& desc, LaunchOptions& l) {
   const std::string discovery_help =
       "simple: every participant finds the others itself (SIMPLE discovery of the profile); "
       "server: launch starts a Fast DDS Discovery Server on 127.0.0.1 and every child is its "
@@ -223,93 +237,109 @@ int RunLaunch(int argc, char** argv) {
       ("actuation-noise", po::value(&l.actuation_noise)->default_value(0.0),
        "simulated actuation noise on v (m/s; 10x as rad/s on omega)");
   // clang-format on
-  po::variables_map vm;
-  if (!ParseCommandLine(argc, argv, desc,
-                        "usage: firefleet launch [options]\n"
-                        "Runs the episode of `firefleet sim` as separate processes over DDS:\n"
-                        "fire_server, base_station and one uav_agent per UAV.",
-                        vm)) {
-    return 0;
-  }
-  if (!l.arena.empty() && vm["starts"].defaulted()) o.starts = "uniform";
-  FinishWorldOptions(o);
-  FIREFLEET_THROW_UNLESS(o.policy != "madqn" || o.world.agents > 0, "madqn needs agents");
-  if (l.vehicle.empty()) l.vehicle = l.arena.empty() ? "lattice" : "unicycle";
-  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || l.vehicle == "unicycle", "unknown --vehicle '",
-                         l.vehicle, "' (expected lattice or unicycle)");
-  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || !l.arena.empty(), "--vehicle ", l.vehicle,
-                         " needs --arena FILE");
-  const bool tracked = l.vehicle != "lattice";
-  if (tracked) {
-    l.arena = fs::absolute(l.arena).string();
-    // Fails here, with the field named, rather than in every child.
-    core::robots::Arena arena = core::robots::LoadArenaFile(l.arena);
-    arena.Validate(o.world.forest.height);
-    FIREFLEET_THROW_UNLESS(l.time_scale >= 0.0, "--time-scale must be >= 0, got ", l.time_scale);
-  }
-  FIREFLEET_THROW_UNLESS(l.episodes >= 1, "--episodes must be >= 1, got ", l.episodes);
-  FIREFLEET_THROW_UNLESS(l.tau_period_ms >= 0, "--tau-period must be >= 0, got ", l.tau_period_ms);
-  FIREFLEET_THROW_UNLESS(l.beacon_wait_ms >= 0 && l.command_timeout_ms >= 0,
-                         "timeouts must be >= 0");
-  l.checkpoint = vm.count("no-checkpoint") == 0;
-  process::ExitPolicy agent_policy = process::ExitPolicy::kRespawn;
-  process::ExitPolicy station_policy = process::ExitPolicy::kRespawn;
-  process::ExitPolicy server_policy =
-      l.checkpoint ? process::ExitPolicy::kRespawn : process::ExitPolicy::kStop;
-  for (const std::string& rule : l.on_exit) {
+}
+
+// --on-exit ROLE=POLICY rules over the defaults (the server respawns only from a checkpoint).
+ExitPolicies ParseExitPolicies(const std::vector<std::string>& rules, bool checkpoint) {
+  ExitPolicies p;
+  if (!checkpoint) p.server = process::ExitPolicy::kStop;
+  for (const std::string& rule : rules) {
     const std::size_t eq = rule.find('=');
     FIREFLEET_THROW_UNLESS(eq != std::string::npos, "--on-exit expects ROLE=POLICY, got '", rule,
                            "'");
     const std::string role = rule.substr(0, eq);
     const process::ExitPolicy policy = process::ParseExitPolicy(rule.substr(eq + 1));
     if (role == "agent" || role == "uav_agent") {
-      agent_policy = policy;
+      p.agent = policy;
     } else if (role == "station" || role == "base_station") {
-      station_policy = policy;
+      p.station = policy;
     } else if (role == "server" || role == "fire_server") {
-      FIREFLEET_THROW_UNLESS(policy != process::ExitPolicy::kRespawn || l.checkpoint,
+      FIREFLEET_THROW_UNLESS(policy != process::ExitPolicy::kRespawn || checkpoint,
                              "--on-exit server=respawn needs the checkpoint (drop --no-checkpoint)");
       FIREFLEET_THROW_UNLESS(policy != process::ExitPolicy::kContinue,
                              "--on-exit server=continue: the run cannot continue without its world");
-      server_policy = policy;
+      p.server = policy;
     } else {
       throw Error("--on-exit: unknown role '" + role + "' (expected agent, station or server)");
     }
   }
-  const int agents = o.world.agents;
+  return p;
+}
+
+// The robots' options: a vehicle (lattice without an arena), a valid arena for a tracked run.
+void CheckRobots(Launch& run) {
+  LaunchOptions& l = run.options;
+  if (l.vehicle.empty()) l.vehicle = l.arena.empty() ? "lattice" : "unicycle";
+  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || l.vehicle == "unicycle", "unknown --vehicle '",
+                         l.vehicle, "' (expected lattice or unicycle)");
+  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || !l.arena.empty(), "--vehicle ", l.vehicle,
+                         " needs --arena FILE");
+  run.tracked = l.vehicle != "lattice";
+  if (run.tracked) {
+    l.arena = fs::absolute(l.arena).string();
+    // Fails here, with the field named, rather than in every child.
+    core::robots::Arena arena = core::robots::LoadArenaFile(l.arena);
+    arena.Validate(run.world.world.forest.height);
+    FIREFLEET_THROW_UNLESS(l.time_scale >= 0.0, "--time-scale must be >= 0, got ", l.time_scale);
+  }
+}
+
+// The rest of the options' checks, and the choices that follow from them.
+void CheckLaunchOptions(Launch& run) {
+  LaunchOptions& l = run.options;
+  FIREFLEET_THROW_UNLESS(l.episodes >= 1, "--episodes must be >= 1, got ", l.episodes);
+  FIREFLEET_THROW_UNLESS(l.tau_period_ms >= 0, "--tau-period must be >= 0, got ", l.tau_period_ms);
+  FIREFLEET_THROW_UNLESS(l.beacon_wait_ms >= 0 && l.command_timeout_ms >= 0,
+                         "timeouts must be >= 0");
+  run.on_exit = ParseExitPolicies(l.on_exit, l.checkpoint);
   if (l.discovery_server) l.discovery = "server";
   FIREFLEET_THROW_UNLESS(l.discovery == "simple" || l.discovery == "server" || l.discovery == "auto",
                          "--discovery must be simple, server or auto, got '", l.discovery, "'");
-  const bool use_server =
-      l.discovery == "server" || (l.discovery == "auto" && agents >= kDiscoveryServerFrom);
+  run.use_server = l.discovery == "server" ||
+                   (l.discovery == "auto" && run.world.world.agents >= kDiscoveryServerFrom);
   FIREFLEET_THROW_UNLESS(l.wait_viewers >= 0 && l.wait_viewers <= 1000,
                          "--wait-for-viewers must be in [0, 1000], got ", l.wait_viewers);
   FIREFLEET_THROW_UNLESS(l.discovery_port >= 0 && l.discovery_port <= 65535,
                          "--discovery-port must be in [0, 65535], got ", l.discovery_port);
-  const int discovery_port = l.discovery_port > 0 ? l.discovery_port : 11811 + l.dds.domain_id;
-  const bool relay = dds::ParseRadio(l.radio) != dds::Radio::kDirect;  // relay or fused
-  // Beacon re-broadcasts recover lost beacons (and, relayed, lost frames). Direct, with C agents
-  // every re-broadcast costs C deliveries, so they get rarer as the fleet grows (C = 10: 90 ms,
-  // 50: 250 ms, 100: 450 ms); relayed, one costs one delivery.
-  const int resend = relay ? 50 : 50 + 4 * agents;
-  // Beyond 50 agents every step waits longer for the slowest of them (2 cores: a 200-agent step
-  // took up to seconds, and with 650 ms 58 commands came after the server had given up on them,
-  // so the run left `sim`): 10 ms more per agent over 50.
-  const int beacon_wait = l.beacon_wait_ms > 0 ? l.beacon_wait_ms
-                                               : 500 + 3 * resend + 10 * std::max(0, agents - 50);
-  const int refill_wait = 500;
-  const int command_timeout =
-      l.command_timeout_ms > 0 ? l.command_timeout_ms : 2 * (beacon_wait + refill_wait) + 1000;
-  const int agent_timeout = command_timeout + 1000;
-  const int peer_timeout = 4 * beacon_wait;
+  run.discovery_port = l.discovery_port > 0 ? l.discovery_port : 11811 + l.dds.domain_id;
+  dds::ParseRadio(l.radio);  // one error line for a bad name
+}
 
-  CheckFleetFiles(o, l.dds, l.arena);
-  const std::string bin = l.bin_dir.empty() ? SelfDir() : l.bin_dir;
+// Parses the command line into `world` (finished) and `l`; false when there is nothing to run
+// (--help, --version, --dump-config).
+bool ParseLaunch(int argc, char** argv, CommonOptions& world, LaunchOptions& l) {
+  po::options_description desc("launch options");
+  AddWorldOptions(desc, world);
+  dds::AddDdsOptions(desc, l.dds, /*with_discovery_server=*/false);
+  AddLaunchOptions(desc, l);
+  po::variables_map vm;
+  if (!ParseCommandLine(argc, argv, desc,
+                        "usage: firefleet launch [options]\n"
+                        "Runs the episode of `firefleet sim` as separate processes over DDS:\n"
+                        "fire_server, base_station and one uav_agent per UAV.",
+                        vm)) {
+    return false;
+  }
+  if (!l.arena.empty() && vm["starts"].defaulted()) world.starts = "uniform";
+  FinishWorldOptions(world);
+  l.checkpoint = vm.count("no-checkpoint") == 0;
+  return true;
+}
+
+// The node binaries' directory (--bin-dir, else firefleet's own), each checked.
+std::string NodeBinDir(const std::string& bin_dir) {
+  const std::string bin = bin_dir.empty() ? SelfDir() : bin_dir;
   for (const char* exe : {"fire_server", "uav_agent", "base_station"}) {
     FIREFLEET_THROW_UNLESS(access((bin + "/" + exe).c_str(), X_OK) == 0, "no executable ", bin,
                            "/", exe, " (build it, or pass --bin-dir)");
   }
-  std::string work = l.log_dir;
+  return bin;
+}
+
+// The log folder (--logs, else a fresh temp dir), cleared of an earlier run's result,
+// checkpoint and event files.
+std::string PrepareWorkDir(const Launch& run) {
+  std::string work = run.options.log_dir;
   if (work.empty()) {
     char tmpl[] = "/tmp/firefleet-launch-XXXXXX";
     FIREFLEET_THROW_UNLESS(mkdtemp(tmpl) != nullptr, "cannot create a temp dir");
@@ -317,10 +347,8 @@ int RunLaunch(int argc, char** argv) {
   } else {
     fs::create_directories(work);
   }
-  const std::string server_json = work + "/fire_server.json";
-  std::remove(server_json.c_str());
-  const std::string checkpoint = work + "/fire_server.ckpt";
-  std::remove(checkpoint.c_str());
+  std::remove((work + "/fire_server.json").c_str());
+  std::remove((work + "/fire_server.ckpt").c_str());
   // Each node appends its structured events (runtime/events) to <node>.events.jsonl.
   for (const auto& entry : fs::directory_iterator(work)) {
     const std::string name = entry.path().filename().string();
@@ -328,232 +356,257 @@ int RunLaunch(int argc, char** argv) {
       fs::remove(entry.path());
     }
   }
-  const auto events_file = [&](const std::string& node) {
-    return work + "/" + node + ".events.jsonl";
-  };
+  return work;
+}
 
-  // Signals are handled synchronously below (sigtimedwait); children get a clean mask.
-  const sigset_t signals = LaunchSignals();
-  sigset_t old_mask;
-  sigprocmask(SIG_BLOCK, &signals, &old_mask);
-
-  // Every child gets launch's DDS options (domain, profile, faults, security, discovery).
-  dds::ParticipantOptions child_dds = l.dds;
-  if (use_server) child_dds.discovery_server = "127.0.0.1:" + std::to_string(discovery_port);
-  // DDS Security: every child gets --security-dir (its identity follows from its role).
-  std::string security_dir = dds::SecurityDirFromFlagOrEnv(l.dds.security_dir);
-  if (l.dds.secure || !security_dir.empty()) {
-    if (security_dir.empty()) security_dir = work + "/security";
-    security_dir = fs::absolute(security_dir).string();
-    std::vector<std::string> identities = {"fire_server", "base_station", "observer"};
-    for (int k = 0; k < agents; ++k) identities.push_back("agent_" + std::to_string(k));
-    bool complete = true;
-    for (const std::string& id : identities) {
-      complete = complete && dds::MissingSecurityFiles(security_dir, id).empty();
-    }
-    if (!complete) {
-      const std::string log = work + "/make-security.log";
-      process::ChildProcess make({"/bin/bash", dds::MakeSecurityScript(), security_dir,
-                                  std::to_string(agents)},
-                                 {.log = log});
-      make.Wait(600000);
-      FIREFLEET_THROW_UNLESS(make.ExitedOk(),
-                             "cannot make the DDS security identities in ", security_dir, " (see ",
-                             log, ")");
-    }
-    child_dds.security_dir = security_dir;
+// DDS Security: the identities folder (made in the log folder when --secure names none and
+// the environment neither), with every identity of the fleet in it; "" when not secure.
+std::string PrepareSecurity(const Launch& run) {
+  const dds::ParticipantOptions& dds = run.options.dds;
+  std::string security_dir = dds::SecurityDirFromFlagOrEnv(dds.security_dir);
+  if (!dds.secure && security_dir.empty()) return "";
+  if (security_dir.empty()) security_dir = run.work + "/security";
+  security_dir = fs::absolute(security_dir).string();
+  const int agents = run.world.world.agents;
+  std::vector<std::string> identities = {"fire_server", "base_station", "observer"};
+  for (int k = 0; k < agents; ++k) identities.push_back("agent_" + std::to_string(k));
+  bool complete = true;
+  for (const std::string& id : identities) {
+    complete = complete && dds::MissingSecurityFiles(security_dir, id).empty();
   }
+  if (!complete) {
+    const std::string log = run.work + "/make-security.log";
+    process::ChildProcess make({"/bin/bash", dds::MakeSecurityScript(), security_dir,
+                                std::to_string(agents)},
+                               {.log = log});
+    make.Wait(600000);
+    FIREFLEET_THROW_UNLESS(make.ExitedOk(), "cannot make the DDS security identities in ",
+                           security_dir, " (see ", log, ")");
+  }
+  return security_dir;
+}
 
-  const double start = NowSeconds();
-  int exit_code = 0;
-  bool completed = false;
-  nlohmann::json memory;
-  nlohmann::json exits = nlohmann::json::array();
-  nlohmann::json respawns = nlohmann::json::array();
-  {
-    process::Supervisor fleet;
-    if (use_server) {
-      if (!l.quiet) {
-        std::fprintf(stderr, "launch: %d agents: discovery through a Discovery Server on %s "
-                     "(tools: --discovery-server %s)\n", agents,
-                     child_dds.discovery_server.c_str(), child_dds.discovery_server.c_str());
+// Every child's DDS options: launch's (domain, profile, faults), the Discovery Server and the
+// security folder.
+dds::ParticipantOptions ChildDds(const Launch& run) {
+  dds::ParticipantOptions child = run.options.dds;
+  if (run.use_server) child.discovery_server = "127.0.0.1:" + std::to_string(run.discovery_port);
+  if (!run.security_dir.empty()) child.security_dir = run.security_dir;
+  return child;
+}
+
+// The fleet's command lines (runtime/cli/fleet_plan.h) with the launch's waits.
+cli::FleetPlan PlanLaunchFleet(const Launch& run) {
+  const LaunchOptions& l = run.options;
+  const cli::FleetTimings timings = cli::DeriveTimings({.agents = run.world.world.agents,
+                                                        .radio = l.radio,
+                                                        .tau_period_ms = l.tau_period_ms,
+                                                        .beacon_wait_ms = l.beacon_wait_ms,
+                                                        .command_timeout_ms = l.command_timeout_ms,
+                                                        .join_timeout_ms = l.join_timeout_ms});
+  cli::FleetSettings s;
+  s.radio = l.radio;
+  s.tau_period_ms = l.tau_period_ms;
+  s.episodes = l.episodes;
+  s.dds = run.child_dds;
+  s.result_json = run.ServerJson();
+  if (l.checkpoint) s.checkpoint = run.Checkpoint();
+  s.events_dir = run.work;
+  s.progress = !l.quiet;
+  s.wait_viewers = l.wait_viewers;
+  s.stock = l.stock;
+  s.robots = {.vehicle = l.vehicle,
+              .arena = l.arena,
+              .time_scale = l.time_scale,
+              .arrival_timeout_s = l.arrival_timeout_s,
+              .pose_noise = l.pose_noise,
+              .heading_noise = l.heading_noise,
+              .actuation_noise = l.actuation_noise,
+              .noise_seed = static_cast<std::uint64_t>(run.world.seed)};
+  return cli::PlanFleet(run.world, timings, s);
+}
+
+// Starts the Discovery Server (when used), the station, the agents and fire_server; returns
+// fire_server's index.
+int StartFleet(const Launch& run, const cli::FleetPlan& plan, process::Supervisor& fleet) {
+  if (run.use_server) {
+    if (!run.options.quiet) {
+      std::fprintf(stderr, "launch: %d agents: discovery through a Discovery Server on %s "
+                   "(tools: --discovery-server %s)\n", run.world.world.agents,
+                   run.child_dds.discovery_server.c_str(), run.child_dds.discovery_server.c_str());
+    }
+    // The server binary itself, not the `fastdds discovery` Python wrapper: stopping the
+    // wrapper by its pid left its fast-discovery-server child running after every launch.
+    fleet.Start({"discovery_server", -1,
+                 {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p",
+                  std::to_string(run.discovery_port)},
+                 {.log = run.work + "/discovery_server.log"},
+                 process::ExitPolicy::kRespawn});
+    usleep(500000);
+  }
+  fleet.Start({"base_station", -1, cli::Argv(run.bin + "/base_station", plan.station),
+               {.log = run.work + "/base_station.log"},
+               run.on_exit.station});
+  for (const cli::UavAgentCommandLine& a : plan.agents) {
+    fleet.Start({"uav_agent", a.id, cli::Argv(run.bin + "/uav_agent", a),
+                 {.log = run.work + "/uav_agent_" + std::to_string(a.id) + ".log"},
+                 run.on_exit.agent});
+  }
+  const int server_index = fleet.Start(
+      {"fire_server", -1, cli::Argv(run.bin + "/fire_server", plan.server), {}, run.on_exit.server});
+  if (!run.options.quiet) {
+    std::fprintf(stderr,
+                 "launch: started %d processes (fire_server, base_station, %d uav_agent) on DDS "
+                 "domain %d; logs in %s\n",
+                 fleet.size(), run.world.world.agents, run.options.dds.domain_id,
+                 run.work.c_str());
+  }
+  return server_index;
+}
+
+// How the supervision loop ended.
+struct Supervision {
+  bool interrupted = false;  // SIGINT or SIGTERM
+  bool stopped = false;      // a kStop child failed, or every agent was given up
+  int agents_given_up = 0;
+  std::string first_failure;  // the first failed child's error line, and its log
+};
+
+// Supervises until fire_server's exit ends the run: a child that fails is respawned, left out
+// or ends the run, by its role's --on-exit policy; a signal stops everything. Every exit goes
+// to `exits`, with the step of the world's last checkpoint.
+Supervision Supervise(const Launch& run, int server_index, const sigset_t& signals,
+                      process::Supervisor& fleet, nlohmann::json& exits) {
+  const int agents = run.world.world.agents;
+  Supervision sv;
+  double last_sample = 0.0;
+  std::size_t exits_seen = 0;
+  while (true) {
+    if (NowSeconds() - last_sample >= 1.0) {
+      fleet.SampleMemory();
+      last_sample = NowSeconds();
+    }
+    const timespec slice{0, 100'000'000};
+    const int sig = sigtimedwait(&signals, nullptr, &slice);
+    if (sig == SIGINT || sig == SIGTERM) {
+      sv.interrupted = true;
+      break;
+    }
+    sv.stopped = fleet.Poll();
+    for (; exits_seen < fleet.exits().size(); ++exits_seen) {
+      // Where the world was: the step of its last checkpoint (a model update).
+      nlohmann::json e = ExitJson(fleet.exits()[exits_seen]);
+      e["tau_checkpoint"] = CheckpointTau(run.Checkpoint());
+      exits.push_back(e);
+      const process::ExitRecord& r = fleet.exits()[exits_seen];
+      const int child = fleet.Find(r.role, r.id);
+      const std::string log = child >= 0 ? fleet.spec(child).spawn.log : "";
+      if (sv.first_failure.empty() && !log.empty()) {
+        sv.first_failure = r.role + (r.id >= 0 ? " " + std::to_string(r.id) : "") + ": '" +
+                           FailureLine(log) + "'";
       }
-      // The server binary itself, not the `fastdds discovery` Python wrapper: stopping the
-      // wrapper by its pid left its fast-discovery-server child running after every launch.
-      fleet.Start({"discovery_server", -1,
-                   {"/usr/bin/env", "fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p",
-                    std::to_string(discovery_port)},
-                   {.log = work + "/discovery_server.log"},
-                   process::ExitPolicy::kRespawn});
-      usleep(500000);
+      if (r.role == "uav_agent" && r.action == "give_up") ++sv.agents_given_up;
     }
-    cli::BaseStationCommandLine station;
-    station.station_x = o.world.station.x;
-    station.station_y = o.world.station.y;
-    station.capacity = o.world.capacity > 0 ? o.world.capacity : 1;
-    station.stock = l.stock;
-    station.dds = child_dds;
-    station.events = events_file("base_station");
-    fleet.Start({"base_station", -1, cli::Argv(bin + "/base_station", station),
-                 {.log = work + "/base_station.log"},
-                 station_policy});
-    for (int k = 0; k < agents; ++k) {
-      cli::UavAgentCommandLine a = cli::AgentCommandLine(o, k);
-      a.radio = l.radio;
-      a.beacon_wait_ms = beacon_wait;
-      a.resend_ms = resend;
-      a.peer_timeout_ms = peer_timeout;
-      a.refill_wait_ms = refill_wait;
-      a.paced = l.tau_period_ms > 0;
-      a.join_timeout_ms = l.join_timeout_ms;
-      a.vehicle = l.vehicle;
-      if (tracked) a.arena = l.arena;
-      a.time_scale = l.time_scale;
-      a.pose_noise = l.pose_noise;
-      a.heading_noise = l.heading_noise;
-      a.actuation_noise = l.actuation_noise;
-      a.noise_seed = static_cast<std::uint64_t>(o.seed);
-      a.dds = child_dds;
-      a.events = events_file("uav_agent_" + std::to_string(k));
-      fleet.Start({"uav_agent", k, cli::Argv(bin + "/uav_agent", a),
-                   {.log = work + "/uav_agent_" + std::to_string(k) + ".log"}, agent_policy});
+    // Every agent failed at start and was given up: the fleet cannot step.
+    if (agents > 0 && sv.agents_given_up == agents) {
+      std::fprintf(stderr, "launch: error: every uav_agent failed and was given up; first %s "
+                   "(logs in %s)\n", sv.first_failure.c_str(), run.work.c_str());
+      sv.stopped = true;
+      break;
     }
-    cli::FireServerCommandLine s;
-    s.world = o;
-    s.world.json = server_json;
-    s.dds = child_dds;
-    s.episodes = l.episodes;
-    s.tau_period_ms = l.tau_period_ms;
-    s.radio = l.radio;
-    // Almost the agents' own wait: under loss a beacon can be late because its agent's image
-    // needed a repair.
-    s.radio_wait_ms = std::max(0, beacon_wait - 150);
-    s.command_timeout_ms = command_timeout;
-    s.agent_timeout_ms = agent_timeout;
-    s.join_timeout_ms = l.join_timeout_ms;
-    s.wait_viewers = l.wait_viewers;
-    s.progress = !l.quiet;
-    if (tracked) {
-      s.poses = "tracked";
-      s.arena = l.arena;
-      s.arrival_timeout_s = l.arrival_timeout_s;
-    }
-    if (l.checkpoint) s.checkpoint = checkpoint;
-    s.events = events_file("fire_server");
-    const int server_index =
-        fleet.Start({"fire_server", -1, cli::Argv(bin + "/fire_server", s), {}, server_policy});
-    if (!l.quiet) {
+    if (sv.stopped || !fleet.Alive(server_index)) break;
+  }
+  return sv;
+}
+
+// Ends the run as the supervision left it (stops what still runs) and records its outcome.
+void EndFleet(const Launch& run, const Supervision& sv, int server_index,
+              process::Supervisor& fleet, FleetRun& out) {
+  const int agents = run.world.world.agents;
+  out.completed = !sv.interrupted && !sv.stopped && fleet.process(server_index).ExitedOk();
+  if (sv.interrupted) {
+    std::fprintf(stderr, "launch: interrupted; stopping %d processes\n", fleet.RunningCount());
+    fleet.StopAll(3000);
+    out.exit_code = 130;
+  } else if (!out.completed) {
+    if (sv.agents_given_up < agents || agents == 0) {
       std::fprintf(stderr,
-                   "launch: started %d processes (fire_server, base_station, %d uav_agent) on DDS "
-                   "domain %d; logs in %s\n",
-                   fleet.size(), agents, l.dds.domain_id, work.c_str());
+                   "launch: error: the run ended before fire_server finished%s%s (logs in %s)\n",
+                   sv.first_failure.empty() ? "" : "; first failure: ", sv.first_failure.c_str(),
+                   run.work.c_str());
     }
-
-    // Supervise: the server's exit ends the run. A child that fails is respawned, left out or
-    // ends the run, by its role's --on-exit policy; a signal stops everything.
-    bool interrupted = false;
-    bool stopped = false;
-    int agents_given_up = 0;
-    std::string first_failure;  // the first failed child's error line, and its log
-    double last_sample = 0.0;
-    std::size_t exits_seen = 0;
-    while (true) {
-      if (NowSeconds() - last_sample >= 1.0) {
-        fleet.SampleMemory();
-        last_sample = NowSeconds();
-      }
-      const timespec slice{0, 100'000'000};
-      const int sig = sigtimedwait(&signals, nullptr, &slice);
-      if (sig == SIGINT || sig == SIGTERM) {
-        interrupted = true;
-        break;
-      }
-      stopped = fleet.Poll();
-      for (; exits_seen < fleet.exits().size(); ++exits_seen) {
-        // Where the world was: the step of its last checkpoint (a model update).
-        nlohmann::json e = ExitJson(fleet.exits()[exits_seen]);
-        e["tau_checkpoint"] = CheckpointTau(checkpoint);
-        exits.push_back(e);
-        const process::ExitRecord& r = fleet.exits()[exits_seen];
-        const int child = fleet.Find(r.role, r.id);
-        const std::string log = child >= 0 ? fleet.spec(child).spawn.log : "";
-        if (first_failure.empty() && !log.empty()) {
-          first_failure = r.role + (r.id >= 0 ? " " + std::to_string(r.id) : "") + ": '" +
-                          FailureLine(log) + "'";
-        }
-        if (r.role == "uav_agent" && r.action == "give_up") ++agents_given_up;
-      }
-      // Every agent failed at start and was given up: the fleet cannot step.
-      if (agents > 0 && agents_given_up == agents) {
-        std::fprintf(stderr, "launch: error: every uav_agent failed and was given up; first %s "
-                     "(logs in %s)\n", first_failure.c_str(), work.c_str());
-        stopped = true;
-        break;
-      }
-      if (stopped || !fleet.Alive(server_index)) break;
-    }
-    completed = !interrupted && !stopped && fleet.process(server_index).ExitedOk();
-    if (interrupted) {
-      std::fprintf(stderr, "launch: interrupted; stopping %d processes\n", fleet.RunningCount());
-      fleet.StopAll(3000);
-      exit_code = 130;
-    } else if (!completed) {
-      if (agents_given_up < agents || agents == 0) {
-        std::fprintf(stderr,
-                     "launch: error: the run ended before fire_server finished%s%s (logs in %s)\n",
-                     first_failure.empty() ? "" : "; first failure: ", first_failure.c_str(),
-                     work.c_str());
-      }
-      fleet.StopAll(3000);
-      exit_code = 1;
-    } else {
-      // The server finished: agents and station exit on the last result; then stop leftovers.
-      fleet.WaitAll(5000);
-      fleet.StopAll(2000);
-    }
-    for (const process::RespawnRecord& r : fleet.respawns()) {
-      respawns.push_back({{"role", r.role}, {"id", r.id < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.id)},
-                          {"pid", r.pid}, {"wall_s", r.wall_s}, {"attempt", r.attempt}});
-    }
-    // Agents that finished leave their shared-memory segments behind on purpose (see
-    // uav_agent/main.cc); so do processes that died.
-    process::CleanSharedMemory();
-    memory = MemoryJson(fleet);
+    fleet.StopAll(3000);
+    out.exit_code = 1;
+  } else {
+    // The server finished: agents and station exit on the last result; then stop leftovers.
+    fleet.WaitAll(5000);
+    fleet.StopAll(2000);
   }
-  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
-  const double wall = NowSeconds() - start;
-  if (exit_code != 0) {
-    // Still a JSON document: what happened, without an episode result.
-    nlohmann::json all_deviations = nlohmann::json::object();
-    for (const auto& [episode, counts] : events::DeviationsByEpisode(events::ReadEventsInDir(work))) {
-      events::AddDeviations(counts, &all_deviations);
-    }
-    WriteJson({{"completed", false}, {"exact", false}, {"deviations", all_deviations},
-               {"exits", exits}, {"respawns", respawns}, {"wall_s", wall},
-               {"events", events::EventCounts(events::ReadEventsInDir(work))},
-               {"config", WorldToJson(o)}, {"logs", work}},
-              o.json);
-    return exit_code;
+  for (const process::RespawnRecord& r : fleet.respawns()) {
+    out.respawns.push_back({{"role", r.role},
+                            {"id", r.id < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.id)},
+                            {"pid", r.pid}, {"wall_s", r.wall_s}, {"attempt", r.attempt}});
   }
+  // Agents that finished leave their shared-memory segments behind on purpose (see
+  // uav_agent/main.cc); so do processes that died.
+  process::CleanSharedMemory();
+  out.memory = MemoryJson(fleet);
+}
 
-  std::ifstream in(server_json);
-  FIREFLEET_THROW_UNLESS(in.good(), "fire_server wrote no result (", server_json, ")");
-  const nlohmann::json server = nlohmann::json::parse(in);
+// Starts the fleet, supervises it to its end and stops it (`signals`: blocked, waited for).
+FleetRun RunFleet(const Launch& run, const cli::FleetPlan& plan, const sigset_t& signals) {
+  FleetRun out;
+  process::Supervisor fleet;
+  const int server_index = StartFleet(run, plan, fleet);
+  const Supervision sv = Supervise(run, server_index, signals, fleet, out.exits);
+  EndFleet(run, sv, server_index, fleet, out);
+  return out;
+}
+
+// Every node's deviations (fallbacks that can change the episode), summed over the episodes.
+nlohmann::json AllDeviations(const std::map<std::uint32_t, nlohmann::json>& by_episode) {
+  nlohmann::json all = nlohmann::json::object();
+  for (const auto& [episode, counts] : by_episode) events::AddDeviations(counts, &all);
+  return all;
+}
+
+// The JSON of a run that did not complete: what happened, without an episode result.
+nlohmann::json FailedRunJson(const Launch& run, const FleetRun& fleet, double wall) {
+  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(run.work);
+  return {{"completed", false}, {"exact", false},
+          {"deviations", AllDeviations(events::DeviationsByEpisode(node_events))},
+          {"exits", fleet.exits}, {"respawns", fleet.respawns}, {"wall_s", wall},
+          {"events", events::EventCounts(node_events)},
+          {"config", WorldToJson(run.world)}, {"logs", run.work}};
+}
+
+// fire_server's list of finished episodes, checked against the run.
+nlohmann::json ServerEpisodes(const nlohmann::json& server, const Launch& run,
+                              const FleetRun& fleet) {
   const nlohmann::json& list = server.at("episodes");
   // A respawned server reports the episodes it finished itself (from the one it resumed).
-  FIREFLEET_THROW_UNLESS(!list.empty(), "fire_server finished no episode (", server_json, ")");
-  FIREFLEET_THROW_UNLESS(static_cast<int>(list.size()) == l.episodes || !respawns.empty(),
-                         "fire_server finished ", list.size(), " of ", l.episodes, " episodes");
-  // Every node's deviations (fallbacks that can change the episode), from their events: an
-  // episode is exact, and must equal `sim`, only without any.
-  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(work);
+  FIREFLEET_THROW_UNLESS(!list.empty(), "fire_server finished no episode (", run.ServerJson(),
+                         ")");
+  FIREFLEET_THROW_UNLESS(
+      static_cast<int>(list.size()) == run.options.episodes || !fleet.respawns.empty(),
+      "fire_server finished ", list.size(), " of ", run.options.episodes, " episodes");
+  return list;
+}
+
+// The launch's JSON: the first episode's `sim` fields, and what the processes did.
+nlohmann::json ResultJson(const Launch& run, const FleetRun& fleet, double wall) {
+  std::ifstream in(run.ServerJson());
+  FIREFLEET_THROW_UNLESS(in.good(), "fire_server wrote no result (", run.ServerJson(), ")");
+  const nlohmann::json server = nlohmann::json::parse(in);
+  const nlohmann::json list = ServerEpisodes(server, run, fleet);
+  // An episode is exact, and must equal `sim`, only without any deviation in any node's events.
+  const std::vector<nlohmann::json> node_events = events::ReadEventsInDir(run.work);
   const std::map<std::uint32_t, nlohmann::json> deviations =
       events::DeviationsByEpisode(node_events);
-  nlohmann::json all_deviations = nlohmann::json::object();
-  for (const auto& [episode, counts] : deviations) events::AddDeviations(counts, &all_deviations);
+  const nlohmann::json all_deviations = AllDeviations(deviations);
   nlohmann::json episodes = list;
   for (nlohmann::json& e : episodes) {
-    const auto episode = static_cast<std::uint32_t>(e.at("seed").get<long long>() - o.seed);
+    const auto episode = static_cast<std::uint32_t>(e.at("seed").get<long long>() - run.world.seed);
     const auto it = deviations.find(episode);
     e["deviations"] = it != deviations.end() ? it->second : nlohmann::json::object();
     e["exact"] = e["deviations"].empty();
@@ -566,25 +619,24 @@ int RunLaunch(int argc, char** argv) {
     steps += e.at("tau_final").get<long long>();
     sum_f += e.at("f").get<double>();
   }
+  const int agents = run.world.world.agents;
   nlohmann::json j = episodes.at(0);
   j["deviations"] = all_deviations;
   j["exact"] = all_deviations.empty();
-  const double f = j.at("f").get<double>();
-  const char* outcome = f > 0.8 ? "win" : (f > 0.2 ? "limited" : "loss");
-  j["outcome"] = outcome;
-  j["processes"] = agents + 2 + (use_server ? 1 : 0);
-  j["discovery"] = use_server ? "server" : "simple";
+  j["outcome"] = OutcomeName(j.at("f").get<double>());
+  j["processes"] = agents + 2 + (run.use_server ? 1 : 0);
+  j["discovery"] = run.use_server ? "server" : "simple";
   j["wall_s"] = wall;
   j["tau_per_s"] = stepping_s > 0 ? steps / stepping_s : 0.0;
   j["agent_steps_per_s"] = stepping_s > 0 ? steps * agents / stepping_s : 0.0;
   j["rejects"] = server.at("rejects");
   j["discovery_s"] = list.at(0).at("discovery_s");
-  j["rss_kb"] = memory;
-  j["secure"] = !security_dir.empty();
-  j["config"] = WorldToJson(o);
-  j["completed"] = completed;
-  j["exits"] = exits;
-  j["respawns"] = respawns;
+  j["rss_kb"] = fleet.memory;
+  j["secure"] = !run.security_dir.empty();
+  j["config"] = WorldToJson(run.world);
+  j["completed"] = fleet.completed;
+  j["exits"] = fleet.exits;
+  j["respawns"] = fleet.respawns;
   // What the nodes reported (given_up, taken_back, rejoined, resumed, replayed, refilled, ...),
   // and what each refused, by reason (each node's last "rejects" record).
   j["events"] = events::EventCounts(node_events);
@@ -593,27 +645,37 @@ int RunLaunch(int argc, char** argv) {
     if (e.value("event", "") == "rejects") node_rejects[e.value("node", "?")] = e.value("by_reason", "");
   }
   j["node_rejects"] = node_rejects;
-  j["vehicle"] = l.vehicle;
-  if (tracked) {
-    j["arena"] = l.arena;
-    j["time_scale"] = l.time_scale;
+  j["vehicle"] = run.options.vehicle;
+  if (run.tracked) {
+    j["arena"] = run.options.arena;
+    j["time_scale"] = run.options.time_scale;
   }
-  if (l.episodes > 1) {
+  if (run.options.episodes > 1) {
     j["episodes"] = episodes;
-    j["mean_f"] = sum_f / l.episodes;
+    j["mean_f"] = sum_f / run.options.episodes;
   }
+  return j;
+}
+
+// The outcome on stdout, `sim`'s lines first.
+void PrintOutcome(const Launch& run, const nlohmann::json& j) {
+  const int agents = run.world.world.agents;
   std::printf("seed: %lld\nagents: %d\npolicy: %s\nprocesses: %d\nf: %.4f\noutcome: %s\n"
               "healthy: %d\non_fire: %d\nburnt: %d\nt_final: %d\ntau_final: %lld\n"
               "forest_digest: %s\nwall_s: %.2f\ntau_per_s: %.1f\n",
-              o.seed, agents, o.policy.c_str(), agents + 2, f, outcome,
+              run.world.seed, agents, run.world.policy.c_str(), agents + 2,
+              j.at("f").get<double>(), j.at("outcome").get<std::string>().c_str(),
               j.at("healthy").get<int>(), j.at("on_fire").get<int>(), j.at("burnt").get<int>(),
               j.at("t_final").get<int>(), j.at("tau_final").get<long long>(),
-              j.at("forest_digest").get<std::string>().c_str(), wall,
+              j.at("forest_digest").get<std::string>().c_str(), j.at("wall_s").get<double>(),
               j.at("tau_per_s").get<double>());
-  if (l.episodes > 1) std::printf("episodes: %d\nmean_f: %.4f\n", l.episodes, sum_f / l.episodes);
-  std::printf("exact: %s\n", all_deviations.empty() ? "true" : "false");
-  if (!all_deviations.empty()) std::printf("deviations: %s\n", all_deviations.dump().c_str());
-  if (tracked && j.contains("sim_time_s")) {
+  if (run.options.episodes > 1) {
+    std::printf("episodes: %d\nmean_f: %.4f\n", run.options.episodes, j.at("mean_f").get<double>());
+  }
+  const bool exact = j.at("exact").get<bool>();
+  std::printf("exact: %s\n", exact ? "true" : "false");
+  if (!exact) std::printf("deviations: %s\n", j.at("deviations").dump().c_str());
+  if (run.tracked && j.contains("sim_time_s")) {
     double driven = 0.0;
     for (const auto& d : j.at("distance_m")) driven += d.get<double>();
     std::printf("sim_time_s: %.1f\ndistance_m: %.2f (all robots)\nmin_separation_m: %s\n"
@@ -624,10 +686,45 @@ int RunLaunch(int argc, char** argv) {
                 j.at("actuator_violations").get<long long>(),
                 j.at("arrival_timeouts").get<long long>());
   }
+  const nlohmann::json& exits = j.at("exits");
   if (!exits.empty()) {
-    std::printf("exits: %zu (respawns: %zu)\n", exits.size(), respawns.size());
+    std::printf("exits: %zu (respawns: %zu)\n", exits.size(), j.at("respawns").size());
   }
-  WriteJson(j, o.json);
+}
+
+}  // namespace
+
+int RunLaunch(int argc, char** argv) {
+  CommonOptions world;
+  LaunchOptions options;
+  if (!ParseLaunch(argc, argv, world, options)) return 0;
+  return RunLaunch(world, options);
+}
+
+int RunLaunch(const CommonOptions& world, const LaunchOptions& options) {
+  Launch run{.world = world, .options = options};
+  FIREFLEET_THROW_UNLESS(run.world.policy != "madqn" || run.world.world.agents > 0,
+                         "madqn needs agents");
+  CheckRobots(run);
+  CheckLaunchOptions(run);
+  CheckFleetFiles(run.world, run.options.dds, run.options.arena);
+  run.bin = NodeBinDir(run.options.bin_dir);
+  run.work = PrepareWorkDir(run);
+  const BlockedSignals blocked;
+  run.security_dir = PrepareSecurity(run);
+  run.child_dds = ChildDds(run);
+  const cli::FleetPlan plan = PlanLaunchFleet(run);
+
+  const double start = NowSeconds();
+  const FleetRun fleet = RunFleet(run, plan, blocked.signals());
+  const double wall = NowSeconds() - start;
+  if (fleet.exit_code != 0) {
+    WriteJson(FailedRunJson(run, fleet, wall), run.world.json);
+    return fleet.exit_code;
+  }
+  const nlohmann::json j = ResultJson(run, fleet, wall);
+  PrintOutcome(run, j);
+  WriteJson(j, run.world.json);
   return 0;
 }
 

@@ -63,6 +63,16 @@ int Supervisor::Start(ChildSpec spec) {
   return static_cast<int>(children_.size()) - 1;
 }
 
+void Supervisor::Restart(int index) {
+  Child& c = *children_[index];
+  SpawnOptions spawn = c.spec.spawn;
+  spawn.append_log = true;
+  c.process = ChildProcess(c.spec.argv, spawn);
+  c.respawn_at.reset();
+  c.handled = false;
+  c.started_s = Now();
+}
+
 bool Supervisor::Poll() {
   bool stop = false;
   const double now = Now();
@@ -78,8 +88,8 @@ bool Supervisor::Poll() {
       c.handled = false;
       c.started_s = now;
       respawns_.push_back({c.spec.role, c.spec.id, c.process.pid(), now, c.respawns});
-      std::fprintf(stderr, "launch: respawned %s (pid %d, attempt %d)\n", Name(c.spec).c_str(),
-                   c.process.pid(), c.respawns);
+      std::fprintf(stderr, "%s: respawned %s (pid %d, attempt %d)\n", options_.label.c_str(),
+                   Name(c.spec).c_str(), c.process.pid(), c.respawns);
       continue;
     }
     if (c.process.pid() <= 0 || c.handled) continue;
@@ -110,8 +120,8 @@ bool Supervisor::Poll() {
       c.respawn_at = now + backoff;
     }
     if (r.action == "stop") stop = true;
-    std::fprintf(stderr, "launch: %s (pid %d) failed with %s: %s\n", Name(c.spec).c_str(), r.pid,
-                 r.status.c_str(),
+    std::fprintf(stderr, "%s: %s (pid %d) failed with %s: %s\n", options_.label.c_str(),
+                 Name(c.spec).c_str(), r.pid, r.status.c_str(),
                  r.action == "give_up"
                      ? (c.quick_failures >= options_.max_quick_failures
                             ? "it fails at start, not respawned again"

@@ -1,7 +1,7 @@
 // A supervisor of named child processes with an exit policy per child, as ros2 launch's
 // `respawn` and systemd's `Restart=on-failure` offer: a child that fails (a signal or a non-zero
 // exit) is respawned with exponential backoff, left out (the rest continue), or ends the run.
-// `firefleet launch` runs the fleet with it. No DDS here; the caller polls from its own loop.
+// `firefleet launch` runs the fleet with it, the campaign each cell's processes. No DDS here; the caller polls from its own loop.
 #pragma once
 
 #include <memory>
@@ -60,6 +60,7 @@ class Supervisor {
     // start, is given up at once (a bad option or file, not a crash worth retrying).
     int max_quick_failures = 3;
     double quick_failure_s = 2.0;
+    std::string label = "launch";  // first word of its lines on stderr ("launch: ...")
   };
   explicit Supervisor(Options options);
   Supervisor() : Supervisor(Options{}) {}
@@ -68,6 +69,9 @@ class Supervisor {
 
   // Starts a child; returns its index.
   int Start(ChildSpec spec);
+  // Starts child `index` again with its command line, its output appended to its log: a
+  // deliberate restart of a child its caller killed or that ended (not a respawn, not counted).
+  void Restart(int index);
   // Reaps exited children and applies their policies; starts respawns that are due. Returns
   // true when a child with the kStop policy failed (the caller should end the run).
   bool Poll();

@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/events/event_log.h"
-#include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/fleet_plan.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
 #include "runtime/dds/convert.h"
@@ -65,52 +65,53 @@ struct Timeouts {
   int join_timeout = 30000;
 };
 
-// `events`: a directory for the node's <node>.events.jsonl ("" = none).
+// The world options of `w`, finished as fire_server finishes them.
+cli::CommonOptions WorldOptions(const World& w) {
+  cli::CommonOptions o;
+  o.world.forest.height = 20;
+  o.world.fires = 2;
+  o.world.agents = w.agents;
+  o.world.capacity = w.capacity;
+  o.bounds = w.bounds;
+  o.seed = w.seed;
+  cli::FinishWorldOptions(o);
+  return o;
+}
+
+// The deployment of `w` on `domain` (runtime/cli/fleet_plan.h). `json`: fire_server's result
+// file; `events`: a directory for each node's <node>.events.jsonl ("" = none).
+cli::FleetPlan Plan(const World& w, int domain, const Timeouts& t, const std::string& json = "",
+                    const std::string& events = "") {
+  cli::FleetTimings timings;
+  timings.beacon_wait_ms = t.beacon_wait;
+  // The relay waits for late beacons almost as long as the agents do (as launch sets it).
+  timings.radio_wait_ms = t.beacon_wait - 150;
+  timings.peer_timeout_ms = t.peer_timeout;
+  timings.refill_wait_ms = t.refill_wait;
+  timings.command_timeout_ms = t.command_timeout;
+  timings.agent_timeout_ms = t.agent_timeout;
+  timings.join_timeout_ms = t.join_timeout;
+  cli::FleetSettings s;
+  s.radio = t.radio;
+  s.dds.domain_id = domain;
+  s.result_json = json;
+  s.events_dir = events;
+  s.verbose_agents = true;
+  return cli::PlanFleet(WorldOptions(w), timings, s);
+}
+
 std::vector<std::string> ServerArgs(const World& w, int domain, const Timeouts& t,
                                     const std::string& json, const std::string& events = "") {
-  cli::FireServerCommandLine s;
-  if (!events.empty()) s.events = events + "/fire_server.events.jsonl";
-  s.world.world.forest.height = 20;
-  s.world.world.fires = 2;
-  s.world.world.agents = w.agents;
-  s.world.world.capacity = w.capacity;
-  s.world.bounds = w.bounds;
-  s.world.seed = w.seed;
-  s.world.json = json;
-  s.dds.domain_id = domain;
-  s.command_timeout_ms = t.command_timeout;
-  s.agent_timeout_ms = t.agent_timeout;
-  s.join_timeout_ms = t.join_timeout;
-  // The relay waits for late beacons almost as long as the agents do (as launch sets it).
-  s.radio_wait_ms = t.beacon_wait - 150;
-  s.radio = t.radio;
-  return cli::Argv(BinDir() + "/fire_server", s);
+  return cli::Argv(BinDir() + "/fire_server", Plan(w, domain, t, json, events).server);
 }
 
 std::vector<std::string> AgentArgs(const World& w, int id, int domain, const Timeouts& t,
                                    const std::string& events = "") {
-  cli::UavAgentCommandLine a;
-  if (!events.empty()) a.events = events + "/uav_agent_" + std::to_string(id) + ".events.jsonl";
-  a.id = id;
-  a.agents = w.agents;
-  a.capacity = w.capacity;
-  a.forest = 20;
-  a.bounds = w.bounds;
-  a.dds.domain_id = domain;
-  a.beacon_wait_ms = t.beacon_wait;
-  a.peer_timeout_ms = t.peer_timeout;
-  a.refill_wait_ms = t.refill_wait;
-  a.radio = t.radio;
-  a.verbose = true;
-  return cli::Argv(BinDir() + "/uav_agent", a);
+  return cli::Argv(BinDir() + "/uav_agent", Plan(w, domain, t, "", events).agents.at(id));
 }
 
 std::vector<std::string> StationArgs(const World& w, int domain, const std::string& events = "") {
-  cli::BaseStationCommandLine s;
-  if (!events.empty()) s.events = events + "/base_station.events.jsonl";
-  s.capacity = std::max(1, w.capacity);
-  s.dds.domain_id = domain;
-  return cli::Argv(BinDir() + "/base_station", s);
+  return cli::Argv(BinDir() + "/base_station", Plan(w, domain, Timeouts{}, "", events).station);
 }
 
 nlohmann::json ReadJson(const std::string& path) {

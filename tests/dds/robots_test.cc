@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/fleet_plan.h"
 #include "runtime/core/robots/arena.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/topics.h"
@@ -117,37 +117,31 @@ TEST(DdsRobots, NoisyTrackedLaunchCompletesWithoutViolations) {
   ExpectNoViolations(launch);
 }
 
-// Processes started by hand: fire_server tracked, 4 robots, a station.
+// Processes started by hand: fire_server tracked, 4 robots, a station (one fleet plan,
+// runtime/cli/fleet_plan.h).
 struct TrackedFleet {
   TrackedFleet(const std::string& dir, int domain, int seed) {
-    cli::BaseStationCommandLine st;
-    st.capacity = 1;
-    st.dds.domain_id = domain;
-    station = std::make_unique<Process>(cli::Argv(BinDir() + "/base_station", st),
-                                        dir + "/station.log");
-    const cli::CommonOptions world = HardwareWorldOptions("heuristic", seed);
-    for (int k = 0; k < world.world.agents; ++k) {
-      cli::UavAgentCommandLine a = cli::AgentCommandLine(world, k);
-      a.vehicle = "unicycle";
-      a.arena = kArena;
-      a.time_scale = 0.0;
-      a.beacon_wait_ms = 300;
-      a.peer_timeout_ms = 1000;
-      a.verbose = true;
-      a.dds.domain_id = domain;
-      agents.push_back(std::make_unique<Process>(cli::Argv(BinDir() + "/uav_agent", a),
-                                                 dir + "/agent" + std::to_string(k) + ".log"));
-    }
-    cli::FireServerCommandLine s;
-    s.world = world;
-    s.world.json = dir + "/server.json";
-    s.poses = "tracked";
-    s.arena = kArena;
-    s.command_timeout_ms = 1000;
-    s.agent_timeout_ms = 1500;
-    s.radio_wait_ms = 150;
+    cli::CommonOptions world = HardwareWorldOptions("heuristic", seed);
+    cli::FinishWorldOptions(world);
+    cli::FleetTimings t;
+    t.beacon_wait_ms = 300;
+    t.peer_timeout_ms = 1000;
+    t.command_timeout_ms = 1000;
+    t.agent_timeout_ms = 1500;
+    t.radio_wait_ms = 150;
+    cli::FleetSettings s;
     s.dds.domain_id = domain;
-    server = std::make_unique<Process>(cli::Argv(BinDir() + "/fire_server", s),
+    s.result_json = dir + "/server.json";
+    s.verbose_agents = true;
+    s.robots = {.vehicle = "unicycle", .arena = kArena, .time_scale = 0.0};
+    const cli::FleetPlan plan = cli::PlanFleet(world, t, s);
+    station = std::make_unique<Process>(cli::Argv(BinDir() + "/base_station", plan.station),
+                                        dir + "/station.log");
+    for (const cli::UavAgentCommandLine& a : plan.agents) {
+      agents.push_back(std::make_unique<Process>(cli::Argv(BinDir() + "/uav_agent", a),
+                                                 dir + "/agent" + std::to_string(a.id) + ".log"));
+    }
+    server = std::make_unique<Process>(cli::Argv(BinDir() + "/fire_server", plan.server),
                                        dir + "/server.log");
   }
   std::unique_ptr<Process> station;

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/cli/node_command_lines.h"
+#include "runtime/cli/fleet_plan.h"
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
@@ -40,45 +40,48 @@ core::EpisodeResult Uninterrupted() {
   return core::RunEpisode(c, kSeed, &policy);
 }
 
+// The fleet (runtime/cli/fleet_plan.h) that writes `checkpoint` and its result to `json`.
 // `tau_period_ms` > 0: paced, with short beacon waits (agents 40 ms, relay 30 ms).
+cli::FleetPlan Plan(const std::string& checkpoint = "", const std::string& json = "",
+                    int tau_period_ms = 0) {
+  cli::CommonOptions world;
+  world.world.forest.height = 20;
+  world.world.fires = 2;
+  world.world.agents = kAgents;
+  world.seed = kSeed;
+  cli::FinishWorldOptions(world);
+  cli::FleetTimings t;
+  // The agents wait 1000 ms for beacons; the relay almost as long (as launch sets it).
+  t.beacon_wait_ms = tau_period_ms > 0 ? 40 : 1000;
+  t.radio_wait_ms = tau_period_ms > 0 ? 30 : 850;
+  t.peer_timeout_ms = 10000;
+  t.command_timeout_ms = 4000;
+  t.agent_timeout_ms = 8000;
+  t.join_timeout_ms = 30000;
+  cli::FleetSettings s;
+  s.tau_period_ms = tau_period_ms;
+  s.dds.domain_id = kDomain;
+  s.result_json = json;
+  s.checkpoint = checkpoint;
+  return cli::PlanFleet(world, t, s);
+}
+
 std::vector<std::string> ServerArgs(const std::string& checkpoint, const std::string& json,
                                     int tau_period_ms = 0) {
-  cli::FireServerCommandLine s;
-  s.world.world.forest.height = 20;
-  s.world.world.fires = 2;
-  s.world.world.agents = kAgents;
-  s.world.seed = kSeed;
-  s.world.json = json;
-  s.dds.domain_id = kDomain;
-  s.command_timeout_ms = 4000;
-  s.agent_timeout_ms = 8000;
-  s.join_timeout_ms = 30000;
-  s.checkpoint = checkpoint;
-  // The agents wait 1000 ms for beacons; the relay almost as long (as launch sets it).
-  s.radio_wait_ms = tau_period_ms > 0 ? 30 : 850;
-  s.tau_period_ms = tau_period_ms;
-  return cli::Argv(BinDir() + "/fire_server", s);
+  return cli::Argv(BinDir() + "/fire_server", Plan(checkpoint, json, tau_period_ms).server);
 }
 
 std::vector<std::unique_ptr<Process>> StartAgents(const std::string& dir, int tau_period_ms = 0) {
   std::vector<std::unique_ptr<Process>> agents;
-  for (int k = 0; k < kAgents; ++k) {
-    cli::UavAgentCommandLine a;
-    a.id = k;
-    a.agents = kAgents;
-    a.dds.domain_id = kDomain;
-    a.beacon_wait_ms = tau_period_ms > 0 ? 40 : 1000;
-    a.peer_timeout_ms = 10000;
+  for (const cli::UavAgentCommandLine& a : Plan("", "", tau_period_ms).agents) {
     agents.push_back(std::make_unique<Process>(cli::Argv(BinDir() + "/uav_agent", a),
-                                               dir + "/agent" + std::to_string(k) + ".log"));
+                                               dir + "/agent" + std::to_string(a.id) + ".log"));
   }
   return agents;
 }
 
 std::vector<std::string> StationArgs() {
-  cli::BaseStationCommandLine s;
-  s.dds.domain_id = kDomain;
-  return cli::Argv(BinDir() + "/base_station", s);
+  return cli::Argv(BinDir() + "/base_station", Plan().station);
 }
 
 // The checkpoint's model-update count, or -1 while there is none.

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -162,6 +163,30 @@ TEST(Supervisor, AFinishedChildIsNotRespawned) {
   EXPECT_FALSE(s.Alive(i));
   EXPECT_TRUE(s.exits().empty());
   EXPECT_TRUE(s.respawns().empty());
+}
+
+// The campaign kills a child on purpose and starts it again later: the kill is no failure, the
+// restart appends to the log and is no respawn, and a failure of the new process is seen.
+TEST(Supervisor, AKilledChildRestartsWithItsCommandLineAndAppendsToItsLog) {
+  const std::string log = TempLog("restart");
+  Supervisor s;
+  const int i = s.Start({"fire_server", -1, {"/bin/sh", "-c", "echo started; sleep 30"},
+                         {.log = log}, ExitPolicy::kContinue});
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  s.process(i).Kill();
+  s.Poll();
+  EXPECT_TRUE(s.exits().empty()) << "a kill of ours is no failure";
+  s.Restart(i);
+  EXPECT_TRUE(s.Running(i));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  s.process(i).Signal(SIGKILL);
+  ASSERT_TRUE(PollUntil(s, [&] { return !s.exits().empty(); }, 5000));
+  EXPECT_EQ(s.exits()[0].signal, SIGKILL);
+  EXPECT_TRUE(s.respawns().empty());
+  std::ifstream in(log);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(text, "started\nstarted\n");
+  std::filesystem::remove(log);
 }
 
 TEST(Supervisor, UnknownPoliciesAreErrors) {

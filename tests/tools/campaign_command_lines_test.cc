@@ -105,14 +105,13 @@ TEST(CampaignCommandLines, ServerSettingsReachFireServer) {
                                    .domain = 91,
                                    .radio = "direct",
                                    .tau_period_ms = 100,
-                                   .radio_wait_ms = 30,
                                    .checkpoint = "/tmp/cell/world.ffwc",
                                    .json = "/tmp/cell/server.json"});
   const cli::FireServerCommandLine s = AsFireServerSeesIt(lines.server);
   EXPECT_EQ(s.dds.domain_id, 91);
   EXPECT_EQ(s.radio, "direct");
   EXPECT_EQ(s.tau_period_ms, 100);
-  EXPECT_EQ(s.radio_wait_ms, 30);
+  EXPECT_EQ(s.radio_wait_ms, 30);  // paced 100 ms: the agents wait 40 ms, the relay 3/4 of it
   EXPECT_EQ(s.checkpoint, "/tmp/cell/world.ffwc");
   EXPECT_EQ(s.world.json, "/tmp/cell/server.json");
 }
