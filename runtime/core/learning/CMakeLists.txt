@@ -9,5 +9,6 @@ add_library(firefleet_learning
   model_file.cc
   policy_factory.cc
   replay_buffer.cc
+  train_checkpoint.cc
 )
 target_link_libraries(firefleet_learning PUBLIC firefleet_core Eigen3::Eigen)

@@ -18,6 +18,7 @@
 #include "runtime/core/learning/dqn_learner.h"
 #include "runtime/core/learning/float_env.h"
 #include "runtime/core/learning/madqn_policy.h"
+#include "runtime/core/learning/train_checkpoint.h"
 #include "runtime/core/simulator.h"
 
 namespace firefleet::learning {
@@ -223,11 +224,6 @@ std::string Describe(const TrainConfig& c) {
 }
 
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Checkpoint files: everything needed to continue a training bit for bit.
-
-constexpr char kCheckpointMagic[8] = {'F', 'F', 'C', 'K', 'P', 'T', '0', '2'};
 
 // ---------------------------------------------------------------------------------------------
 // One agent's pending n-step transitions (a ring of at most n (s, a, r) triples).
@@ -553,14 +549,6 @@ QModel MakeModel(const TrainConfig& c, const Mlp& net, const std::string& extra)
   return m;
 }
 
-// A validated network kept for the final selection.
-struct Candidate {
-  double score = 0.0;  // screening score
-  int run = 0;
-  int episode = 0;
-  std::vector<float> params;
-};
-
 // Offers `cand` to a pool of at most `keep` candidates sorted best first. A candidate is kept when
 // it beats the worst kept one; equal scores keep the earlier (lower run, then episode). So the
 // pool ends as the `keep` best by (score, earlier first) whatever the order of the offers: per-run
@@ -573,40 +561,6 @@ void Offer(std::vector<Candidate>& pool, Candidate cand, int keep) {
   if (static_cast<int>(pool.size()) >= keep && !better(cand, pool.back())) return;
   pool.insert(std::upper_bound(pool.begin(), pool.end(), cand, better), std::move(cand));
   if (static_cast<int>(pool.size()) > keep) pool.pop_back();
-}
-
-// What one run contributes, as the checkpoint stores it.
-struct RunRecord {
-  enum State : std::int32_t { kPending = 0, kRunning = 1, kFinished = 2 };
-  State state = kPending;
-  std::vector<Candidate> pool;         // this run's best validated networks (Offer)
-  std::int64_t updates = 0;            // finished: the run's gradient updates
-  std::vector<float> final_params;     // finished last run: its final online network
-  // Running: the run (Run::Save) and its pool at its last checkpoint.
-  std::vector<std::uint8_t> snapshot;
-  std::vector<Candidate> snapshot_pool;
-};
-
-void PutPool(core::ByteWriter& b, const std::vector<Candidate>& pool) {
-  b.Put<std::uint32_t>(static_cast<std::uint32_t>(pool.size()));
-  for (const Candidate& cand : pool) {
-    b.Put<double>(cand.score);
-    b.Put<std::int32_t>(cand.run);
-    b.Put<std::int32_t>(cand.episode);
-    b.PutFloats(cand.params);
-  }
-}
-
-std::vector<Candidate> GetPool(core::ByteReader& c) {
-  std::vector<Candidate> pool(c.Get<std::uint32_t>());
-  for (Candidate& cand : pool) {
-    cand.score = c.Get<double>();
-    cand.run = c.Get<std::int32_t>();
-    cand.episode = c.Get<std::int32_t>();
-    cand.params.resize(c.Get<std::uint64_t>());
-    c.GetRaw(cand.params.data(), cand.params.size() * sizeof(float));
-  }
-  return pool;
 }
 
 }  // namespace
@@ -625,244 +579,223 @@ double SelectionScore(const TrainConfig& config, const std::vector<double>& wins
   return (margin - shortfall) / std::max<size_t>(1, wins.size());
 }
 
-TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
-  config.Validate();
-  ScopedFlushDenormals ftz;
-  const auto start = std::chrono::steady_clock::now();
-  const std::uint64_t config_hash = [&] {
-    const std::string d = Describe(config);
-    return core::Fnv1a64({reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
-  }();
-  const int threads = config.threads > 0
-                          ? config.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int keep = std::max(1, config.final_candidates);
+namespace {
 
-  std::vector<RunRecord> records(config.runs);
-  double wall_before = 0.0;
+// One Train() call: config.runs independent runs (own seed, own learner), trained in parallel,
+// checkpointed as they go, then the final selection. Reads top to bottom as Train() calls it:
+// Resume -> TrainRuns (each run: start or restore -> prefill -> episodes, each validated and
+// checkpointed when due -> finish) -> Select.
+class Trainer {
+ public:
+  Trainer(const TrainConfig& config, const TrainHooks& hooks)
+      : config_(config),
+        hooks_(hooks),
+        start_(std::chrono::steady_clock::now()),
+        config_hash_(HashOf(Describe(config))),
+        threads_(config.threads > 0
+                     ? config.threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+        keep_(std::max(1, config.final_candidates)) {
+    state_.records.resize(config.runs);
+  }
 
-  // ---- resume ----
-  if (hooks.resume && !hooks.checkpoint_path.empty()) {
-    std::ifstream in(hooks.checkpoint_path, std::ios::binary);
-    if (in.good()) {
-      std::vector<std::uint8_t> blob{std::istreambuf_iterator<char>(in),
-                                     std::istreambuf_iterator<char>()};
-      FIREFLEET_THROW_UNLESS(blob.size() >= 16, "checkpoint ", hooks.checkpoint_path, ": truncated");
-      std::uint64_t stored = 0;
-      std::memcpy(&stored, blob.data() + blob.size() - 8, 8);
-      FIREFLEET_THROW_UNLESS(
-          stored == core::Fnv1a64(std::span<const std::uint8_t>(blob).first(blob.size() - 8)),
-          "checkpoint ", hooks.checkpoint_path, ": checksum mismatch");
-      core::ByteReader c(std::span<const std::uint8_t>(blob).first(blob.size() - 8),
-                         "checkpoint " + hooks.checkpoint_path);
-      char magic[8];
-      c.GetRaw(magic, 8);
-      FIREFLEET_THROW_UNLESS(std::memcmp(magic, kCheckpointMagic, 8) == 0, "checkpoint ",
-                             hooks.checkpoint_path,
-                             ": not a firefleet training checkpoint of this version");
-      FIREFLEET_THROW_UNLESS(c.Get<std::uint64_t>() == config_hash, "checkpoint ",
-                             hooks.checkpoint_path,
-                             ": written by a training with other hyper-parameters");
-      wall_before = c.Get<double>();
-      FIREFLEET_THROW_UNLESS(c.Get<std::int32_t>() == config.runs, "checkpoint ",
-                             hooks.checkpoint_path, ": another number of runs");
-      for (RunRecord& rec : records) {
-        const auto state = c.Get<std::int32_t>();
-        FIREFLEET_THROW_UNLESS(state >= RunRecord::kPending && state <= RunRecord::kFinished,
-                               "checkpoint ", hooks.checkpoint_path, ": bad run state ", state);
-        rec.state = static_cast<RunRecord::State>(state);
-        rec.pool = GetPool(c);
-        if (rec.state == RunRecord::kFinished) {
-          rec.updates = c.Get<std::int64_t>();
-          rec.final_params.resize(c.Get<std::uint64_t>());
-          c.GetRaw(rec.final_params.data(), rec.final_params.size() * sizeof(float));
-        } else if (rec.state == RunRecord::kRunning) {
-          rec.snapshot.resize(c.Get<std::uint64_t>());
-          c.GetRaw(rec.snapshot.data(), rec.snapshot.size());
+  // ---- resume: the records (and the time trained) of the checkpoint, when asked to ----
+  void Resume() {
+    if (hooks_.resume && !hooks_.checkpoint_path.empty()) {
+      LoadTrainCheckpoint(hooks_.checkpoint_path, config_hash_, state_);
+    }
+    for (const RunRecord& rec : state_.records) {
+      for (const Candidate& cand : rec.pool) NoteScore(cand.score);
+    }
+  }
+
+  // ---- the runs: independent, so they train in parallel (each worker takes the next) ----
+  void TrainRuns() {
+    std::vector<int> todo;
+    for (int r = 0; r < config_.runs; ++r) {
+      if (state_.records[r].state != RunRecord::kFinished) todo.push_back(r);
+    }
+    const int workers = std::max(1, std::min(threads_, static_cast<int>(todo.size())));
+    const int eval_threads = std::max(1, threads_ / workers);
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      try {
+        ScopedFlushDenormals worker_ftz;  // per-thread flags: the same arithmetic on every thread
+        for (size_t i = next.fetch_add(1); i < todo.size() && !stop_; i = next.fetch_add(1)) {
+          TrainRun(todo[i], eval_threads);
         }
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+        stop_ = true;
       }
-    }
+    };
+    std::vector<std::thread> pool_threads;
+    for (int i = 1; i < workers; ++i) pool_threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool_threads) t.join();
+    if (failure_) std::rethrow_exception(failure_);
   }
 
-  // Shared between the run workers, guarded by `mutex`: the records, the hooks, the checkpoint
-  // file, the best screening score so far (progress only) and the first failure.
-  std::mutex mutex;
-  double best_seen = 0.0;
-  bool any_seen = false;
-  for (const RunRecord& rec : records) {
-    for (const Candidate& cand : rec.pool) {
-      if (!any_seen || cand.score > best_seen) best_seen = cand.score;
-      any_seen = true;
+  // ---- final selection: re-evaluate the pool on fresh validation seeds, keep the best ----
+  TrainResult Select() {
+    TrainResult result;
+    std::vector<Candidate> pool;
+    for (RunRecord& rec : state_.records) {
+      for (Candidate& cand : rec.pool) Offer(pool, std::move(cand), keep_);
+      result.updates += rec.updates;
     }
+    result.episodes = config_.runs * config_.episodes;
+    Mlp net(Run::MakeOptions(config_, FeatureSize(config_.layout, 3, 3)).sizes);
+    if (!pool.empty()) {
+      SelectFromPool(pool, net, result);
+    } else {
+      const std::vector<float>& last = state_.records.back().final_params;
+      std::copy(last.begin(), last.end(), net.params().begin());
+      result.model = MakeModel(config_, net, "selected = final network of the last run\n");
+    }
+    result.wall_s = WallSeconds();
+    return result;
   }
-  std::exception_ptr failure;
-  std::atomic<bool> stop{false};
 
-  // Writes the checkpoint from every record (mutex held). A running run is stored as of its last
-  // snapshot; one without a snapshot yet starts over on resume.
-  auto save_checkpoint = [&] {
-    core::ByteWriter b;
-    b.PutRaw(kCheckpointMagic, 8);
-    b.Put<std::uint64_t>(config_hash);
-    b.Put<double>(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    b.Put<std::int32_t>(config.runs);
-    for (const RunRecord& rec : records) {
-      const RunRecord::State state = rec.state == RunRecord::kRunning && rec.snapshot.empty()
-                                         ? RunRecord::kPending
-                                         : rec.state;
-      b.Put<std::int32_t>(state);
-      if (state == RunRecord::kFinished) {
-        PutPool(b, rec.pool);
-        b.Put<std::int64_t>(rec.updates);
-        b.PutFloats(rec.final_params);
-      } else if (state == RunRecord::kRunning) {
-        PutPool(b, rec.snapshot_pool);
-        b.Put<std::uint64_t>(rec.snapshot.size());
-        b.PutRaw(rec.snapshot.data(), rec.snapshot.size());
-      } else {
-        PutPool(b, {});
-      }
-    }
-    b.Put<std::uint64_t>(core::Fnv1a64(b.bytes()));
-    const std::string tmp = hooks.checkpoint_path + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      FIREFLEET_THROW_UNLESS(out.good(), "cannot write checkpoint ", tmp);
-      out.write(reinterpret_cast<const char*>(b.bytes().data()),
-                static_cast<std::streamsize>(b.bytes().size()));
-      FIREFLEET_THROW_UNLESS(out.good(), "error writing checkpoint ", tmp);
-    }
-    FIREFLEET_THROW_UNLESS(std::rename(tmp.c_str(), hooks.checkpoint_path.c_str()) == 0,
-                           "cannot rename ", tmp, " to ", hooks.checkpoint_path);
-  };
+ private:
+  static std::uint64_t HashOf(const std::string& text) {
+    return core::Fnv1a64({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+  }
 
-  // Greedy evaluation of `net` on every validation cell (held-out seeds from `seed`). Evaluate's
-  // results do not depend on its thread count.
-  auto validate = [&](const Mlp& net, std::uint64_t seed, int episodes, int eval_threads) {
-    auto model = std::make_shared<const QModel>(MakeModel(config, net, ""));
+  double WallSeconds() const {
+    return state_.wall_s +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  // Progress only: whether `score` is the best screening score so far (mutex held, or before
+  // the workers start).
+  bool NoteScore(double score) {
+    const bool best = !any_seen_ || score > best_seen_;
+    if (best) best_seen_ = score;
+    any_seen_ = true;
+    return best;
+  }
+
+  // Greedy evaluation of `net` on every validation cell (held-out seeds from `seed`).
+  // Evaluate's results do not depend on its thread count.
+  std::vector<double> Validate(const Mlp& net, std::uint64_t seed, int episodes,
+                               int eval_threads) const {
+    auto model = std::make_shared<const QModel>(MakeModel(config_, net, ""));
     const core::PolicyFactory factory = [model] { return std::make_unique<MadqnPolicy>(model); };
     std::vector<double> wins;
-    for (size_t i = 0; i < config.validation_cells.size(); ++i) {
+    for (size_t i = 0; i < config_.validation_cells.size(); ++i) {
       const core::EvalSummary e =
-          core::Evaluate(ValidationWorld(config, config.validation_cells[i]), factory,
+          core::Evaluate(ValidationWorld(config_, config_.validation_cells[i]), factory,
                          seed + 1'000'000 * i, episodes, eval_threads);
       wins.push_back(e.win);
     }
     return wins;
-  };
-
-  // ---- the runs: independent (own seed, own learner), so they train in parallel ----
-  std::vector<int> todo;
-  for (int r = 0; r < config.runs; ++r) {
-    if (records[r].state != RunRecord::kFinished) todo.push_back(r);
   }
-  const int workers = std::max(1, std::min(threads, static_cast<int>(todo.size())));
-  const int eval_threads = std::max(1, threads / workers);
-  std::atomic<size_t> next{0};
 
-  auto train_run = [&](int r) {
-    RunRecord& rec = records[r];
-    auto run = std::make_unique<Run>(config, r);
-    std::vector<Candidate> pool;  // this worker's copy of rec.pool
-    {
-      std::lock_guard lock(mutex);
-      if (rec.state == RunRecord::kRunning) {
-        core::ByteReader c(rec.snapshot, "checkpoint " + hooks.checkpoint_path);
-        run->Load(c);
-        pool = rec.pool;
-        rec.snapshot_pool = rec.pool;
-      } else {
-        rec.pool.clear();
-        rec.state = RunRecord::kRunning;
-      }
+  // Run `r` from its checkpoint snapshot (and its pool then) when it was running, else fresh.
+  std::unique_ptr<Run> StartRun(int r, std::vector<Candidate>& pool) {
+    auto run = std::make_unique<Run>(config_, r);
+    std::lock_guard lock(mutex_);
+    RunRecord& rec = state_.records[r];
+    if (rec.state == RunRecord::kRunning) {
+      core::ByteReader c(rec.snapshot, "checkpoint " + hooks_.checkpoint_path);
+      run->Load(c);
+      pool = rec.pool;
+      rec.snapshot_pool = rec.pool;
+    } else {
+      rec.pool.clear();
+      rec.state = RunRecord::kRunning;
     }
-    if (run->episode() == 0) run->Prefill();
-    while (run->episode() < config.episodes) {
-      EpisodeStats s = run->Episode();
-      s.run = r;
-      if (config.validate_every > 0 && s.episode >= config.validate_after &&
-          (s.episode % config.validate_every == 0 || s.episode == config.episodes)) {
-        s.validation_wins = validate(run->learner().online(), config.validation_seed,
-                                     config.validation_episodes, eval_threads);
-        s.validated = true;
-        s.validation_score = SelectionScore(config, s.validation_wins);
-        const std::span<const float> p = run->learner().online().params();
-        Offer(pool, {s.validation_score, r, s.episode, {p.begin(), p.end()}}, keep);
-      }
-      const bool checkpoint = !hooks.checkpoint_path.empty() && hooks.checkpoint_every > 0 &&
-                              s.episode % hooks.checkpoint_every == 0;
-      core::ByteWriter snapshot;
-      if (checkpoint) run->Save(snapshot);  // outside the lock: the replay buffer is large
-      std::lock_guard lock(mutex);
-      if (stop) return;
-      rec.pool = pool;
-      if (s.validated) {
-        s.new_best = !any_seen || s.validation_score > best_seen;
-        if (s.new_best) best_seen = s.validation_score;
-        any_seen = true;
-      }
-      if (hooks.on_episode) hooks.on_episode(s);
-      if (checkpoint) {
-        rec.snapshot = std::move(snapshot.bytes());
-        rec.snapshot_pool = pool;
-        save_checkpoint();
-      }
+    return run;
+  }
+
+  bool ValidationDue(int episode) const {
+    return config_.validate_every > 0 && episode >= config_.validate_after &&
+           (episode % config_.validate_every == 0 || episode == config_.episodes);
+  }
+
+  // Screens the run's online network on the validation seeds; a good one joins `pool`.
+  void ValidateEpisode(Run& run, int eval_threads, EpisodeStats& s, std::vector<Candidate>& pool) {
+    s.validation_wins = Validate(run.learner().online(), config_.validation_seed,
+                                 config_.validation_episodes, eval_threads);
+    s.validated = true;
+    s.validation_score = SelectionScore(config_, s.validation_wins);
+    const std::span<const float> p = run.learner().online().params();
+    Offer(pool, {s.validation_score, s.run, s.episode, {p.begin(), p.end()}}, keep_);
+  }
+
+  // Records the episode (pool, progress hook) and writes the checkpoint when due. Returns false
+  // when another worker failed (the run stops).
+  bool EndEpisode(Run& run, EpisodeStats& s, const std::vector<Candidate>& pool) {
+    const bool checkpoint = !hooks_.checkpoint_path.empty() && hooks_.checkpoint_every > 0 &&
+                            s.episode % hooks_.checkpoint_every == 0;
+    core::ByteWriter snapshot;
+    if (checkpoint) run.Save(snapshot);  // outside the lock: the replay buffer is large
+    std::lock_guard lock(mutex_);
+    if (stop_) return false;
+    RunRecord& rec = state_.records[s.run];
+    rec.pool = pool;
+    if (s.validated) s.new_best = NoteScore(s.validation_score);
+    if (hooks_.on_episode) hooks_.on_episode(s);
+    if (checkpoint) {
+      rec.snapshot = std::move(snapshot.bytes());
+      rec.snapshot_pool = pool;
+      SaveTrainCheckpoint(hooks_.checkpoint_path, config_hash_, WallSeconds(), state_.records);
     }
-    std::lock_guard lock(mutex);
+    return true;
+  }
+
+  // A finished run keeps its updates (and, the last run, its final network); no snapshot.
+  void FinishRun(int r, Run& run) {
+    std::lock_guard lock(mutex_);
+    RunRecord& rec = state_.records[r];
     rec.state = RunRecord::kFinished;
-    rec.updates = run->learner().updates();
-    if (r == config.runs - 1) {
-      const std::span<const float> p = run->learner().online().params();
+    rec.updates = run.learner().updates();
+    if (r == config_.runs - 1) {
+      const std::span<const float> p = run.learner().online().params();
       rec.final_params.assign(p.begin(), p.end());
     }
     rec.snapshot.clear();
     rec.snapshot.shrink_to_fit();
     rec.snapshot_pool.clear();
-  };
-  auto worker = [&] {
-    try {
-      ScopedFlushDenormals worker_ftz;  // per-thread flags: the same arithmetic on every thread
-      for (size_t i = next.fetch_add(1); i < todo.size() && !stop; i = next.fetch_add(1)) {
-        train_run(todo[i]);
-      }
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
-    }
-  };
-  std::vector<std::thread> pool_threads;
-  for (int i = 1; i < workers; ++i) pool_threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool_threads) t.join();
-  if (failure) std::rethrow_exception(failure);
-
-  // ---- final selection: re-evaluate the pool on fresh validation seeds, keep the best ----
-  TrainResult result;
-  std::vector<Candidate> pool;
-  for (RunRecord& rec : records) {
-    for (Candidate& cand : rec.pool) Offer(pool, std::move(cand), keep);
-    result.updates += rec.updates;
   }
-  result.episodes = config.runs * config.episodes;
-  Mlp net(Run::MakeOptions(config, FeatureSize(config.layout, 3, 3)).sizes);
-  std::ostringstream extra;
-  if (!pool.empty()) {
+
+  // Run `r`: prefill, then its episodes to config.episodes.
+  void TrainRun(int r, int eval_threads) {
+    std::vector<Candidate> pool;  // this worker's copy of the record's pool
+    const std::unique_ptr<Run> run = StartRun(r, pool);
+    if (run->episode() == 0) run->Prefill();
+    while (run->episode() < config_.episodes) {
+      EpisodeStats s = run->Episode();
+      s.run = r;
+      if (ValidationDue(s.episode)) ValidateEpisode(*run, eval_threads, s, pool);
+      if (!EndEpisode(*run, s, pool)) return;
+    }
+    FinishRun(r, *run);
+  }
+
+  // The best of `pool` re-evaluated on final_validation_episodes fresh seeds per cell (or by
+  // its screening score), into `net` and `result`; every candidate is listed in the notes.
+  void SelectFromPool(const std::vector<Candidate>& pool, Mlp& net, TrainResult& result) const {
+    std::ostringstream extra;
     double best = 0.0;
     int best_k = -1;
     for (size_t k = 0; k < pool.size(); ++k) {
       std::copy(pool[k].params.begin(), pool[k].params.end(), net.params().begin());
       const std::vector<double> final_wins =
-          config.final_validation_episodes > 0
-              ? validate(net, config.validation_seed + 500'000, config.final_validation_episodes,
-                         threads)
+          config_.final_validation_episodes > 0
+              ? Validate(net, config_.validation_seed + 500'000,
+                         config_.final_validation_episodes, threads_)
               : std::vector<double>{};
-      const double score = final_wins.empty() ? pool[k].score : SelectionScore(config, final_wins);
+      const double score = final_wins.empty() ? pool[k].score : SelectionScore(config_, final_wins);
       extra << "candidate = run " << pool[k].run << " episode " << pool[k].episode
             << " screening " << pool[k].score << " final " << score << " wins";
       for (const double w : final_wins) extra << " " << w;
       extra << "\n";
-      if (hooks.on_candidate) hooks.on_candidate(pool[k].run, pool[k].episode, pool[k].score, score, final_wins);
+      if (hooks_.on_candidate) {
+        hooks_.on_candidate(pool[k].run, pool[k].episode, pool[k].score, score, final_wins);
+      }
       if (best_k < 0 || score > best) {
         best = score;
         best_k = static_cast<int>(k);
@@ -875,14 +808,34 @@ TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
     result.best_episode = pool[best_k].episode;
     extra << "selected = run " << result.best_run << " episode " << result.best_episode
           << " score " << best << "\n";
-    result.model = MakeModel(config, net, extra.str());
-  } else {
-    const std::vector<float>& last = records.back().final_params;
-    std::copy(last.begin(), last.end(), net.params().begin());
-    result.model = MakeModel(config, net, "selected = final network of the last run\n");
+    result.model = MakeModel(config_, net, extra.str());
   }
-  result.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+
+  const TrainConfig& config_;
+  const TrainHooks& hooks_;
+  const std::chrono::steady_clock::time_point start_;
+  const std::uint64_t config_hash_;
+  const int threads_;
+  const int keep_;  // candidates kept for the final selection
+  // Shared between the run workers, guarded by `mutex_`: the records, the hooks, the checkpoint
+  // file, the best screening score so far (progress only) and the first failure.
+  std::mutex mutex_;
+  TrainState state_;
+  double best_seen_ = 0.0;
+  bool any_seen_ = false;
+  std::exception_ptr failure_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace
+
+TrainResult Train(const TrainConfig& config, const TrainHooks& hooks) {
+  config.Validate();
+  ScopedFlushDenormals ftz;
+  Trainer trainer(config, hooks);
+  trainer.Resume();
+  trainer.TrainRuns();
+  return trainer.Select();
 }
 
 }  // namespace firefleet::learning
