@@ -336,8 +336,67 @@ class Run {
     while (learner_.replay().size() < config_.prefill) Episode(/*prefill=*/true);
   }
 
-  // One training episode; returns its statistics (validation fields unset).
+  // One training episode; returns its statistics (validation fields unset). Prefill episodes
+  // store heuristic transitions only and stop once the buffer holds config.prefill.
   EpisodeStats Episode(bool prefill = false) {
+    const core::WorldConfig wc = DrawEpisodeWorld();
+    core::Simulation sim(wc, rng_());
+    EpisodeBuffers e(wc.agents, config_.n_step, features_, learner_.online());
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t updates_before = learner_.updates();
+    // The features, the reward and the heuristic never read the interval memory; only some
+    // greedy rules do, so the episode keeps it only for those (the same moves either way).
+    const bool memory = ReadsIntervalMemory(config_.train_action_rule);
+    while (!sim.Done()) {
+      const std::vector<core::Observation>& obs = sim.Sense(memory);
+      CompleteTransitions(obs, e);
+      if (prefill && learner_.replay().size() >= config_.prefill) return {};
+      ChooseMoves(obs, prefill ? 1.0 : Epsilon(), e);
+      StepWorld(obs, sim, e);
+      // One gradient update per agent step, once the replay buffer is pre-filled.
+      if (!prefill && learner_.replay().size() >= std::max(config_.prefill, 1)) Learn(e);
+    }
+    EndTransitions(sim, memory, e);
+    if (prefill) return {};
+    ++episode_;
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EpisodeStats s;
+    s.episode = episode_;
+    s.agents = wc.agents;
+    s.fires = wc.fires;
+    s.reward = e.reward_sum;
+    s.mean_loss = e.loss_count ? e.loss_sum / e.loss_count : 0.0;
+    s.epsilon = Epsilon();
+    s.f = sim.world().forest().HealthyFraction();
+    s.updates = learner_.updates();
+    s.updates_per_s = dt > 0 ? (learner_.updates() - updates_before) / dt : 0.0;
+    return s;
+  }
+
+ private:
+  // What one episode keeps between its steps: every agent's features (one column each), its
+  // pending n-step transitions, the moves, the forward pass's workspace and the sums reported.
+  struct EpisodeBuffers {
+    EpisodeBuffers(int agents, int n_step, int features, const Mlp& net)
+        : chains(agents, NStepChain(n_step, features)),
+          feats(features, agents),
+          ws(net, agents),
+          moves(agents) {}
+    std::span<float> Features(int k) {
+      return std::span<float>(feats.col(k).data(), static_cast<std::size_t>(feats.rows()));
+    }
+    std::vector<NStepChain> chains;
+    MatrixXf feats;
+    MlpWorkspace ws;
+    std::vector<int> active;  // the agents with c = true this step
+    std::vector<core::Move> moves;
+    double reward_sum = 0.0;
+    double loss_sum = 0.0;
+    std::int64_t loss_count = 0;
+  };
+
+  // The episode's world: team size, fire size and (when a list is given) capacity drawn.
+  core::WorldConfig DrawEpisodeWorld() {
     core::WorldConfig wc;
     wc.forest.height = wc.forest.width = config_.forest;
     wc.agents = config_.team_sizes[rng_.UniformInt(config_.team_sizes.size())];
@@ -352,121 +411,102 @@ class Run {
     wc.u_limit = config_.u_limit;
     wc.start_mode = config_.start_mode;
     wc.bounds = config_.bounds;
-    core::Simulation sim(wc, rng_());
-    const int agents = wc.agents;
-    const int f = features_;
+    return wc;
+  }
 
-    std::vector<NStepChain> chains(agents, NStepChain(config_.n_step, f));
-    MatrixXf feats(f, agents);
-    MlpWorkspace ws(learner_.online(), agents);
-    std::vector<int> active;
-    std::vector<core::Move> moves(agents);
-    double reward_sum = 0.0;
-    double loss_sum = 0.0;
-    std::int64_t loss_count = 0;
-    const auto start = std::chrono::steady_clock::now();
-    const std::int64_t updates_before = learner_.updates();
-
-    auto feature_span = [&](int k) { return std::span<float>(feats.col(k).data(), f); };
-    // The features, the reward and the heuristic never read the interval memory; only some
-    // greedy rules do, so the episode keeps it only for those (the same moves either way).
-    const bool memory = ReadsIntervalMemory(config_.train_action_rule);
-    while (!sim.Done()) {
-      const std::vector<core::Observation>& obs = sim.Sense(memory);
-      for (int k = 0; k < agents; ++k) WriteFeatures(config_.layout, obs[k], feature_span(k));
-      // Complete the pending transitions of last step with s' = this step's features.
-      for (int k = 0; k < agents; ++k) {
-        if (chains[k].full()) chains[k].EmitOldest(learner_.replay(), feature_span(k), true, config_.gamma);
-        if (!obs[k].memory) {
-          const bool bootstrap = !config_.terminal_on_empty;
-          while (chains[k].size() > 0) chains[k].EmitOldest(learner_.replay(), feature_span(k), bootstrap, config_.gamma);
-        }
-      }
-      if (prefill && learner_.replay().size() >= config_.prefill) return {};
-
-      // Act: approach while c is false; with c true ask the heuristic with probability epsilon,
-      // else take the greedy move of one batched forward pass over all active agents.
-      active.clear();
-      for (int k = 0; k < agents; ++k) {
-        if (obs[k].memory) {
-          active.push_back(k);
-        } else {
-          moves[k] = core::ApproachMove(obs[k].p, obs[k].q_fire);
-        }
-      }
-      const double eps = prefill ? 1.0 : Epsilon();
-      if (!active.empty()) {
-        const int n = static_cast<int>(active.size());
-        if (eps < 1.0) {
-          for (int i = 0; i < n; ++i) ws.input(n).col(i) = feats.col(active[i]);
-          learner_.online().Forward(n, ws);
-        }
-        const auto q = std::as_const(ws).output(n);
-        for (int i = 0; i < n; ++i) {
-          const int k = active[i];
-          if (rng_.UniformDouble() < eps) {
-            // random_explore is drawn only when set, so older configurations keep their stream.
-            moves[k] = config_.random_explore > 0.0 && rng_.UniformDouble() < config_.random_explore
-                           ? static_cast<core::Move>(rng_.UniformInt(core::kNumMoves))
-                           : core::HeuristicMove(obs[k]);
-          } else {
-            moves[k] = static_cast<core::Move>(
-                ChooseAllowedMove(config_.train_action_rule, obs[k], q.col(i).data()));
-          }
-        }
-      }
-      // The brains keep every move in the world's frame (--bounds): the transitions store the
-      // executed move, with its reward, not the one asked for.
-      const std::vector<core::Decision>& decisions = sim.Commit(moves);
-      for (const int k : active) {
-        const core::Move executed = decisions[k].move;
-        const double r = TrainingReward(obs[k], executed, sim.world().forest());
-        reward_sum += r;
-        chains[k].Push(feature_span(k), core::Index(executed), static_cast<float>(r));
-      }
-      const int healthy_before = sim.world().forest().healthy();
-      const bool updated = sim.Apply({});
-      if (updated && config_.ignition_penalty > 0.0) {
-        const int ignited = healthy_before - sim.world().forest().healthy();
-        const auto r = static_cast<float>(-config_.ignition_penalty * ignited);
-        for (const int k : active) {
-          chains[k].AddToNewest(r);
-          reward_sum += r;
-        }
-      }
-
-      // One gradient update per agent step, once the replay buffer is pre-filled.
-      if (!prefill && learner_.replay().size() >= std::max(config_.prefill, 1)) {
-        for (int u = 0; u < config_.updates_per_step; ++u) {
-          loss_sum += learner_.Update(rng_);
-          ++loss_count;
+  // This step's features, and with them s' of last step's pending transitions; an agent that
+  // left the fire (c reset) ends its chain.
+  void CompleteTransitions(const std::vector<core::Observation>& obs, EpisodeBuffers& e) {
+    const int agents = static_cast<int>(e.chains.size());
+    for (int k = 0; k < agents; ++k) WriteFeatures(config_.layout, obs[k], e.Features(k));
+    for (int k = 0; k < agents; ++k) {
+      NStepChain& chain = e.chains[k];
+      if (chain.full()) chain.EmitOldest(learner_.replay(), e.Features(k), true, config_.gamma);
+      if (!obs[k].memory) {
+        const bool bootstrap = !config_.terminal_on_empty;
+        while (chain.size() > 0) {
+          chain.EmitOldest(learner_.replay(), e.Features(k), bootstrap, config_.gamma);
         }
       }
     }
-    // Episode end: a burnt-out fire is terminal; a t_limit cut bootstraps from the last state.
+  }
+
+  // Act: approach while c is false; with c true ask the heuristic with probability epsilon,
+  // else take the greedy move of one batched forward pass over all active agents.
+  void ChooseMoves(const std::vector<core::Observation>& obs, double eps, EpisodeBuffers& e) {
+    e.active.clear();
+    for (int k = 0; k < static_cast<int>(e.moves.size()); ++k) {
+      if (obs[k].memory) {
+        e.active.push_back(k);
+      } else {
+        e.moves[k] = core::ApproachMove(obs[k].p, obs[k].q_fire);
+      }
+    }
+    if (e.active.empty()) return;
+    const int n = static_cast<int>(e.active.size());
+    if (eps < 1.0) {
+      for (int i = 0; i < n; ++i) e.ws.input(n).col(i) = e.feats.col(e.active[i]);
+      learner_.online().Forward(n, e.ws);
+    }
+    const auto q = std::as_const(e.ws).output(n);
+    for (int i = 0; i < n; ++i) {
+      const int k = e.active[i];
+      if (rng_.UniformDouble() < eps) {
+        // random_explore is drawn only when set, so older configurations keep their stream.
+        e.moves[k] = config_.random_explore > 0.0 && rng_.UniformDouble() < config_.random_explore
+                         ? static_cast<core::Move>(rng_.UniformInt(core::kNumMoves))
+                         : core::HeuristicMove(obs[k]);
+      } else {
+        e.moves[k] = static_cast<core::Move>(
+            ChooseAllowedMove(config_.train_action_rule, obs[k], q.col(i).data()));
+      }
+    }
+  }
+
+  // Moves the agents and the fire; each active agent's (s, a, r) joins its chain.
+  void StepWorld(const std::vector<core::Observation>& obs, core::Simulation& sim,
+                 EpisodeBuffers& e) {
+    // The brains keep every move in the world's frame (--bounds): the transitions store the
+    // executed move, with its reward, not the one asked for.
+    const std::vector<core::Decision>& decisions = sim.Commit(e.moves);
+    for (const int k : e.active) {
+      const core::Move executed = decisions[k].move;
+      const double r = TrainingReward(obs[k], executed, sim.world().forest());
+      e.reward_sum += r;
+      e.chains[k].Push(e.Features(k), core::Index(executed), static_cast<float>(r));
+    }
+    const int healthy_before = sim.world().forest().healthy();
+    const bool updated = sim.Apply({});
+    if (updated && config_.ignition_penalty > 0.0) {
+      const int ignited = healthy_before - sim.world().forest().healthy();
+      const auto r = static_cast<float>(-config_.ignition_penalty * ignited);
+      for (const int k : e.active) {
+        e.chains[k].AddToNewest(r);
+        e.reward_sum += r;
+      }
+    }
+  }
+
+  void Learn(EpisodeBuffers& e) {
+    for (int u = 0; u < config_.updates_per_step; ++u) {
+      e.loss_sum += learner_.Update(rng_);
+      ++e.loss_count;
+    }
+  }
+
+  // Episode end: a burnt-out fire is terminal; a t_limit cut bootstraps from the last state.
+  void EndTransitions(core::Simulation& sim, bool memory, EpisodeBuffers& e) {
     const bool truncated = sim.world().Truncated();
     const std::vector<core::Observation>& last = sim.Sense(memory);
-    for (int k = 0; k < agents; ++k) {
-      WriteFeatures(config_.layout, last[k], feature_span(k));
-      while (chains[k].size() > 0) {
-        chains[k].EmitOldest(learner_.replay(), feature_span(k), truncated, config_.gamma);
+    for (int k = 0; k < static_cast<int>(e.chains.size()); ++k) {
+      WriteFeatures(config_.layout, last[k], e.Features(k));
+      while (e.chains[k].size() > 0) {
+        e.chains[k].EmitOldest(learner_.replay(), e.Features(k), truncated, config_.gamma);
       }
     }
-    EpisodeStats s;
-    if (prefill) return s;
-    ++episode_;
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    s.episode = episode_;
-    s.agents = agents;
-    s.fires = wc.fires;
-    s.reward = reward_sum;
-    s.mean_loss = loss_count ? loss_sum / loss_count : 0.0;
-    s.epsilon = Epsilon();
-    s.f = sim.world().forest().HealthyFraction();
-    s.updates = learner_.updates();
-    s.updates_per_s = dt > 0 ? (learner_.updates() - updates_before) / dt : 0.0;
-    return s;
   }
+
+ public:
 
   void Save(core::ByteWriter& b) {
     b.Put<std::int32_t>(episode_);
