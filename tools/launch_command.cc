@@ -25,6 +25,7 @@
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/cli/outcome.h"
 #include "runtime/core/check.h"
+#include "runtime/core/robots/vehicle.h"
 #include "runtime/core/data_paths.h"
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/learning/policy_factory.h"
@@ -235,7 +236,7 @@ void AddLaunchOptions(po::options_description& desc, LaunchOptions& l) {
       ("heading-noise", po::value(&l.heading_noise)->default_value(0.0),
        "simulated tracker noise on the heading (rad)")
       ("actuation-noise", po::value(&l.actuation_noise)->default_value(0.0),
-       "simulated actuation noise on v (m/s; 10x as rad/s on omega)");
+       "simulated actuation noise on v (m/s; core::robots::SetActuationNoise)");
   // clang-format on
 }
 
@@ -270,11 +271,9 @@ ExitPolicies ParseExitPolicies(const std::vector<std::string>& rules, bool check
 void CheckRobots(Launch& run) {
   LaunchOptions& l = run.options;
   if (l.vehicle.empty()) l.vehicle = l.arena.empty() ? "lattice" : "unicycle";
-  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || l.vehicle == "unicycle", "unknown --vehicle '",
-                         l.vehicle, "' (expected lattice or unicycle)");
-  FIREFLEET_THROW_UNLESS(l.vehicle == "lattice" || !l.arena.empty(), "--vehicle ", l.vehicle,
+  run.tracked = core::robots::ParseVehicleKind(l.vehicle) != core::robots::VehicleKind::kLattice;
+  FIREFLEET_THROW_UNLESS(!run.tracked || !l.arena.empty(), "--vehicle ", l.vehicle,
                          " needs --arena FILE");
-  run.tracked = l.vehicle != "lattice";
   if (run.tracked) {
     l.arena = fs::absolute(l.arena).string();
     // Fails here, with the field named, rather than in every child.

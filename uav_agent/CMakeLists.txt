@@ -9,6 +9,7 @@ add_library(firefleet_uav_agent_parts
 target_link_libraries(firefleet_uav_agent_parts PUBLIC firefleet_core firefleet_robots)
 
 add_library(firefleet_uav_agent
+  node.cc
   uav_agent.cc
 )
 target_link_libraries(firefleet_uav_agent

@@ -36,7 +36,7 @@ using std::chrono::milliseconds;
 // Whether the agent asks base_station for refills: a limited tank refilled by the station (an
 // unlimited tank never asks; legacy and never refill without it).
 bool UsesStation(const UavAgentOptions& o) {
-  return o.capacity > 0 && o.refill == core::RefillMode::kStation;
+  return o.world.capacity > 0 && o.world.refill == core::RefillMode::kStation;
 }
 
 // The agent's state at the start of one step, to go back to when the world replays that step.
@@ -153,7 +153,7 @@ struct UavAgent::Impl {
         status_writer(participant, dds::kStatusTopic, dds::kStatusQos),
         rejects("uav_agent " + std::to_string(o.id)),
         policy(core::MakePolicy(o.policy, o.model)),
-        peers(o.agents, o.id, milliseconds(o.peer_timeout_ms)),
+        peers(o.world.agents, o.id, milliseconds(o.peer_timeout_ms)),
         events(o.events, "uav_agent_" + std::to_string(o.id)) {
     // The keep-alives never wake the agent: they are taken whenever it wakes anyway (at least
     // every 100 ms), which is often enough for a silence of seconds.
@@ -183,9 +183,9 @@ struct UavAgent::Impl {
     if (o.vehicle != core::robots::VehicleKind::kLattice) {
       VehicleRunnerOptions vo;
       vo.arena = o.arena;
-      vo.forest_side = o.forest_side;
+      vo.forest_side = o.world.forest.height;
       vo.self_id = o.id;
-      vo.agents = o.agents;
+      vo.agents = o.world.agents;
       vo.time_scale = o.time_scale;
       vo.pose_wait = milliseconds(o.pose_wait_ms);
       vo.peer_timeout = milliseconds(o.peer_timeout_ms);
@@ -197,7 +197,7 @@ struct UavAgent::Impl {
           participant, dds::kPoseTopic, dds::kPoseQos);
       robot.pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(
           participant, dds::kPoseTopic, dds::Guarded(dds::kPoseQos));
-      owners.poses.assign(o.agents, dds::SourceBinding(milliseconds(o.peer_timeout_ms)));
+      owners.poses.assign(o.world.agents, dds::SourceBinding(milliseconds(o.peer_timeout_ms)));
     }
     if (o.radio == dds::Radio::kDirect) {
       beacon_reader = std::make_unique<dds::Reader<msg::Beacon>>(
@@ -212,7 +212,7 @@ struct UavAgent::Impl {
 
   // One peer beacon heard, directly or in a relayed frame.
   void Hear(const msg::Beacon& b) {
-    dds::Reject r = dds::CheckBeacon(b, b.episode(), options.agents, options.id);
+    dds::Reject r = dds::CheckBeacon(b, b.episode(), options.world.agents, options.id);
     if (r == dds::Reject::kNone && in_episode && b.episode() < episode) {
       r = dds::Reject::kWrongEpisode;
     }
@@ -294,7 +294,7 @@ struct UavAgent::Impl {
     core::Image image;
     core::Vec2i p;
     dds::Reject r =
-        dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &image, &p);
+        dds::FromCameraImage(cam, options.id, options.world.camera_h, options.world.camera_w, &image, &p);
     if (r == dds::Reject::kNone && in_episode && cam.episode() == episode &&
         cam.tau() == last_tau && cam_meta.writer_guid == camera_writer) {
       // The step already taken, sent again by fire_server (ResendStep): it has no command of
@@ -312,7 +312,9 @@ struct UavAgent::Impl {
       }
     }
     if (r == dds::Reject::kNone && cam.tau() < 0) r = dds::Reject::kBadValue;
-    if (r == dds::Reject::kNone && frame != nullptr) r = dds::CheckRadioFrame(*frame, options.agents);
+    if (r == dds::Reject::kNone && frame != nullptr) {
+      r = dds::CheckRadioFrame(*frame, options.world.agents);
+    }
     if (r != dds::Reject::kNone) {
       rejects.Count(r, topic,
                     "episode " + std::to_string(cam.episode()) + " tau " +
@@ -422,7 +424,7 @@ struct UavAgent::Impl {
     dds::SampleMeta meta;
     while (frame_reader->Take(f, &meta)) {
       if (!FromServer(meta, dds::kRadioFrameTopic)) continue;
-      const dds::Reject r = dds::CheckRadioFrame(f, options.agents);
+      const dds::Reject r = dds::CheckRadioFrame(f, options.world.agents);
       if (r != dds::Reject::kNone) {
         rejects.Count(r, dds::kRadioFrameTopic,
                       "episode " + std::to_string(f.episode()) + " tau " +
@@ -496,7 +498,7 @@ struct UavAgent::Impl {
       // Our own poses come back on the same topic (and nobody else speaks for our robot).
       if (m.agent_id() == static_cast<std::uint32_t>(options.id)) continue;
       if (!FromPeer(m.agent_id(), meta, dds::kPoseTopic, false)) continue;
-      dds::Reject r = dds::CheckPose(m, meta, options.agents, options.arena);
+      dds::Reject r = dds::CheckPose(m, meta, options.world.agents, options.arena);
       if (r == dds::Reject::kNone && in_episode && m.episode() != episode) r = dds::Reject::kWrongEpisode;
       if (r == dds::Reject::kNone) {
         dds::SourceBinding& owner = owners.poses[m.agent_id()];
@@ -508,7 +510,8 @@ struct UavAgent::Impl {
           if (!peers.Position(static_cast<int>(m.agent_id()), m.episode(), &beacon_cell)) {
             continue;  // not verifiable yet
           }
-          const core::Vec2i cell = options.arena.CellOf(options.forest_side, {m.x(), m.y()});
+          const core::Vec2i cell =
+              options.arena.CellOf(options.world.forest.height, {m.x(), m.y()});
           if (std::abs(cell.x - beacon_cell.x) > 1 || std::abs(cell.y - beacon_cell.y) > 1) {
             rejects.Count(dds::Reject::kNotOwner, dds::kPoseTopic,
                           "agent_id " + std::to_string(m.agent_id()) +
@@ -632,7 +635,7 @@ struct UavAgent::Impl {
     st.agent_id(options.id);
     st.episode(episode);
     st.tau(tau);
-    st.tank(brain ? (brain->unlimited() ? -1 : brain->tank()) : options.capacity);
+    st.tank(brain ? (brain->unlimited() ? -1 : brain->tank()) : options.world.capacity);
     st.memory(brain ? brain->memory() : false);
     st.needs_refill(brain ? brain->needs_refill() : false);
     st.nearest_id(nearest_id);
@@ -669,8 +672,8 @@ struct UavAgent::Impl {
     if (!in_episode || cam.episode() != episode) {
       in_episode = true;
       episode = cam.episode();
-      brain.emplace(options.id, options.capacity, options.refill, options.u_limit,
-                    core::AllowedFrame(options.bounds, options.forest_side, options.forest_side));
+      brain.emplace(options.id, options.world.capacity, options.world.refill, options.world.u_limit,
+                    options.world.AllowedFrame());
       refill.Reset();
       peers.StartEpisode(episode, now);
       snapshots.Clear();
@@ -806,7 +809,7 @@ struct UavAgent::Impl {
     for (const core::Beacon& b : beacons) {
       core::robots::PeerPose s;
       s.id = b.id;
-      const core::Vec2d c = options.arena.CellCentre(options.forest_side, b.p);
+      const core::Vec2d c = options.arena.CellCentre(options.world.forest.height, b.p);
       s.pose = {c.x, c.y, options.arena.rotation_rad};
       s.goal_cell = b.p;
       s.has_goal = true;
@@ -832,7 +835,7 @@ struct UavAgent::Impl {
     core::Observation obs;
     obs.id = options.id;
     obs.tau = tau;
-    dds::FromCameraImage(cam, options.id, options.camera_h, options.camera_w, &obs.image, &obs.p);
+    dds::FromCameraImage(cam, options.id, options.world.camera_h, options.world.camera_w, &obs.image, &obs.p);
     for (const auto& [e, q] : alerts) {
       if (e == episode) obs.q_fire = q;
     }
@@ -858,7 +861,8 @@ struct UavAgent::Impl {
     ++stats.steps;
     // The vehicle drives where the world will expect the robot (World::Target).
     if (robot.runner) {
-      robot.runner->Command(tau, d.to_station ? options.station : obs.p + core::Delta(d.move));
+      robot.runner->Command(tau,
+                            d.to_station ? options.world.station : obs.p + core::Delta(d.move));
     }
     if (refill.OpenIfNeeded(brain->needs_refill())) SendRefillRequest(tau);
     if (robot.runner) {  // control steps run without a peer's pose (a pose late past --pose-wait)
@@ -873,28 +877,28 @@ struct UavAgent::Impl {
 };
 
 UavAgent::UavAgent(const UavAgentOptions& options) {
-  FIREFLEET_THROW_UNLESS(options.agents >= 1 && options.agents <= dds::kMaxAgents,
-                         "--agents must be in [1, ", dds::kMaxAgents, "], got ", options.agents);
-  FIREFLEET_THROW_UNLESS(options.id >= 0 && options.id < options.agents, "--id must be in [0, ",
-                         options.agents, "), got ", options.id);
-  FIREFLEET_THROW_UNLESS(options.capacity >= 0, "--capacity must be >= 0, got ", options.capacity);
-  FIREFLEET_THROW_UNLESS(options.u_limit >= 1, "--u-limit must be >= 1, got ", options.u_limit);
-  FIREFLEET_THROW_UNLESS(options.bounds == core::Bounds::kNone || options.forest_side >= 1,
-                         "--bounds ", core::BoundsName(options.bounds),
-                         " needs the world's --forest (>= 1), got ", options.forest_side);
+  FIREFLEET_THROW_UNLESS(options.world.agents >= 1 && options.world.agents <= dds::kMaxAgents,
+                         "--agents must be in [1, ", dds::kMaxAgents, "], got ", options.world.agents);
+  FIREFLEET_THROW_UNLESS(options.id >= 0 && options.id < options.world.agents, "--id must be in [0, ",
+                         options.world.agents, "), got ", options.id);
+  FIREFLEET_THROW_UNLESS(options.world.capacity >= 0, "--capacity must be >= 0, got ", options.world.capacity);
+  FIREFLEET_THROW_UNLESS(options.world.u_limit >= 1, "--u-limit must be >= 1, got ", options.world.u_limit);
+  FIREFLEET_THROW_UNLESS(options.world.bounds == core::Bounds::kNone || options.world.forest.height >= 1,
+                         "--bounds ", core::BoundsName(options.world.bounds),
+                         " needs the world's --forest (>= 1), got ", options.world.forest.height);
   FIREFLEET_THROW_UNLESS(options.beacon_wait_ms >= 0 && options.peer_timeout_ms >= 0 &&
                              options.refill_wait_ms >= 0 && options.resend_ms >= 1 &&
                              options.join_timeout_ms >= 0 && options.idle_timeout_ms >= 0,
                          "agent timeouts must be >= 0 ms (resend >= 1)");
   if (options.vehicle != core::robots::VehicleKind::kLattice) {
-    options.arena.Validate(options.forest_side);
+    options.arena.Validate(options.world.forest.height);
     FIREFLEET_THROW_UNLESS(options.time_scale >= 0.0, "--time-scale must be >= 0, got ",
                            options.time_scale);
     FIREFLEET_THROW_UNLESS(options.pose_wait_ms >= 0, "--pose-wait must be >= 0 ms, got ",
                            options.pose_wait_ms);
   }
-  FIREFLEET_THROW_UNLESS(options.camera_h >= 1 && options.camera_h <= core::kMaxCameraSide &&
-                             options.camera_w >= 1 && options.camera_w <= core::kMaxCameraSide,
+  FIREFLEET_THROW_UNLESS(options.world.camera_h >= 1 && options.world.camera_h <= core::kMaxCameraSide &&
+                             options.world.camera_w >= 1 && options.world.camera_w <= core::kMaxCameraSide,
                          "camera must be at most ", core::kMaxCameraSide, " x ",
                          core::kMaxCameraSide);
   impl_ = std::make_unique<Impl>(options);
@@ -924,7 +928,7 @@ UavAgentStats UavAgent::Run(const std::atomic<bool>& stop) {
           if (m.frame_reader) {  // relay: the server's beacon reader and frame writer
             return m.beacon_writer->matched() >= 1 && m.frame_reader->matched() >= 1;
           }
-          const int peers = o.agents;  // a reader also matches its own participant's writer
+          const int peers = o.world.agents;  // a reader also matches its own participant's writer
           return m.beacon_reader->matched() >= peers && m.beacon_writer->matched() >= peers;
         }();
         return ready ? 0 : 1;

@@ -12,6 +12,7 @@
 #include "runtime/core/brain.h"
 #include "runtime/core/robots/arena.h"
 #include "runtime/core/robots/vehicle.h"
+#include "runtime/core/world.h"
 #include "runtime/dds/convert.h"
 #include "runtime/dds/participant.h"
 
@@ -19,22 +20,18 @@ namespace firefleet::uav_agent {
 
 struct UavAgentOptions {
   int id = 0;                  // this agent's id, 0 <= id < agents
-  int agents = 10;             // C: ids of the other agents are 0..C-1
-  int capacity = 0;            // retardant capacity d; 0 = unlimited
-  // Agent steps per model update (the world's u_limit): where the brain's interval memory of
-  // treated trees starts over. Must match fire_server's --u-limit.
-  int u_limit = core::kDefaultULimit;
-  core::RefillMode refill = core::RefillMode::kStation;
-  // Where the agent may go (the world's --bounds, placed by forest_side): the brain keeps every
-  // move in core::AllowedFrame(bounds, forest_side, forest_side). Must match fire_server's.
-  core::Bounds bounds = core::Bounds::kNone;
+  // The world this agent flies in: the world options of its command line (the table's kAgent
+  // rows, runtime/cli/world_option_table.h) after FinishWorldOptions. Of it the agent uses the
+  // fleet size C (ids 0..C-1), the capacity d, the refill mode, u_limit (where the brain's
+  // interval memory of treated trees starts over), the bounds (the brain keeps every move in
+  // world.AllowedFrame()), the forest side (cell -> metres), the station cell (where a
+  // to_station command drives) and the camera. It must be fire_server's: `world_match`.
+  core::WorldConfig world;
   std::string policy = "heuristic";  // heuristic | madqn
   std::string model;           // madqn model file; empty = shipped default
   // The world this agent runs (cli::MatchText of its world options); a fire alert whose world
   // differs stops the agent with one error naming the option ("" = no check).
   std::string world_match;
-  int camera_h = 3;
-  int camera_w = 3;
   dds::ParticipantOptions dds;
   // kFused (default): peers' positions come with the camera image in fire_server's StepInput
   // (fire_server --radio fused) and the agent sends no beacon. kRelay: in fire_server's
@@ -61,8 +58,6 @@ struct UavAgentOptions {
   // and publishes its pose every control step.
   core::robots::VehicleKind vehicle = core::robots::VehicleKind::kLattice;
   core::robots::Arena arena;            // used by vehicle != kLattice
-  int forest_side = 10;                 // the world's forest side (cell -> metres)
-  core::Vec2i station{5, 5};            // base station cell: where a to_station command drives
   double time_scale = 1.0;              // simulated seconds per wall second; 0 = unpaced
   int pose_wait_ms = 20;                // longest wait for the peers' poses of a control step
   core::robots::VehicleNoise noise;     // simulated actuation and pose noise (0 = none)

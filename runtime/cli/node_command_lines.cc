@@ -162,7 +162,8 @@ void AddOptions(po::options_description& desc, UavAgentCommandLine& o) {
       ("heading-noise", po::value(&o.heading_noise)->default_value(d.heading_noise),
        "simulated tracker noise: standard deviation (rad) added to the reported heading")
       ("actuation-noise", po::value(&o.actuation_noise)->default_value(d.actuation_noise),
-       "simulated actuation noise: standard deviation (m/s) added to v (and 10x as rad/s to omega)")
+       "simulated actuation noise: standard deviation (m/s) of each wheel's speed error, as v and "
+       "omega see it (core::robots::SetActuationNoise)")
       ("noise-seed", po::value(&o.noise_seed)->default_value(d.noise_seed),
        "seed of the simulated noise (robot K uses seed + K)")
       ("events", po::value(&o.events),

@@ -64,7 +64,7 @@ struct UavAgentCommandLine {
   int pose_wait_ms = 20;
   double pose_noise = 0.0;       // m, standard deviation on x and y
   double heading_noise = 0.0;    // rad
-  double actuation_noise = 0.0;  // m/s on v (10x as rad/s on omega)
+  double actuation_noise = 0.0;  // m/s on v (core::robots::SetActuationNoise)
   std::uint64_t noise_seed = 0;  // robot K uses noise_seed + K
   std::string events;            // structured event records, JSON Lines ("" = none)
   std::string log_level = "info";  // --log-level: debug | info | warn | error
