@@ -6,6 +6,7 @@ add_library(firefleet_core
   evaluator.cc
   forest.cc
   simulator.cc
+  terrain.cc
   world.cc
 )
 target_include_directories(firefleet_core PUBLIC ${FIREFLEET_SOURCE_ROOT})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "runtime/core/bytes.h"
 #include "runtime/core/check.h"
@@ -19,6 +20,28 @@ void ForestParams::Validate() const {
   FIREFLEET_THROW_UNLESS(beta >= 0.0 && beta <= 1.0, "beta must be in [0, 1], got ", beta);
   FIREFLEET_THROW_UNLESS(delta_beta >= 0.0 && delta_beta <= beta,
                          "delta_beta must be in [0, beta], got ", delta_beta, " with beta ", beta);
+  FIREFLEET_THROW_UNLESS(std::isfinite(wind_speed) && wind_speed >= 0.0 && wind_speed <= 60.0,
+                         "--wind-speed must be in [0, 60] m/s, got ", wind_speed);
+  FIREFLEET_THROW_UNLESS(std::isfinite(wind_direction),
+                         "--wind-direction must be a finite angle in degrees, got ",
+                         wind_direction);
+  if (terrain) {
+    FIREFLEET_THROW_UNLESS(terrain->height() == height && terrain->width() == width, "terrain ",
+                           terrain->source(), " is ", terrain->height(), " x ", terrain->width(),
+                           " cells, the forest is ", height, " x ", width);
+  }
+}
+
+bool ForestParams::Isotropic() const {
+  return wind_speed == 0.0 && (terrain == nullptr || terrain->Flat());
+}
+
+double WindFactor(double wind_speed, double wind_direction_deg, Side side) {
+  // Direction of spread from the neighbour into the cell, agent frame (y up = towards row 0).
+  static constexpr double kSpreadDeg[4] = {270.0, 90.0, 0.0, 180.0};
+  const double theta = (kSpreadDeg[static_cast<int>(side)] - wind_direction_deg) *
+                       (std::numbers::pi / 180.0);
+  return std::exp(kWindC1 * wind_speed) * std::exp(wind_speed * kWindC2 * (std::cos(theta) - 1.0));
 }
 
 std::vector<Cell> CenteredBlock(int height, int width, int f) {
@@ -58,6 +81,35 @@ Forest::Forest(const ForestParams& params, std::span<const Cell> initial_fire) :
   std::sort(burning_.begin(), burning_.end());
   healthy_ = size() - static_cast<int>(burning_.size());
   for (int n = 0; n <= 4; ++n) ignite_[n] = 1.0 - std::pow(1.0 - params_.p_spread, n);
+  isotropic_ = params_.Isotropic();
+  if (!isotropic_) {
+    // Per cell and side: p_spread * p_w(side) * p_s(neighbour -> cell), clipped to [0, 1].
+    std::array<double, 4> wind{};
+    for (int k = 0; k < 4; ++k) {
+      wind[k] = WindFactor(params_.wind_speed, params_.wind_direction, static_cast<Side>(k));
+    }
+    static constexpr int kDr[4] = {-1, 1, 0, 0};
+    static constexpr int kDc[4] = {0, 0, -1, 1};
+    const Terrain* terrain = params_.terrain.get();
+    no_spread_.assign(4 * static_cast<size_t>(size()), 0.0);
+    for (int r = 0; r < height(); ++r) {
+      for (int c = 0; c < width(); ++c) {
+        for (int k = 0; k < 4; ++k) {
+          const int nr = r + kDr[k];
+          const int nc = c + kDc[k];
+          if (!Inside(nr, nc)) continue;
+          const double slope = terrain ? terrain->SlopeFactor(nr, nc, r, c) : 1.0;
+          const double p = std::clamp(params_.p_spread * wind[k] * slope, 0.0, 1.0);
+          no_spread_[4 * Index(r, c) + k] = 1.0 - p;
+        }
+      }
+    }
+  }
+}
+
+double Forest::SpreadProbability(int row, int col, Side side) const {
+  if (isotropic_) return params_.p_spread;
+  return 1.0 - no_spread_[4 * Index(row, col) + static_cast<int>(side)];
 }
 
 bool Forest::DropRetardant(int row, int col) {
@@ -69,6 +121,15 @@ bool Forest::DropRetardant(int row, int col) {
 }
 
 void Forest::Update(Rng& rng) {
+  if (isotropic_) {
+    UpdateImpl<true>(rng);
+  } else {
+    UpdateImpl<false>(rng);
+  }
+}
+
+template <bool kIsotropic>
+void Forest::UpdateImpl(Rng& rng) {
   const int w = params_.width;
   const double stay = params_.beta;
   const double stay_treated = params_.beta - params_.delta_beta;
@@ -102,16 +163,27 @@ void Forest::Update(Rng& rng) {
     }
   }
 
-  // Healthy candidates ignite from the current (pre-update) state.
+  // Healthy candidates ignite from the current (pre-update) state: one draw each, against
+  // 1 - prod over burning neighbours of (1 - their spread probability).
   const size_t still_burning = next_burning_.size();
   for (const int j : candidates_) {
     const unsigned m = neighbours_[j];
-    int n = 0;
-    n += (m & 1) && cells_[j - w] == Tree::kOnFire;
-    n += (m & 2) && cells_[j + w] == Tree::kOnFire;
-    n += (m & 4) && cells_[j - 1] == Tree::kOnFire;
-    n += (m & 8) && cells_[j + 1] == Tree::kOnFire;
-    if (rng.UniformDouble() < ignite_[n]) next_burning_.push_back(j);
+    if constexpr (kIsotropic) {
+      int n = 0;
+      n += (m & 1) && cells_[j - w] == Tree::kOnFire;
+      n += (m & 2) && cells_[j + w] == Tree::kOnFire;
+      n += (m & 4) && cells_[j - 1] == Tree::kOnFire;
+      n += (m & 8) && cells_[j + 1] == Tree::kOnFire;
+      if (rng.UniformDouble() < ignite_[n]) next_burning_.push_back(j);
+    } else {
+      const double* no_spread = &no_spread_[4 * static_cast<size_t>(j)];
+      double none = 1.0;
+      if ((m & 1) && cells_[j - w] == Tree::kOnFire) none *= no_spread[0];
+      if ((m & 2) && cells_[j + w] == Tree::kOnFire) none *= no_spread[1];
+      if ((m & 4) && cells_[j - 1] == Tree::kOnFire) none *= no_spread[2];
+      if ((m & 8) && cells_[j + 1] == Tree::kOnFire) none *= no_spread[3];
+      if (rng.UniformDouble() < 1.0 - none) next_burning_.push_back(j);
+    }
   }
 
   // Commit all next states at once.
@@ -146,6 +218,23 @@ std::string Forest::DigestHex(std::uint64_t digest) {
 }
 
 std::string Forest::DigestHex() const { return DigestHex(Digest()); }
+
+std::optional<Vec2d> BurntCentroid(const Forest& forest) {
+  long long n = 0;
+  long long sx = 0;
+  long long sy = 0;
+  for (int r = 0; r < forest.height(); ++r) {
+    for (int c = 0; c < forest.width(); ++c) {
+      if (forest.At(r, c) != Tree::kBurnt) continue;
+      const Vec2i p = CellToAgentFrame(forest.height(), {r, c});
+      sx += p.x;
+      sy += p.y;
+      ++n;
+    }
+  }
+  if (n == 0) return std::nullopt;
+  return Vec2d{static_cast<double>(sx) / n, static_cast<double>(sy) / n};
+}
 
 void Forest::Restore(std::span<const Tree> cells, int t) {
   FIREFLEET_THROW_UNLESS(static_cast<int>(cells.size()) == size(), "forest restore: ",

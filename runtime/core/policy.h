@@ -1,5 +1,6 @@
 // Policies decide the moves of agents whose memory c is true (the approach rule handles the
-// others). A policy sees only observations, never the world.
+// others). A decentralised policy sees only observations, never the world; a full-information
+// reference policy (central_policy.h) is also handed the true world before each step.
 #pragma once
 
 #include <functional>
@@ -10,6 +11,8 @@
 #include "runtime/core/agent.h"
 
 namespace firefleet::core {
+
+class World;
 
 class Policy {
  public:
@@ -22,6 +25,15 @@ class Policy {
   // (AgentBrain::Sense(obs, heard)); without it the caller may skip that memory, which costs
   // O(agents) per agent and step.
   virtual bool needs_interval_memory() const { return true; }
+
+  // Full-information policies only. True when Act reads the true world: the in-process episode
+  // (RunEpisode, so sim, eval and table2) then calls SeeWorld before every Act, and hands Act
+  // every agent's observation, memory c true or not (the policy replaces the approach rule).
+  // Runtimes that cannot show the world (the agent processes, tracked robots) never call
+  // SeeWorld, and such a policy's Act throws there.
+  virtual bool reads_world() const { return false; }
+  // The world as it is before this step's moves; valid until Act returns.
+  virtual void SeeWorld(const World& world) { (void)world; }
 };
 
 // The paper's hand-tuned heuristic (SPEC §3).

@@ -17,6 +17,7 @@ EpisodeResult ResultOf(const World& world, std::uint64_t seed) {
   r.drops = world.drops();
   r.truncated = world.Truncated();
   r.forest_digest = forest.DigestHex();
+  r.burnt_centroid = BurntCentroid(forest);
   return r;
 }
 
@@ -94,6 +95,7 @@ void MoveChooser::Choose(std::span<const Observation> obs, Policy& policy,
   moves.resize(obs.size());
   bool all_active = true;
   for (const Observation& o : obs) all_active = all_active && o.memory;
+  all_active = all_active || policy.reads_world();  // it decides the approach too
   if (all_active) {  // the common case once the team has reached the fire: no copies
     if (!obs.empty()) policy.Act(obs, moves);
     return;
@@ -139,8 +141,10 @@ EpisodeResult RunEpisode(const WorldConfig& config, std::uint64_t seed, Policy* 
   }
   MoveChooser chooser;
   std::vector<Move> moves;
+  const bool reads_world = policy->reads_world();
   while (!sim.Done()) {
     const std::vector<Observation>& obs = sim.Sense(policy->needs_interval_memory());
+    if (reads_world) policy->SeeWorld(sim.world());
     chooser.Choose(obs, *policy, moves);
     const bool updated = sim.Act(moves);
     if (trace) {

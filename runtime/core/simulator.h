@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct EpisodeResult {
   std::int64_t drops = 0;       // effective retardant drops
   bool truncated = false;       // stopped at a model-update limit with trees burning
   std::string forest_digest;
+  // Mean agent-frame position of the burnt trees at the end (BurntCentroid); none when no tree
+  // burnt. The contract's `burnt_centroid`.
+  std::optional<Vec2d> burnt_centroid;
 };
 
 // Outcome classes of SPEC §1.
@@ -86,8 +90,8 @@ class Simulation {
   std::vector<Decision> decisions_;
 };
 
-// Chooses every agent's move: the approach rule while c is false, `policy` once c is true.
-// Scratch vectors are reused across calls.
+// Chooses every agent's move: the approach rule while c is false, `policy` once c is true
+// (a policy that reads_world() chooses for every agent). Scratch vectors are reused across calls.
 class MoveChooser {
  public:
   void Choose(std::span<const Observation> obs, Policy& policy, std::vector<Move>& moves);

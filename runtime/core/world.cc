@@ -1,5 +1,7 @@
 #include "runtime/core/world.h"
 
+#include <algorithm>
+
 #include "runtime/core/check.h"
 #include "runtime/core/enum_names.h"
 
@@ -12,6 +14,16 @@ void WorldConfig::Validate() const {
     FIREFLEET_THROW_UNLESS(fires <= forest.height && fires <= forest.width, "a ", fires, " x ",
                            fires, " fire does not fit in a ", forest.height, " x ", forest.width,
                            " forest");
+  }
+  FIREFLEET_THROW_UNLESS(ignitions >= 1, "--ignitions must be >= 1, got ", ignitions);
+  if (ignitions > 1) {
+    FIREFLEET_THROW_UNLESS(initial_fire.empty(), "--ignitions ", ignitions,
+                           " places F x F blocks; it cannot be combined with an explicit list of "
+                           "initial fire cells");
+    const long long most = MaxIgnitions(forest.height, forest.width, fires);
+    FIREFLEET_THROW_UNLESS(ignitions <= most, "--ignitions ", ignitions, ": at most ", most,
+                           " non-overlapping ", fires, " x ", fires, " blocks fit in a ",
+                           forest.height, " x ", forest.width, " forest");
   }
   FIREFLEET_THROW_UNLESS(agents >= 0 && agents <= 10000, "--agents must be in [0, 10000], got ",
                          agents);
@@ -76,18 +88,83 @@ Vec2d FireCentre(int height, std::span<const Cell> fire) {
   return {sx / fire.size(), sy / fire.size()};
 }
 
+long long MaxIgnitions(int height, int width, int f) {
+  if (f <= 0) return 0;
+  return static_cast<long long>(height / f) * (width / f);
+}
+
+std::vector<Cell> PlaceIgnitions(int height, int width, int f, int k, Rng& rng) {
+  const long long tiles = MaxIgnitions(height, width, f);
+  FIREFLEET_THROW_UNLESS(k >= 0 && k <= tiles, "--ignitions ", k, ": at most ", tiles,
+                         " non-overlapping ", f, " x ", f, " blocks fit in a ", height, " x ",
+                         width, " forest");
+  // Top-left corners (r, c) in [0, H - F] x [0, W - F]; a corner is blocked when its block would
+  // overlap a placed one, i.e. it lies within F - 1 rows and cols of that block's corner.
+  const int rows = height - f + 1;
+  const int cols = width - f + 1;
+  std::vector<std::uint8_t> blocked(static_cast<size_t>(rows) * cols, 0);
+  long long free_corners = static_cast<long long>(rows) * cols;
+  std::vector<Cell> corners;
+  corners.reserve(k);
+  while (static_cast<int>(corners.size()) < k && free_corners > 0) {
+    auto pick = static_cast<long long>(rng.UniformInt(static_cast<std::uint64_t>(free_corners)));
+    int index = 0;
+    for (;; ++index) {
+      if (blocked[index] == 0 && pick-- == 0) break;
+    }
+    const Cell corner{index / cols, index % cols};
+    corners.push_back(corner);
+    for (int r = std::max(0, corner.row - f + 1); r <= std::min(rows - 1, corner.row + f - 1); ++r) {
+      for (int c = std::max(0, corner.col - f + 1); c <= std::min(cols - 1, corner.col + f - 1);
+           ++c) {
+        std::uint8_t& b = blocked[static_cast<size_t>(r) * cols + c];
+        free_corners -= b == 0;
+        b = 1;
+      }
+    }
+  }
+  if (static_cast<int>(corners.size()) < k) {
+    // Jammed: K distinct tiles of the centred tiling (a partial Fisher-Yates shuffle).
+    const int tile_rows = height / f;
+    const int tile_cols = width / f;
+    const int r0 = (height - tile_rows * f) / 2;
+    const int c0 = (width - tile_cols * f) / 2;
+    std::vector<int> order(static_cast<size_t>(tiles));
+    for (int i = 0; i < static_cast<int>(tiles); ++i) order[i] = i;
+    corners.clear();
+    for (int i = 0; i < k; ++i) {
+      const auto j = i + static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(tiles - i)));
+      std::swap(order[i], order[j]);
+      corners.push_back({r0 + order[i] / tile_cols * f, c0 + order[i] % tile_cols * f});
+    }
+  }
+  std::vector<Cell> cells;
+  cells.reserve(static_cast<size_t>(k) * f * f);
+  for (const Cell& corner : corners) {
+    for (int r = corner.row; r < corner.row + f; ++r) {
+      for (int c = corner.col; c < corner.col + f; ++c) cells.push_back({r, c});
+    }
+  }
+  return cells;
+}
+
 namespace {
-Forest MakeForest(const WorldConfig& config) {
+// The initial fire of an episode: the config's for one ignition (no draws, so the generator's
+// stream is SPEC §1's), else K blocks drawn from `rng`.
+std::vector<Cell> DrawInitialFire(const WorldConfig& config, Rng& rng) {
   config.Validate();
-  const std::vector<Cell> fire = config.InitialFire();
-  return Forest(config.forest, fire);
+  if (config.ignitions <= 1) return config.InitialFire();
+  return PlaceIgnitions(config.forest.height, config.forest.width, config.fires,
+                        config.ignitions, rng);
 }
 }  // namespace
 
 World::World(const WorldConfig& config, std::uint64_t seed)
-    : config_(config), rng_(seed), forest_(MakeForest(config)) {
-  const std::vector<Cell> fire = config_.InitialFire();
-  q_fire_ = FireCentre(config_.forest.height, fire);
+    : config_(config),
+      rng_(seed),
+      initial_fire_(DrawInitialFire(config, rng_)),
+      forest_(config.forest, initial_fire_) {
+  q_fire_ = FireCentre(config_.forest.height, initial_fire_);
   poses_.resize(config_.agents);
   for (int k = 0; k < config_.agents; ++k) {
     if (!config_.starts.empty()) {

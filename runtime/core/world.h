@@ -25,6 +25,10 @@ const char* StartModeName(StartMode mode);
 struct WorldConfig {
   ForestParams forest;
   int fires = 4;                   // centred F x F initial block, used when initial_fire is empty
+  // Number of F x F initial blocks (with `fires`, not with initial_fire): 1 = the centred block
+  // (SPEC §1); K > 1 = K non-overlapping blocks at places drawn from the world's generator
+  // (PlaceIgnitions), before the agents' starts.
+  int ignitions = 1;
   std::vector<Cell> initial_fire;  // explicit initial fire (overrides `fires`)
   int agents = 10;                 // C
   int capacity = 0;                // retardant capacity d; 0 = unlimited
@@ -41,7 +45,8 @@ struct WorldConfig {
 
   // Throws firefleet::Error naming the first bad value.
   void Validate() const;
-  // The initial fire cells this config describes.
+  // The initial fire cells of a single-ignition config (initial_fire, else the centred block).
+  // With ignitions > 1 the cells depend on the seed: World::initial_fire().
   std::vector<Cell> InitialFire() const;
   // The frame the agents' brains keep them in: AllowedFrame(bounds, height, width).
   Frame AllowedFrame() const;
@@ -51,6 +56,15 @@ struct WorldConfig {
 Vec2i ReferenceStart(Rng& rng);
 // Uniform start on the forest (StartMode::kUniform).
 Vec2i UniformStart(Rng& rng, int height, int width);
+
+// K non-overlapping F x F blocks inside an H x W forest, drawn from `rng`: each block's top-left
+// corner uniformly among the corners whose block overlaps no earlier one; if none is left (the
+// blocks jammed), all K are placed instead on K distinct tiles, drawn uniformly, of the
+// floor(H/F) x floor(W/F) tiling centred in the forest. Cells block by block, each row-major.
+// Throws firefleet::Error when K exceeds the number of tiles.
+std::vector<Cell> PlaceIgnitions(int height, int width, int f, int k, Rng& rng);
+// The number of disjoint F x F tiles that fit: floor(H/F) * floor(W/F), the most ignitions.
+long long MaxIgnitions(int height, int width, int f);
 
 // The fire alert: mean agent-frame position of the initially burning trees.
 Vec2d FireCentre(int height, std::span<const Cell> fire);
@@ -62,6 +76,8 @@ class World {
 
   const WorldConfig& config() const { return config_; }
   const Forest& forest() const { return forest_; }
+  // The initial fire of this episode (for ignitions > 1, the drawn blocks).
+  std::span<const Cell> initial_fire() const { return initial_fire_; }
   Vec2d q_fire() const { return q_fire_; }
   int num_agents() const { return static_cast<int>(poses_.size()); }
   std::span<const Vec2i> poses() const { return poses_; }
@@ -110,6 +126,7 @@ class World {
 
   WorldConfig config_;
   Rng rng_;
+  std::vector<Cell> initial_fire_;  // drawn from rng_ before the forest is built
   Forest forest_;
   Vec2d q_fire_;
   std::vector<Vec2i> poses_;
