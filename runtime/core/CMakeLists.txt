@@ -1,6 +1,7 @@
 # firefleet_core: the simulation and learning core. Pure C++ + Eigen, no DDS.
 add_library(firefleet_core
   agent.cc
+  central_policy.cc
   checkpoint.cc
   data_paths.cc
   evaluator.cc

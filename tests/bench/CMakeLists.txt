@@ -1,6 +1,10 @@
 # Google Benchmark programs (built; ctest runs only the speed guard below).
 add_executable(core_bench core_bench.cc)
 target_link_libraries(core_bench PRIVATE firefleet_core firefleet_learning benchmark::benchmark)
+# Policies side by side on world cells (docs/design.md "The central reference policy"); not run
+# by ctest.
+add_executable(policy_compare policy_compare.cc)
+target_link_libraries(policy_compare PRIVATE firefleet_core firefleet_learning)
 add_executable(learning_bench learning_bench.cc)
 target_link_libraries(learning_bench PRIVATE firefleet_learning benchmark::benchmark)
 

@@ -1,5 +1,6 @@
 #include "runtime/core/learning/policy_factory.h"
 
+#include "runtime/core/central_policy.h"
 #include "runtime/core/check.h"
 #include "runtime/core/learning/madqn_policy.h"
 #include "runtime/core/learning/model_file.h"
@@ -20,7 +21,11 @@ PolicyFactory MakePolicyFactory(const std::string& name, const std::string& mode
     auto model = std::make_shared<const learning::QModel>(learning::LoadModel(path));
     return [model] { return std::make_unique<learning::MadqnPolicy>(model); };
   }
-  FIREFLEET_THROW("unknown policy '", name, "' (expected heuristic or madqn)");
+  if (name == "central") {
+    // Full information (the true world, handed in by RunEpisode): in-process runs only.
+    return [] { return std::make_unique<CentralPolicy>(); };
+  }
+  FIREFLEET_THROW("unknown policy '", name, "' (expected heuristic, madqn or central)");
 }
 
 }  // namespace firefleet::core

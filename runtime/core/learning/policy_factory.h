@@ -1,4 +1,6 @@
-// Builds a policy by name: "heuristic" or "madqn" (with a model file; empty = shipped default).
+// Builds a policy by name: "heuristic", "madqn" (with a model file; empty = shipped default) or
+// "central" (the full-information reference, central_policy.h: it reads the true world, so it
+// runs only where RunEpisode hands it in, i.e. in-process sim / eval / table2).
 #pragma once
 
 #include <memory>
