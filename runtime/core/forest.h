@@ -42,7 +42,7 @@ struct ForestParams {
   double wind_speed = 0.0;
   double wind_direction = 0.0;
   // Elevation under the forest (height x width cells); null = flat. Shared read-only by copies.
-  std::shared_ptr<const Terrain> terrain;
+  std::shared_ptr<const Terrain> terrain = nullptr;
 
   // Throws firefleet::Error naming the first bad value.
   void Validate() const;
