@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <tuple>
 
 #include "runtime/core/check.h"
 #include "runtime/core/world.h"
@@ -38,19 +39,39 @@ CentralPolicy::CentralPolicy(CentralOptions options) : options_(options) {
 void CentralPolicy::FindTargets(const World& world) {
   const Forest& forest = world.forest();
   const int w = forest.width();
+  if (target_at_.size() != static_cast<size_t>(forest.size())) {
+    target_at_.assign(forest.size(), -1);
+  } else {
+    for (const Target& t : targets_) target_at_[t.cell] = -1;  // forget the previous step's
+  }
   targets_.clear();
   for (const int i : forest.burning()) {
     const int r = i / w;
     const int c = i % w;
+    // For each healthy neighbour n: how much less likely n ignites in the next update without
+    // this tree, p(this -> n) * prod over n's other burning neighbours of (1 - p(them -> n)),
+    // weighted by 1 + onward * (n's healthy neighbours), the trees n would threaten in turn.
     double value = 0.0;
     for (int k = 0; k < 4; ++k) {
       const int nr = r + kSideDr[k];
       const int nc = c + kSideDc[k];
       if (!forest.Inside(nr, nc) || forest.At(nr, nc) != Tree::kHealthy) continue;
-      value += forest.SpreadProbability(nr, nc, kOpposite[k]);
+      double others = 1.0;
+      int healthy = 0;
+      for (int j = 0; j < 4; ++j) {
+        const int mr = nr + kSideDr[j];
+        const int mc = nc + kSideDc[j];
+        if (!forest.Inside(mr, mc) || (mr == r && mc == c)) continue;
+        const Tree t = forest.At(mr, mc);
+        healthy += t == Tree::kHealthy;
+        if (t == Tree::kOnFire) others *= 1.0 - forest.SpreadProbability(nr, nc, static_cast<Side>(j));
+      }
+      value += forest.SpreadProbability(nr, nc, kOpposite[k]) * others *
+               (1.0 + options_.onward * healthy);
     }
     if (value > 0.0) {
-      targets_.push_back({CellToAgentFrame(forest.height(), {r, c}), value,
+      target_at_[i] = static_cast<int>(targets_.size());
+      targets_.push_back({CellToAgentFrame(forest.height(), {r, c}), i, value,
                           forest.HasRetardant(r, c)});
     }
   }
@@ -61,32 +82,31 @@ Move CentralPolicy::MoveTowards(const World& world, Vec2i p, std::uint16_t allow
   if (t < 0) return Move::kStay;
   const Forest& forest = world.forest();
   const Vec2i goal = targets_[t].p;
+  // Lexicographic: a limited tank first avoids dumping for nothing (on a treated tree, one with
+  // no healthy neighbour or one another agent lands on now, its goal included); then Chebyshev
+  // steps left, then what landing there does (a drop on an untreated front tree on the way is
+  // welcome), then Euclidean distance.
+  using Key = std::tuple<bool, int, int, long long>;
   Move best = Move::kStay;
-  // Lexicographic: Chebyshev steps left, then what landing there does, then Euclidean distance.
-  int best_steps = 0;
-  int best_penalty = 0;
-  long long best_d2 = 0;
+  Key best_key{true, 0, 0, 0};
   bool found = false;
   for (int m = 0; m < kNumMoves; ++m) {
     if ((allowed & (1u << m)) == 0) continue;
     const Vec2i q = p + Delta(static_cast<Move>(m));
     const Cell cell = AgentFrameToCell(forest.height(), q);
+    bool wasted = false;
     int penalty = 0;
-    if (q != goal && forest.At(cell.row, cell.col) == Tree::kOnFire) {
-      const bool wasted = forest.HasRetardant(cell.row, cell.col) ||
-                          std::find(claimed_.begin(), claimed_.end(), q) != claimed_.end();
-      // A drop on the way is welcome; one on a treated tree only costs (a unit when limited).
-      penalty = wasted ? (limited ? 2 : 1) : -1;
+    if (forest.At(cell.row, cell.col) == Tree::kOnFire) {
+      wasted = forest.HasRetardant(cell.row, cell.col) ||
+               target_at_[cell.row * forest.width() + cell.col] < 0 ||
+               std::find(claimed_.begin(), claimed_.end(), q) != claimed_.end();
+      if (q != goal) penalty = wasted ? 1 : -1;
     }
-    const int steps = Chebyshev(q, goal);
-    const long long d2 = DistanceSquared(q, goal);
-    if (!found || steps < best_steps || (steps == best_steps && penalty < best_penalty) ||
-        (steps == best_steps && penalty == best_penalty && d2 < best_d2)) {
+    const Key key{limited && wasted, Chebyshev(q, goal), penalty, DistanceSquared(q, goal)};
+    if (!found || key < best_key) {
       found = true;
       best = static_cast<Move>(m);
-      best_steps = steps;
-      best_penalty = penalty;
-      best_d2 = d2;
+      best_key = key;
     }
   }
   return best;

@@ -20,6 +20,9 @@ namespace firefleet::core {
 struct CentralOptions {
   // Score of sending an agent to a target d steps away: value * discount^d.
   double discount = 0.6;
+  // Weight of a threatened tree's own healthy neighbours in a target's value (0 = count only
+  // the next update's ignitions).
+  double onward = 1.0;
   // Candidate targets kept per agent for the global assignment (its best-scored ones).
   int targets_per_agent = 12;
 };
@@ -39,6 +42,7 @@ class CentralPolicy final : public Policy {
  private:
   struct Target {
     Vec2i p;             // agent frame
+    int cell = 0;        // row-major lattice index
     double value = 0.0;  // expected ignitions of its healthy neighbours in one update
     bool treated = false;  // retardant already dumped on it in this interval
   };
@@ -57,6 +61,7 @@ class CentralPolicy final : public Policy {
   std::vector<double> discount_pow_;     // discount^steps, steps 0 .. kMaxSteps
   const World* world_ = nullptr;
   std::vector<Target> targets_;
+  std::vector<int> target_at_;           // per lattice cell: its index in targets_, or -1
   std::vector<Pair> pairs_, best_;
   std::vector<int> assigned_;            // target index per agent, -1 = none
   std::vector<char> target_taken_;
