@@ -30,6 +30,12 @@ void ForestParams::Validate() const {
                            terrain->source(), " is ", terrain->height(), " x ", terrain->width(),
                            " cells, the forest is ", height, " x ", width);
   }
+  if (fuel) {
+    FIREFLEET_THROW_UNLESS(fuel->height == height && fuel->width == width &&
+                               fuel->beta.size() == static_cast<size_t>(height) * width,
+                           "fuel map ", fuel->source, " is ", fuel->height, " x ", fuel->width,
+                           " cells, the forest is ", height, " x ", width);
+  }
 }
 
 bool ForestParams::Isotropic() const {
@@ -81,6 +87,13 @@ Forest::Forest(const ForestParams& params, std::span<const Cell> initial_fire) :
   std::sort(burning_.begin(), burning_.end());
   healthy_ = size() - static_cast<int>(burning_.size());
   for (int n = 0; n <= 4; ++n) ignite_[n] = 1.0 - std::pow(1.0 - params_.p_spread, n);
+  if (params_.fuel) {
+    stay_ = params_.fuel->beta;
+    stay_treated_.resize(stay_.size());
+    for (size_t i = 0; i < stay_.size(); ++i) {
+      stay_treated_[i] = std::max(0.0, stay_[i] - params_.delta_beta);
+    }
+  }
   isotropic_ = params_.Isotropic();
   if (!isotropic_) {
     // Per cell and side: p_spread * p_w(side) * p_s(neighbour -> cell), clipped to [0, 1].
@@ -121,14 +134,19 @@ bool Forest::DropRetardant(int row, int col) {
 }
 
 void Forest::Update(Rng& rng) {
-  if (isotropic_) {
-    UpdateImpl<true>(rng);
+  const bool uniform_beta = stay_.empty();
+  if (isotropic_ && uniform_beta) {
+    UpdateImpl<true, true>(rng);  // SPEC §1 exactly
+  } else if (isotropic_) {
+    UpdateImpl<true, false>(rng);
+  } else if (uniform_beta) {
+    UpdateImpl<false, true>(rng);
   } else {
-    UpdateImpl<false>(rng);
+    UpdateImpl<false, false>(rng);
   }
 }
 
-template <bool kIsotropic>
+template <bool kIsotropic, bool kUniformBeta>
 void Forest::UpdateImpl(Rng& rng) {
   const int w = params_.width;
   const double stay = params_.beta;
@@ -145,7 +163,12 @@ void Forest::UpdateImpl(Rng& rng) {
   // Burning trees: keep burning or burn out. Collect their healthy neighbours on the way; only
   // those can ignite, so only cells near the fire take random draws.
   for (const int i : burning_) {
-    const double p_stay = retardant_[i] ? stay_treated : stay;
+    double p_stay;
+    if constexpr (kUniformBeta) {
+      p_stay = retardant_[i] ? stay_treated : stay;
+    } else {
+      p_stay = retardant_[i] ? stay_treated_[i] : stay_[i];
+    }
     if (rng.UniformDouble() < p_stay) {
       next_burning_.push_back(i);
     } else {

@@ -43,6 +43,9 @@ struct ForestParams {
   double wind_direction = 0.0;
   // Elevation under the forest (height x width cells); null = flat. Shared read-only by copies.
   std::shared_ptr<const Terrain> terrain = nullptr;
+  // Per-cell beta (height x width) replacing `beta`; null = `beta` everywhere. A treated tree
+  // keeps burning with max(0, beta_i - delta_beta).
+  std::shared_ptr<const FuelMap> fuel = nullptr;
 
   // Throws firefleet::Error naming the first bad value.
   void Validate() const;
@@ -122,7 +125,7 @@ class Forest {
 
  private:
   int Index(int row, int col) const { return row * params_.width + col; }
-  template <bool kIsotropic>
+  template <bool kIsotropic, bool kUniformBeta>
   void UpdateImpl(Rng& rng);
 
   ForestParams params_;
@@ -135,6 +138,8 @@ class Forest {
   bool isotropic_ = true;
   // Not isotropic: 1 - SpreadProbability(cell, side) at [4 * cell + side] (0 for sides outside).
   std::vector<double> no_spread_;
+  // With a fuel map: P(keep burning) per cell without and with retardant.
+  std::vector<double> stay_, stay_treated_;
   // Scratch buffers reused by Update() so a model update does not allocate.
   std::vector<int> next_burning_, newly_burnt_, candidates_, merged_;
   std::vector<std::uint32_t> stamp_;

@@ -227,13 +227,19 @@ Terrain ParsePgm(std::string_view data, const std::string& name, const TerrainSc
                  name);
 }
 
-Terrain ParseCsv(std::string_view data, const std::string& name, const TerrainScale& scale) {
-  FIREFLEET_THROW_UNLESS(!scale.metres_per_level.has_value(), "terrain ", name,
-                         ": metres_per_level applies to PGM files only (CSV holds metres)");
-  ScaleWords in_file;
-  std::vector<double> elevation;
-  int width = -1;
+// The numbers of a CSV grid: one row per line, comma-separated; `#` lines are comments (their
+// scale words collected), blank lines skipped. `what` and `unit` word the errors.
+struct CsvGrid {
   int height = 0;
+  int width = 0;
+  std::vector<double> values;  // row-major
+  ScaleWords scale;
+};
+
+CsvGrid ReadCsvGrid(std::string_view data, const std::string& name, const char* what,
+                    const char* unit) {
+  CsvGrid grid;
+  grid.width = -1;
   int line_no = 0;
   size_t pos = 0;
   while (pos < data.size()) {
@@ -243,7 +249,7 @@ Terrain ParseCsv(std::string_view data, const std::string& name, const TerrainSc
     ++line_no;
     if (line.empty()) continue;
     if (line.front() == '#') {
-      ReadScaleWords(line.substr(1), name, in_file);
+      ReadScaleWords(line.substr(1), name, grid.scale);
       continue;
     }
     int fields = 0;
@@ -252,22 +258,38 @@ Terrain ParseCsv(std::string_view data, const std::string& name, const TerrainSc
       const size_t comma = std::min(line.find(',', field_start), line.size());
       const std::string_view token = Trim(line.substr(field_start, comma - field_start));
       const std::optional<double> v = ParseDouble(token);
-      FIREFLEET_THROW_UNLESS(v.has_value(), "terrain ", name, ": line ", line_no, ", field ",
-                             fields + 1, ": '", token, "' is not a finite number (metres)");
-      elevation.push_back(*v);
+      FIREFLEET_THROW_UNLESS(v.has_value(), what, " ", name, ": line ", line_no, ", field ",
+                             fields + 1, ": '", token, "' is not a finite number (", unit, ")");
+      grid.values.push_back(*v);
       ++fields;
       if (comma >= line.size()) break;
       field_start = comma + 1;
     }
-    FIREFLEET_THROW_UNLESS(width < 0 || fields == width, "terrain ", name, ": line ", line_no,
-                           " has ", fields, " values, the rows above have ", width);
-    width = fields;
-    ++height;
+    FIREFLEET_THROW_UNLESS(grid.width < 0 || fields == grid.width, what, " ", name, ": line ",
+                           line_no, " has ", fields, " values, the rows above have ", grid.width);
+    grid.width = fields;
+    ++grid.height;
   }
-  FIREFLEET_THROW_UNLESS(height > 0, "terrain ", name, ": no rows of elevations");
-  const double per_cell = ScaleValue(scale.metres_per_cell, in_file.metres_per_cell,
+  FIREFLEET_THROW_UNLESS(grid.height > 0, what, " ", name, ": no rows of values");
+  return grid;
+}
+
+Terrain ParseCsv(std::string_view data, const std::string& name, const TerrainScale& scale) {
+  FIREFLEET_THROW_UNLESS(!scale.metres_per_level.has_value(), "terrain ", name,
+                         ": metres_per_level applies to PGM files only (CSV holds metres)");
+  CsvGrid grid = ReadCsvGrid(data, name, "terrain", "metres");
+  const double per_cell = ScaleValue(scale.metres_per_cell, grid.scale.metres_per_cell,
                                      kDefaultMetresPerCell, "metres_per_cell", name);
-  return Terrain(height, width, std::move(elevation), per_cell, name);
+  return Terrain(grid.height, grid.width, std::move(grid.values), per_cell, name);
+}
+
+// The whole file, or one error naming it.
+std::string ReadWholeFile(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  FIREFLEET_THROW_UNLESS(in.good(), what, " ", path, ": cannot open the file");
+  std::string contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  FIREFLEET_THROW_UNLESS(!in.bad(), what, " ", path, ": read error");
+  return contents;
 }
 
 }  // namespace
@@ -280,11 +302,23 @@ Terrain ParseTerrain(std::string_view contents, const std::string& name,
 }
 
 Terrain LoadTerrain(const std::string& path, const TerrainScale& scale) {
-  std::ifstream in(path, std::ios::binary);
-  FIREFLEET_THROW_UNLESS(in.good(), "terrain ", path, ": cannot open the file");
-  const std::string contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  FIREFLEET_THROW_UNLESS(!in.bad(), "terrain ", path, ": read error");
-  return ParseTerrain(contents, path, scale);
+  return ParseTerrain(ReadWholeFile(path, "terrain"), path, scale);
+}
+
+FuelMap ParseFuelMap(std::string_view contents, const std::string& name) {
+  FIREFLEET_THROW_UNLESS(EndsWith(name, ".csv"), "fuel map ", name,
+                         ": unknown format (expected a .csv file of beta values)");
+  CsvGrid grid = ReadCsvGrid(contents, name, "fuel map", "beta values");
+  for (size_t i = 0; i < grid.values.size(); ++i) {
+    FIREFLEET_THROW_UNLESS(grid.values[i] >= 0.0 && grid.values[i] <= 1.0, "fuel map ", name,
+                           ": beta of cell (", i / grid.width, ", ", i % grid.width,
+                           ") must be in [0, 1], got ", grid.values[i]);
+  }
+  return FuelMap{grid.height, grid.width, std::move(grid.values), name};
+}
+
+FuelMap LoadFuelMap(const std::string& path) {
+  return ParseFuelMap(ReadWholeFile(path, "fuel map"), path);
 }
 
 }  // namespace firefleet::core

@@ -73,4 +73,20 @@ Terrain LoadTerrain(const std::string& path, const TerrainScale& scale = {});
 Terrain ParseTerrain(std::string_view contents, const std::string& name,
                      const TerrainScale& scale = {});
 
+// A per-cell beta (fuel): the probability that a burning tree of that cell keeps burning in one
+// update without retardant, replacing ForestParams::beta cell by cell (with retardant:
+// max(0, beta - delta_beta)). File: CSV laid out as a terrain CSV (first line = lattice row 0),
+// values in [0, 1].
+struct FuelMap {
+  int height = 0;
+  int width = 0;
+  std::vector<double> beta;  // row-major, height * width
+  std::string source;        // names the map in messages
+};
+
+// Reads a fuel map (.csv). Throws firefleet::Error with one line naming the file: missing,
+// not .csv, non-numeric, ragged, or a value outside [0, 1].
+FuelMap LoadFuelMap(const std::string& path);
+FuelMap ParseFuelMap(std::string_view contents, const std::string& name);
+
 }  // namespace firefleet::core

@@ -98,7 +98,7 @@ TEST(Terrain, EveryBadFileGivesItsOwnError) {
   ExpectError("1,2\n3,abc\n", "n.csv", "line 2, field 2: 'abc' is not a finite number");
   ExpectError("1,nan\n", "n.csv", "'nan' is not a finite number");
   ExpectError("1,,2\n", "n.csv", "field 2: '' is not a finite number");
-  ExpectError("# nothing\n", "e.csv", "no rows of elevations");
+  ExpectError("# nothing\n", "e.csv", "no rows of values");
   ExpectError("1,2\n", "u.txt", "unknown format");
   TerrainScale negative;
   negative.metres_per_cell = -10.0;
@@ -132,6 +132,33 @@ TEST(Terrain, MissingFileAndWrongSizeAreErrors) {
         << e.what();
   }
   std::remove(path.c_str());
+}
+
+TEST(FuelMap, CsvOfBetaValuesAndItsErrors) {
+  const FuelMap m = ParseFuelMap("# fuel\n0.9,1\n0,0.5\n", "f.csv");
+  EXPECT_EQ(m.height, 2);
+  EXPECT_EQ(m.width, 2);
+  EXPECT_EQ(m.beta[1], 1.0);
+  EXPECT_EQ(m.beta[2], 0.0);
+  auto expect_error = [](const std::string& contents, const std::string& name,
+                         const std::string& fragment) {
+    try {
+      ParseFuelMap(contents, name);
+      ADD_FAILURE() << name << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expect_error("0.5,1.5\n", "b.csv", "beta of cell (0, 1) must be in [0, 1], got 1.5");
+  expect_error("0.5,-0.1\n", "b.csv", "must be in [0, 1]");
+  expect_error("0.5,x\n", "b.csv", "fuel map b.csv: line 1, field 2: 'x' is not a finite number");
+  expect_error("0.5\n0.5,0.5\n", "b.csv", "line 2 has 2 values");
+  expect_error("0.5\n", "b.pgm", "expected a .csv file");
+  EXPECT_THROW(LoadFuelMap("/nonexistent/fuel.csv"), Error);
+  WorldConfig config;
+  config.agents = 0;
+  config.forest.fuel = std::make_shared<const FuelMap>(m);
+  EXPECT_THROW(config.Validate(), Error);
 }
 
 // The shipped example terrains load and fit the default forest.

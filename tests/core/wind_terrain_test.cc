@@ -210,6 +210,43 @@ TEST(WindTerrain, UncontrolledFireRunsUphill) {
   EXPECT_LT(std::abs(d.mean.y), 4 * d.se.y);
 }
 
+// A fuel map's beta replaces the global one cell by cell: beta 1 never burns out, beta 0 burns
+// out at the first update, and retardant lowers each by delta_beta (clipped at 0).
+TEST(WindTerrain, FuelMapSetsBetaPerCell) {
+  ForestParams p;
+  p.height = 1;
+  p.width = 3;
+  p.fuel = std::make_shared<const FuelMap>(FuelMap{1, 3, {1.0, 0.0, 0.5}, "fuel"});
+  constexpr int kTrials = 20000;
+  int keeps[3] = {0, 0, 0};
+  int treated_keeps = 0;
+  for (int s = 0; s < kTrials; ++s) {
+    const std::vector<Cell> fire = {{0, 0}, {0, 1}, {0, 2}};
+    Forest forest(p, fire);
+    forest.DropRetardant(0, 0);
+    Rng rng(900 + s);
+    forest.Update(rng);
+    treated_keeps += forest.At(0, 0) == Tree::kOnFire;
+    keeps[1] += forest.At(0, 1) == Tree::kOnFire;
+    keeps[2] += forest.At(0, 2) == Tree::kOnFire;
+  }
+  const double treated = 1.0 - 0.54289;
+  EXPECT_NEAR(static_cast<double>(treated_keeps) / kTrials, treated, Tolerance(treated, kTrials));
+  EXPECT_EQ(keeps[1], 0);
+  EXPECT_NEAR(static_cast<double>(keeps[2]) / kTrials, 0.5, Tolerance(0.5, kTrials));
+  // A uniform map equal to beta takes the per-cell path with the same probabilities and the
+  // same draws: the same episodes bit for bit.
+  WorldConfig plain;
+  plain.agents = 0;
+  WorldConfig uniform = plain;
+  uniform.forest.fuel = std::make_shared<const FuelMap>(
+      FuelMap{50, 50, std::vector<double>(2500, 0.9048), "uniform"});
+  for (int s = 0; s < 20; ++s) {
+    EXPECT_EQ(RunEpisode(uniform, s, nullptr).forest_digest,
+              RunEpisode(plain, s, nullptr).forest_digest);
+  }
+}
+
 TEST(WindTerrain, BadWindAndTerrainSizeAreRejected) {
   ForestParams p;
   p.wind_speed = -1.0;
