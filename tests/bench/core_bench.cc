@@ -39,6 +39,44 @@ void BM_UncontrolledEpisode(benchmark::State& state) {
 }
 BENCHMARK(BM_UncontrolledEpisode)->Unit(benchmark::kMicrosecond);
 
+// An uncontrolled 50 x 50 episode with wind (5 m/s to 30 degrees) and a 10-degree tilt towards
+// +x: the direction-dependent path of Forest::Update (UpdateImpl<false, true>), for comparison
+// with BM_UncontrolledEpisode. Builds the per-side table each episode, as every World does.
+void BM_UncontrolledEpisodeWindSlope(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = 0;
+  config.forest.wind_speed = 5.0;
+  config.forest.wind_direction = 30.0;
+  std::vector<double> elevation;
+  for (int r = 0; r < 50; ++r) {
+    for (int c = 0; c < 50; ++c) elevation.push_back(1.763 * c);  // 10 m cells: 10 degrees
+  }
+  config.forest.terrain = std::make_shared<const Terrain>(50, 50, std::move(elevation), 10.0);
+  std::uint64_t seed = 0;
+  std::int64_t updates = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = RunEpisode(config, seed++, nullptr);
+    updates += r.t_final;
+    benchmark::DoNotOptimize(r.f);
+  }
+  state.counters["cell_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(updates) * 2500, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UncontrolledEpisodeWindSlope)->Unit(benchmark::kMicrosecond);
+
+// One episode of the full-information reference "central" with C agents on one thread.
+void BM_CentralEpisode(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = static_cast<int>(state.range(0));
+  const std::unique_ptr<Policy> policy = MakePolicyFactory("central")();
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = RunEpisode(config, seed++, policy.get());
+    benchmark::DoNotOptimize(r.f);
+  }
+}
+BENCHMARK(BM_CentralEpisode)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
+
 // One heuristic episode with C agents on one thread; reports agent steps/s.
 void BM_HeuristicEpisode(benchmark::State& state) {
   WorldConfig config;
