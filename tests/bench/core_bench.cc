@@ -23,10 +23,9 @@ void BM_RngReference(benchmark::State& state) {
 }
 BENCHMARK(BM_RngReference)->Unit(benchmark::kMicrosecond);
 
-// One uncontrolled 50 x 50 episode (about 140 model updates); reports lattice cells advanced/s.
-void BM_UncontrolledEpisode(benchmark::State& state) {
-  WorldConfig config;
-  config.agents = 0;
+// Uncontrolled episodes of `config` (agents 0), seeds 0, 1, ...; reports lattice cells
+// advanced/s.
+void RunUncontrolled(benchmark::State& state, const WorldConfig& config) {
   std::uint64_t seed = 0;
   std::int64_t updates = 0;
   for (auto _ : state) {
@@ -34,8 +33,16 @@ void BM_UncontrolledEpisode(benchmark::State& state) {
     updates += r.t_final;
     benchmark::DoNotOptimize(r.f);
   }
-  state.counters["cell_updates_per_s"] =
-      benchmark::Counter(static_cast<double>(updates) * 2500, benchmark::Counter::kIsRate);
+  state.counters["cell_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(updates) * config.forest.height * config.forest.width,
+      benchmark::Counter::kIsRate);
+}
+
+// One uncontrolled 50 x 50 episode (about 140 model updates).
+void BM_UncontrolledEpisode(benchmark::State& state) {
+  WorldConfig config;
+  config.agents = 0;
+  RunUncontrolled(state, config);
 }
 BENCHMARK(BM_UncontrolledEpisode)->Unit(benchmark::kMicrosecond);
 
@@ -52,15 +59,7 @@ void BM_UncontrolledEpisodeWindSlope(benchmark::State& state) {
     for (int c = 0; c < 50; ++c) elevation.push_back(1.763 * c);  // 10 m cells: 10 degrees
   }
   config.forest.terrain = std::make_shared<const Terrain>(50, 50, std::move(elevation), 10.0);
-  std::uint64_t seed = 0;
-  std::int64_t updates = 0;
-  for (auto _ : state) {
-    const EpisodeResult r = RunEpisode(config, seed++, nullptr);
-    updates += r.t_final;
-    benchmark::DoNotOptimize(r.f);
-  }
-  state.counters["cell_updates_per_s"] =
-      benchmark::Counter(static_cast<double>(updates) * 2500, benchmark::Counter::kIsRate);
+  RunUncontrolled(state, config);
 }
 BENCHMARK(BM_UncontrolledEpisodeWindSlope)->Unit(benchmark::kMicrosecond);
 
