@@ -4,6 +4,7 @@ add_library(firefleet_core
   brain.cc
   camera_image.cc
   cell_set.cc
+  central_policy.cc
   checkpoint.cc
   data_paths.cc
   evaluator.cc
@@ -14,6 +15,7 @@ add_library(firefleet_core
   observation.cc
   reward.cc
   simulator.cc
+  terrain.cc
   world.cc
 )
 target_include_directories(firefleet_core PUBLIC ${FIREFLEET_SOURCE_ROOT})
