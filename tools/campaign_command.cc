@@ -776,7 +776,7 @@ int RunCampaign(int argc, char** argv) {
   if (!vm.count("fires") || vm["fires"].defaulted()) o.world.world.fires = 2;
   FinishWorldOptions(o.world);
   // The model file the agents would read: sim's one-line error before any cell starts.
-  if (o.world.world.agents > 0) core::MakePolicy(o.world.policy, o.world.model);
+  if (o.world.world.agents > 0) core::MakeOnboardPolicy(o.world.policy, o.world.model);
   FIREFLEET_THROW_UNLESS(o.deadline_s >= 10, "--deadline must be >= 10 s, got ", o.deadline_s);
   FIREFLEET_THROW_UNLESS(o.tau_period_ms >= 0, "--tau-period must be >= 0, got ", o.tau_period_ms);
   dds::ParseRadio(o.radio);  // one error line for a bad name

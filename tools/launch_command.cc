@@ -136,7 +136,7 @@ std::string FailureLine(const std::string& log) {
 // bad one gets `sim`'s one-line error before anything is spawned.
 void CheckFleetFiles(const CommonOptions& o, const dds::ParticipantOptions& dds,
                      const std::string& arena) {
-  if (o.world.agents > 0) core::MakePolicy(o.policy, o.model);
+  if (o.world.agents > 0) core::MakeOnboardPolicy(o.policy, o.model);
   if (!arena.empty()) core::robots::LoadArenaFile(arena);
   dds::ParticipantOptions checked = dds;
   // --secure without a folder: launch makes the identities itself (in its log folder) below.

@@ -47,7 +47,7 @@ int RunRobotsEval(int argc, char** argv) {
   FinishWorldOptions(o);
   FIREFLEET_THROW_UNLESS(episodes >= 1, "--episodes must be >= 1, got ", episodes);
   FIREFLEET_THROW_UNLESS(o.world.agents > 0, "robots-eval needs agents");
-  std::unique_ptr<core::Policy> policy = core::MakePolicy(o.policy, o.model);
+  std::unique_ptr<core::Policy> policy = core::MakeOnboardPolicy(o.policy, o.model);
 
   std::vector<double> step_times;
   std::vector<double> episode_times;

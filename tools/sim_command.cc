@@ -26,13 +26,16 @@ int RunSim(int argc, char** argv) {
     return 0;
   }
   FinishWorldOptions(o);
+  const bool with_robots = !robots.arena.empty();
   std::unique_ptr<core::Policy> policy;
-  if (o.world.agents > 0) policy = core::MakePolicy(o.policy, o.model);
+  if (o.world.agents > 0) {
+    policy = with_robots ? core::MakeOnboardPolicy(o.policy, o.model)
+                         : core::MakePolicy(o.policy, o.model);
+  }
 
   const double start = NowSeconds();
   const auto seed = static_cast<std::uint64_t>(o.seed);
   core::robots::TrackedStats tracked;
-  const bool with_robots = !robots.arena.empty();
   const core::EpisodeResult r =
       with_robots ? core::robots::RunTrackedEpisode(o.world, seed, policy.get(),
                                                     MakeTrackedOptions(robots, seed), &tracked)

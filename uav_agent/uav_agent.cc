@@ -152,7 +152,7 @@ struct UavAgent::Impl {
         command_writer(participant, dds::kCommandTopic, dds::kCommandWriterQos),
         status_writer(participant, dds::kStatusTopic, dds::kStatusQos),
         rejects("uav_agent " + std::to_string(o.id)),
-        policy(core::MakePolicy(o.policy, o.model)),
+        policy(core::MakeOnboardPolicy(o.policy, o.model)),
         peers(o.world.agents, o.id, milliseconds(o.peer_timeout_ms)),
         events(o.events, "uav_agent_" + std::to_string(o.id)) {
     // The keep-alives never wake the agent: they are taken whenever it wakes anyway (at least

@@ -41,6 +41,12 @@ struct CommonOptions {
   int station_y = core::WorldConfig{}.station.y;
   long long seed = 0;
   std::string json;  // output file; "-" = stdout; empty = none
+  // Files the world reads (FinishWorldOptions loads them into world.forest; "" = none), and the
+  // terrain's scale (0 = the file's comment, else core's default).
+  std::string terrain;
+  double terrain_cell_m = 0.0;
+  double terrain_level_m = 0.0;
+  std::string fuel;
 
   // Equal when every option of the table is equal (world.forest.height, not .width, which
   // FinishWorldOptions derives; nothing of `world` that no option sets).

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 #include <iostream>
@@ -167,6 +169,31 @@ void ParseArgs(const std::vector<std::string>& args, const po::options_descripti
   po::notify(vm);
 }
 
+namespace {
+
+// The files of the world options, read into the forest (paths made absolute, so that a child
+// process or a --config RESULT.json elsewhere reads the same file).
+void LoadWorldFiles(CommonOptions& o) {
+  core::ForestParams& f = o.world.forest;
+  FIREFLEET_THROW_UNLESS(o.terrain_cell_m >= 0.0 && o.terrain_level_m >= 0.0,
+                         "--terrain-cell and --terrain-level must be >= 0 (0 = the file's)");
+  f.terrain = nullptr;
+  if (!o.terrain.empty()) {
+    o.terrain = std::filesystem::absolute(o.terrain).lexically_normal().string();
+    core::TerrainScale scale;
+    if (o.terrain_cell_m > 0.0) scale.metres_per_cell = o.terrain_cell_m;
+    if (o.terrain_level_m > 0.0) scale.metres_per_level = o.terrain_level_m;
+    f.terrain = std::make_shared<const core::Terrain>(core::LoadTerrain(o.terrain, scale));
+  }
+  f.fuel = nullptr;
+  if (!o.fuel.empty()) {
+    o.fuel = std::filesystem::absolute(o.fuel).lexically_normal().string();
+    f.fuel = std::make_shared<const core::FuelMap>(core::LoadFuelMap(o.fuel));
+  }
+}
+
+}  // namespace
+
 void FinishWorldOptions(CommonOptions& o) {
   core::WorldConfig& w = o.world;
   CheckChoices(o);
@@ -176,6 +203,7 @@ void FinishWorldOptions(CommonOptions& o) {
   w.refill = core::ParseRefillMode(o.refill);
   w.bounds = core::ParseBounds(o.bounds);
   w.station = {o.station_x, o.station_y};
+  LoadWorldFiles(o);
   if (o.policy == "none") w.agents = 0;
   if (o.starts == "reference" || o.starts == "uniform") {
     w.start_mode = core::ParseStartMode(o.starts);
@@ -239,7 +267,10 @@ nlohmann::json ToJson(const core::EpisodeResult& r) {
           {"tau_final", r.tau_final},
           {"drops", r.drops},
           {"truncated", r.truncated},
-          {"forest_digest", r.forest_digest}};
+          {"forest_digest", r.forest_digest},
+          {"burnt_centroid", r.burnt_centroid ? nlohmann::json{r.burnt_centroid->x,
+                                                               r.burnt_centroid->y}
+                                              : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json WorldToJson(const CommonOptions& o) {

@@ -3,6 +3,7 @@
 #include "runtime/cli/log.h"
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/core/check.h"
+#include "tests/cli/world_option_cases.h"
 
 #include <algorithm>
 #include <fstream>
@@ -37,29 +38,17 @@ std::vector<FieldCase<X>> DdsCases() {
   };
 }
 
+// One case per row of the world-option table that fire_server takes (a row added to the table
+// is a case here without an edit).
 template <typename X>
-std::vector<FieldCase<X>> WorldCases() {
-  return {
-      {"world.forest", [](X& x) { x.world.world.forest.height = 33; }},
-      {"world.fires", [](X& x) { x.world.world.fires = 3; }},
-      {"world.agents", [](X& x) { x.world.world.agents = 7; }},
-      {"world.policy", [](X& x) { x.world.policy = "madqn"; }},
-      {"world.model", [](X& x) { x.world.model = "/tmp/m.ffm"; }},
-      {"world.capacity", [](X& x) { x.world.world.capacity = 4; }},
-      {"world.refill", [](X& x) { x.world.refill = "legacy"; }},
-      // Doubles that six decimals (std::to_string) would change.
-      {"world.p_spread", [](X& x) { x.world.world.forest.p_spread = 0.1 + 0.2; }},
-      {"world.beta", [](X& x) { x.world.world.forest.beta = 0.95; }},
-      {"world.delta_beta", [](X& x) { x.world.world.forest.delta_beta = 1.0 / 3.0; }},
-      {"world.u_limit", [](X& x) { x.world.world.u_limit = 3; }},
-      {"world.station_x", [](X& x) { x.world.station_x = 2; }},
-      {"world.station_y", [](X& x) { x.world.station_y = 9; }},
-      {"world.t_limit", [](X& x) { x.world.world.t_limit = 12; }},
-      {"world.starts", [](X& x) { x.world.starts = "uniform"; }},
-      {"world.bounds", [](X& x) { x.world.bounds = "rim"; }},
-      {"world.seed", [](X& x) { x.world.seed = 1234567890123LL; }},
-      {"world.json", [](X& x) { x.world.json = "-"; }},
-  };
+std::vector<FieldCase<X>> WorldCases(unsigned mask) {
+  std::vector<FieldCase<X>> cases;
+  for (const WorldOption& row : WorldOptionTable()) {
+    if ((row.needed_by & mask) == 0) continue;
+    cases.push_back({std::string("world.") + row.key + (row.pair_index == 1 ? "_y" : ""),
+                     [&row](X& x) { SetOptionText(row, x.world, OtherValue(row)); }});
+  }
+  return cases;
 }
 
 std::vector<FieldCase<FireServerCommandLine>> FireServerCases() {
@@ -81,7 +70,7 @@ std::vector<FieldCase<FireServerCommandLine>> FireServerCases() {
       {"log_level", [](X& x) { x.log_level = "warn"; }},
       {"wait_viewers", [](X& x) { x.wait_viewers = 2; }},
   };
-  for (auto& c : WorldCases<X>()) cases.push_back(c);
+  for (auto& c : WorldCases<X>(kServer)) cases.push_back(c);
   for (auto& c : DdsCases<X>()) cases.push_back(c);
   return cases;
 }
@@ -90,13 +79,6 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
   using X = UavAgentCommandLine;
   std::vector<FieldCase<X>> cases = {
       {"id", [](X& x) { x.id = 7; }},
-      {"world.agents", [](X& x) { x.world.world.agents = 50; }},
-      {"world.policy", [](X& x) { x.world.policy = "madqn"; }},
-      {"world.model", [](X& x) { x.world.model = "/tmp/m.ffm"; }},
-      {"world.capacity", [](X& x) { x.world.world.capacity = 10; }},
-      {"world.u_limit", [](X& x) { x.world.world.u_limit = 3; }},
-      {"world.refill", [](X& x) { x.world.refill = "never"; }},
-      {"world.bounds", [](X& x) { x.world.bounds = "forest"; }},
       {"radio", [](X& x) { x.radio = "direct"; }},
       {"beacon_wait_ms", [](X& x) { x.beacon_wait_ms = 40; }},
       {"peer_timeout_ms", [](X& x) { x.peer_timeout_ms = 12000; }},
@@ -109,9 +91,6 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"verbose", [](X& x) { x.verbose = true; }},
       {"vehicle", [](X& x) { x.vehicle = "unicycle"; }},
       {"arena", [](X& x) { x.arena = "/tmp/arena.ini"; }},
-      {"world.forest", [](X& x) { x.world.world.forest.height = 20; }},
-      {"world.station_x", [](X& x) { x.world.station_x = 1; }},
-      {"world.station_y", [](X& x) { x.world.station_y = 8; }},
       {"time_scale", [](X& x) { x.time_scale = 0.1; }},
       {"pose_wait_ms", [](X& x) { x.pose_wait_ms = 5; }},
       {"pose_noise", [](X& x) { x.pose_noise = 0.003; }},
@@ -121,6 +100,7 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
       {"events", [](X& x) { x.events = "/tmp/uav_agent_7.events.jsonl"; }},
       {"log_level", [](X& x) { x.log_level = "warn"; }},
   };
+  for (auto& c : WorldCases<X>(kAgent)) cases.push_back(c);
   for (auto& c : DdsCases<X>()) cases.push_back(c);
   return cases;
 }
@@ -128,14 +108,13 @@ std::vector<FieldCase<UavAgentCommandLine>> UavAgentCases() {
 std::vector<FieldCase<BaseStationCommandLine>> BaseStationCases() {
   using X = BaseStationCommandLine;
   std::vector<FieldCase<X>> cases = {
-      {"world.station_x", [](X& x) { x.world.station_x = 0; }},
-      {"world.station_y", [](X& x) { x.world.station_y = 19; }},
       {"capacity", [](X& x) { x.capacity = 1; }},
       {"stock", [](X& x) { x.stock = 3; }},
       {"idle_timeout_ms", [](X& x) { x.idle_timeout_ms = 500; }},
       {"events", [](X& x) { x.events = "/tmp/base_station.events.jsonl"; }},
       {"log_level", [](X& x) { x.log_level = "warn"; }},
   };
+  for (auto& c : WorldCases<X>(kStation)) cases.push_back(c);
   for (auto& c : DdsCases<X>()) cases.push_back(c);
   return cases;
 }

@@ -4,6 +4,7 @@
 // without a line here (docs/design.md, "Adding a world option").
 #include "runtime/cli/node_command_lines.h"
 #include "runtime/cli/world_option_table.h"
+#include "tests/cli/world_option_cases.h"
 #include "runtime/core/check.h"
 
 #include <algorithm>
@@ -14,28 +15,6 @@
 
 namespace firefleet::cli {
 namespace {
-
-// A value of `row` other than its default (a number moved, another choice, a made-up text).
-std::string OtherValue(const WorldOption& row) {
-  const std::string now = OptionText(row, CommonOptions{});
-  if (!row.choices.empty()) {
-    for (const std::string& c : row.choices) {
-      if (c != now) return c;
-    }
-  }
-  return std::visit(
-      [&](auto field) -> std::string {
-        using T = std::decay_t<decltype(field(std::declval<CommonOptions&>()))>;
-        if constexpr (std::is_same_v<T, std::string>) {
-          return "/tmp/other-" + std::string(row.name);
-        } else if constexpr (std::is_same_v<T, double>) {
-          return ExactText(std::stod(now) * 0.5 + 0.01);
-        } else {
-          return std::to_string(std::stoll(now) + 3);
-        }
-      },
-      row.field);
-}
 
 // Defaults with `row` moved to OtherValue.
 CommonOptions WithOther(const WorldOption& row) {

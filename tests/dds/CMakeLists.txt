@@ -78,6 +78,7 @@ set(dds_multiprocess_tests
   LaunchWithAMissingModelFailsAtOnceWithSimsLine
   LaunchWhoseAgentsAllFailAtStartEndsQuotingTheFirstError
   MadqnLaunchWithAnotherULimitMatchesSim
+  WindTerrainAndIgnitionsLaunchMatchesSim
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing
   HostileFloodWithDirectRadioChangesNothing

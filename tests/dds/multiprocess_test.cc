@@ -302,6 +302,21 @@ TEST(DdsRuntime, BoundedLaunchMatchesSim) {
   EXPECT_NE(sim.at("forest_digest"), unbounded.at("forest_digest"));
 }
 
+// Issue 25's world options through the processes: wind (which the agents also get and check),
+// a terrain file and three ignitions reach fire_server from launch, and the fleet plays exactly
+// `firefleet sim`'s episode, which they change.
+TEST(DdsRuntime, WindTerrainAndIgnitionsLaunchMatchesSim) {
+  const std::string terrain = std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/terrains/ridge.pgm";
+  std::vector<std::string> world = {"--agents", "6", "--fires", "2", "--ignitions", "3",
+                                    "--capacity", "10", "--seed", "5"};
+  const nlohmann::json calm = ExpectLaunchEqualsSim("launch-calm", 196, world).first;
+  world.insert(world.end(), {"--wind-speed", "8", "--wind-direction", "45", "--terrain", terrain});
+  const auto [sim, launch] = ExpectLaunchEqualsSim("launch-wind-terrain", 196, world);
+  EXPECT_EQ(launch.at("config").at("wind_speed"), 8.0);
+  EXPECT_EQ(launch.at("config").at("terrain"), terrain);
+  EXPECT_NE(sim.at("forest_digest"), calm.at("forest_digest"));
+}
+
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
   // capacity 1: every drop empties the tank, so agents keep asking the station for refills.
   RunLaunchAndCompare({4, 1, 3}, 202, "launch-limited");

@@ -21,6 +21,11 @@ CASES = [
     ({"forest": 10, "fires": 2, "agents": 4, "u_limit": 2, "starts": "uniform", "bounds": "rim"}, 9),
     ({"forest": 10, "fires": 1, "agents": 4, "u_limit": 2, "starts": "uniform",
       "bounds": "forest"}, 3),
+    # Issue 25's world options, from the C++ option table with no Python edit.
+    ({"wind_speed": 8.0, "wind_direction": 45.0, "ignitions": 3, "fires": 2}, 7),
+    ({"terrain": os.path.join(os.environ.get("FIREFLEET_SOURCE_ROOT", os.path.join(
+        os.path.dirname(__file__), "../..")), "deploy", "terrains", "ridge.pgm"),
+      "wind_speed": 3.0}, 8),
 ]
 
 HARDWARE = {"forest": 10, "fires": 2, "agents": 4, "u_limit": 2, "starts": "uniform"}

@@ -8,6 +8,7 @@ set -euo pipefail
 F="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 BIN="$(dirname "$F")"
 PY=/usr/bin/python3
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/test_lib.sh" cli_output
 cd "$work"
 W=(--forest 20 --fires 2 --agents 3)
@@ -60,6 +61,28 @@ assert a["config"]["beta"] == 0.91234567890123 and a["config"]["station"] == [7,
 assert d["forest_digest"] != a["forest_digest"], "the options made no difference: a weak test"
 assert e["f"] == [a["f"]] and e["config"] == a["config"], (e["f"], a["f"])
 EOF
+
+# Issue 25's options and the burnt centroid (CONTRACT "Added for round 4"): a terrain file, wind
+# and ignitions change the episode and read back through --config.
+WIND=(--agents 0 --fires 2 --seed 4 --wind-speed 8 --wind-direction 0 --ignitions 2
+      --terrain "$ROOT/deploy/terrains/hill_valley.csv")
+"$F" sim "${WIND[@]}" --json wind.json > /dev/null 2>&1 || fail "sim with wind and terrain"
+"$F" sim --config wind.json --json wind2.json > /dev/null 2>&1 || fail "sim --config WIND.json"
+"$F" sim --agents 0 --fires 2 --seed 4 --ignitions 2 --json calm.json > /dev/null 2>&1 ||
+  fail "sim with ignitions"
+$PY - <<'EOF' || fail "the wind and terrain options did not work as the contract says"
+import json
+w, w2, c = (json.load(open(f + ".json")) for f in ("wind", "wind2", "calm"))
+assert w["forest_digest"] == w2["forest_digest"] and w["config"] == w2["config"], (w, w2)
+assert w["config"]["wind_speed"] == 8.0 and w["config"]["ignitions"] == 2
+assert w["config"]["terrain"].endswith("deploy/terrains/hill_valley.csv")
+assert len(w["burnt_centroid"]) == 2 and len(c["burnt_centroid"]) == 2
+assert w["forest_digest"] != c["forest_digest"], "the wind made no difference"
+EOF
+"$F" sim --terrain /nonexistent.pgm > bad.txt 2> bad.log && fail "sim accepted a missing terrain"
+[ "$(wc -l < bad.log)" -eq 1 ] || fail "a missing terrain gave $(wc -l < bad.log) lines: $(cat bad.log)"
+"$F" launch --policy central > bad.txt 2> bad.log && fail "launch accepted --policy central"
+grep -q "in-process only" bad.log || fail "launch --policy central: $(cat bad.log)"
 
 # --dump-config prints even before a required option is given (train's --out, uav_agent's --id).
 "$F" train --dump-config > train.ini || fail "train --dump-config without --out"

@@ -11,6 +11,14 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const std::string& m
   return MakePolicyFactory(name, model_path)();
 }
 
+std::unique_ptr<Policy> MakeOnboardPolicy(const std::string& name, const std::string& model_path) {
+  std::unique_ptr<Policy> policy = MakePolicy(name, model_path);
+  FIREFLEET_THROW_UNLESS(!policy->reads_world(), "--policy ", name,
+                         " reads the true world: it runs in-process only (sim, eval, table2), "
+                         "not on an agent or a robot");
+  return policy;
+}
+
 PolicyFactory MakePolicyFactory(const std::string& name, const std::string& model_path) {
   if (name == "heuristic") {
     return [] { return std::make_unique<HeuristicPolicy>(); };

@@ -17,4 +17,10 @@ std::unique_ptr<Policy> MakePolicy(const std::string& name, const std::string& m
 // is read once, here, so a bad file fails before any thread starts.
 PolicyFactory MakePolicyFactory(const std::string& name, const std::string& model_path = "");
 
+// MakePolicy for a runtime that cannot show a policy the true world (a uav_agent process, the
+// tracked robots): throws firefleet::Error "--policy central reads the true world: ..." for a
+// policy that reads_world(), before anything starts.
+std::unique_ptr<Policy> MakeOnboardPolicy(const std::string& name,
+                                          const std::string& model_path = "");
+
 }  // namespace firefleet::core

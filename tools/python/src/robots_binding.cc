@@ -59,7 +59,7 @@ class PyTrackedFleet {
     cli::FinishWorldOptions(options_);
     if (!arena_file.empty()) arena_ = robots::LoadArenaFile(arena_file);
     const int n = options_.world.agents;
-    if (n > 0) policy_ = core::MakePolicy(options_.policy, options_.model);
+    if (n > 0) policy_ = core::MakeOnboardPolicy(options_.policy, options_.model);
     std::vector<std::unique_ptr<robots::Vehicle>> vehicles;
     for (int k = 0; k < n; ++k) {
       auto plant = std::make_unique<robots::ExternalPlant>();
