@@ -193,6 +193,7 @@ int RunRender(int argc, char** argv) {
   const core::EpisodeResult r = core::RunEpisode(o.world, static_cast<std::uint64_t>(o.seed),
                                                  policy.get(), &trace);
   viz::EpisodeView view = viz::ViewOfTrace(trace, o.world.u_limit);
+  viz::ShowWorld(o.world, view);
   view.title = title.empty() ? SettingsTitle(o) : title;
 
   std::printf("seed: %llu\nf: %.4f\nt_final: %d\ntau_final: %lld\nforest_digest: %s\n",

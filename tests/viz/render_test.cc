@@ -435,3 +435,68 @@ TEST(RenderErrors, UnwritablePathIsAClearError) {
 
 }  // namespace
 }  // namespace firefleet::viz
+
+namespace firefleet::viz {
+namespace {
+
+// Pixels of `colour` in a drawn picture, inside [x0, x1) x [y0, y1).
+int CountColour(const RgbImage& image, Rgb colour, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = std::max(0, y0); y < std::min(image.height, y1); ++y) {
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x) {
+      const std::uint8_t* p = &image.pixels[(static_cast<std::size_t>(y) * image.width + x) * 3];
+      n += p[0] == colour.r && p[1] == colour.g && p[2] == colour.b;
+    }
+  }
+  return n;
+}
+
+// Issue 25's worlds in the picture: the wind as an arrow of the key, the terrain as contour
+// lines on the cell edges (every cell centre keeps its tree colour), several ignitions outlined;
+// a world without them draws none of the three.
+TEST(Render, WindTerrainAndIgnitionsAreDrawnAndOnlyWhenThere) {
+  core::WorldConfig config;
+  config.agents = 0;
+  config.fires = 2;
+  config.ignitions = 3;
+  config.forest.wind_speed = 8.0;
+  config.forest.wind_direction = 90.0;
+  std::vector<double> elevation(50 * 50);
+  for (int row = 0; row < 50; ++row) {
+    for (int col = 0; col < 50; ++col) elevation[row * 50 + col] = 2.0 * col;  // a slope to +x
+  }
+  config.forest.terrain = std::make_shared<const core::Terrain>(50, 50, elevation, 10.0);
+  core::EpisodeTrace trace;
+  core::RunEpisode(config, 3, nullptr, &trace);
+  EpisodeView view = ViewOfTrace(trace, config.u_limit);
+  EpisodeView plain = view;
+  ShowWorld(config, view);
+  RenderOptions o;
+  const Layout l(view, o);
+  const RgbImage with = DrawRgb(view, o, 0);
+  const RgbImage without = DrawRgb(plain, o, 0);
+  const int area[4] = {static_cast<int>(l.AreaLeft()), static_cast<int>(l.AreaTop()),
+                       static_cast<int>(l.AreaRight()), static_cast<int>(l.AreaBottom())};
+  const int key[4] = {static_cast<int>(l.KeyLeft()), 0, with.width, with.height};
+  EXPECT_GT(CountColour(with, kContourColour, area[0], area[1], area[2], area[3]), 100);
+  EXPECT_GT(CountColour(with, kIgnitionColour, area[0], area[1], area[2], area[3]), 30);
+  EXPECT_GT(CountColour(with, kWindColour, key[0], key[1], key[2], key[3]), 10);
+  // The slope runs along x: the contours are vertical, 6 or so over the 98 m of the range.
+  for (const Rgb c : {kContourColour, kIgnitionColour, kWindColour}) {
+    EXPECT_EQ(CountColour(without, c, 0, 0, without.width, without.height), 0);
+  }
+  // Every cell centre keeps its tree's colour (but the station's cell).
+  const ForestSnapshot& start = view.ForestAt(0);
+  const core::Cell station = l.CellOf(view.station);
+  for (int row = 0; row < 50; ++row) {
+    for (int col = 0; col < 50; ++col) {
+      if (row == station.row && col == station.col) continue;
+      const int x = static_cast<int>(l.CentreX(col)), y = static_cast<int>(l.CentreY(row));
+      EXPECT_EQ(CountColour(with, TreeColour(start.cells[row * 50 + col]), x, y, x + 1, y + 1), 1)
+          << "cell " << row << ", " << col;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace firefleet::viz

@@ -53,6 +53,91 @@ int TickStep(int cell_px) {
   }
 }
 
+// A round contour interval (1, 2 or 5 times a power of ten metres) giving about six contours
+// over the terrain's range; 0 for flat ground.
+double ContourInterval(const core::Terrain& terrain) {
+  const auto [lo, hi] = std::minmax_element(terrain.elevations().begin(),
+                                            terrain.elevations().end());
+  const double range = *hi - *lo;
+  if (!(range > 0)) return 0.0;
+  const double raw = range / 6.0;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * p >= raw) return m * p;
+  }
+  return 10.0 * p;
+}
+
+// Adds the edge between lattice cell (row, col) and its neighbour below (down) or to its right
+// to the path, as a rectangle `width` pixels wide (even) centred on the edge: pixel-aligned, so
+// the line has its exact colour and no cell centre is touched.
+void EdgeSegment(cairo_t* cr, const Layout& l, int row, int col, bool down, double width) {
+  const double s = l.cell_px();
+  if (down) {
+    cairo_rectangle(cr, l.CellLeft(col), l.CellTop(row) + s - width / 2, s, width);
+  } else {
+    cairo_rectangle(cr, l.CellLeft(col) + s - width / 2, l.CellTop(row), width, s);
+  }
+}
+
+// An even line width of about `fraction` of a cell, at least 2 pixels.
+double EdgeWidth(const Layout& l, double fraction) {
+  return std::max(2.0, 2.0 * std::round(fraction * l.cell_px() / 2.0));
+}
+
+// Terrain contours along the cell edges: an edge between two cells whose elevations lie in
+// different contour bands. Thin enough to leave every cell centre its tree colour.
+void DrawContours(cairo_t* cr, const EpisodeView& view, const Layout& l) {
+  if (!view.terrain || view.terrain->height() != view.height ||
+      view.terrain->width() != view.width) {
+    return;
+  }
+  const double step = ContourInterval(*view.terrain);
+  if (step <= 0) return;
+  const auto band = [&](int row, int col) {
+    return std::floor(view.terrain->Elevation(row, col) / step);
+  };
+  const double w = EdgeWidth(l, 0.15);
+  cairo_new_path(cr);
+  for (int row = 0; row < view.height; ++row) {
+    for (int col = 0; col < view.width; ++col) {
+      if (row + 1 < view.height && band(row, col) != band(row + 1, col)) {
+        EdgeSegment(cr, l, row, col, true, w);
+      }
+      if (col + 1 < view.width && band(row, col) != band(row, col + 1)) {
+        EdgeSegment(cr, l, row, col, false, w);
+      }
+    }
+  }
+  SetColour(cr, kContourColour);
+  cairo_fill(cr);
+}
+
+// With several ignitions, the outline of the initially burning cells (the blocks), on the
+// edges between an initial cell and any other.
+void DrawIgnitions(cairo_t* cr, const EpisodeView& view, const Layout& l) {
+  if (view.ignitions <= 1 || view.forests.empty()) return;
+  const std::vector<core::Tree>& start = view.forests.front().cells;
+  const auto initial = [&](int row, int col) {
+    return row >= 0 && row < view.height && col >= 0 && col < view.width &&
+           start[static_cast<std::size_t>(row) * view.width + col] == core::Tree::kOnFire;
+  };
+  const double w = EdgeWidth(l, 0.25);
+  cairo_new_path(cr);
+  for (int row = -1; row < view.height; ++row) {
+    for (int col = -1; col < view.width; ++col) {
+      if (col >= 0 && initial(row, col) != initial(row + 1, col)) {
+        EdgeSegment(cr, l, row, col, true, w);
+      }
+      if (row >= 0 && initial(row, col) != initial(row, col + 1)) {
+        EdgeSegment(cr, l, row, col, false, w);
+      }
+    }
+  }
+  SetColour(cr, kIgnitionColour);
+  cairo_fill(cr);
+}
+
 // The colour key: what every colour and shape of the picture means.
 std::vector<KeyEntry> KeyEntries(const EpisodeView& view, const RenderOptions& o) {
   const int trail = TrailSteps(view, o);
@@ -65,13 +150,29 @@ std::vector<KeyEntry> KeyEntries(const EpisodeView& view, const RenderOptions& o
                      ? Format("path: last %d steps (%d updates)", trail, trail / spu)
                      : Format("path: last %d steps", trail);
   }
-  return {{KeyEntry::kSquare, kHealthyColour, "healthy tree"},
-          {KeyEntry::kSquare, kFireColour, "on fire"},
-          {KeyEntry::kSquare, kBurntColour, "burnt"},
-          {KeyEntry::kSquare, kStationColour,
-           Format("base station (x %d, y %d)", view.station.x, view.station.y)},
-          {KeyEntry::kDisc, kAgentColours[0], "UAV, with its id"},
-          {KeyEntry::kLine, kAgentColours[0], trail_text}};
+  std::vector<KeyEntry> keys = {
+      {KeyEntry::kSquare, kHealthyColour, "healthy tree"},
+      {KeyEntry::kSquare, kFireColour, "on fire"},
+      {KeyEntry::kSquare, kBurntColour, "burnt"},
+      {KeyEntry::kSquare, kStationColour,
+       Format("base station (x %d, y %d)", view.station.x, view.station.y)},
+      {KeyEntry::kDisc, kAgentColours[0], "UAV, with its id"},
+      {KeyEntry::kLine, kAgentColours[0], trail_text}};
+  if (view.wind_speed > 0) {
+    KeyEntry wind{KeyEntry::kArrow, kWindColour,
+                  Format("wind %.3g m/s to %.3g deg", view.wind_speed, view.wind_direction)};
+    wind.angle_deg = view.wind_direction;
+    keys.push_back(wind);
+  }
+  if (view.terrain) {
+    keys.push_back({KeyEntry::kLine, kContourColour,
+                    Format("contour every %.3g m", ContourInterval(*view.terrain))});
+  }
+  if (view.ignitions > 1) {
+    keys.push_back({KeyEntry::kOutline, kIgnitionColour,
+                    Format("initial fire (%d blocks)", view.ignitions)});
+  }
+  return keys;
 }
 
 // Cell coordinates in the agent frame: x = col + 1 along the bottom, y = height - row up the
@@ -215,6 +316,9 @@ void DrawEpisode(cairo_t* cr, const EpisodeView& view, const Layout& layout, std
       cairo_fill(cr);
     }
   }
+
+  DrawContours(cr, view, layout);
+  DrawIgnitions(cr, view, layout);
 
   // Base station: a square a little larger than its cell.
   if (view.has_station) {

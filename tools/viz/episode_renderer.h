@@ -28,6 +28,9 @@ extern const Rgb kAgentColours[kNumAgentColours];
 // The colour of a tree state: kHealthyColour, kFireColour or kBurntColour.
 Rgb TreeColour(core::Tree t);
 
+inline constexpr Rgb kContourColour{250, 240, 190};  // terrain contours on the cell edges
+inline constexpr Rgb kIgnitionColour{255, 200, 0};   // the outline of each initial fire block
+inline constexpr Rgb kWindColour{30, 30, 120};       // the wind arrow of the key
 inline constexpr Rgb kClockColour{70, 70, 70};      // the GIF's progress bar, ticks
 inline constexpr Rgb kClockTrackColour{205, 205, 200};  // the rest of the progress bar
 

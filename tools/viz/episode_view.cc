@@ -72,6 +72,13 @@ const std::vector<core::Vec2i>& EpisodeView::PosesAt(std::int64_t tau) const {
   return poses[static_cast<size_t>(i)];
 }
 
+void ShowWorld(const core::WorldConfig& world, EpisodeView& view) {
+  view.wind_speed = world.forest.wind_speed;
+  view.wind_direction = world.forest.wind_direction;
+  view.terrain = world.forest.terrain;
+  view.ignitions = world.initial_fire.empty() ? world.ignitions : 1;
+}
+
 EpisodeView ViewOfTrace(const core::EpisodeTrace& trace, int u_limit) {
   FIREFLEET_THROW_UNLESS(u_limit >= 1, "u_limit must be >= 1, got ", u_limit);
   EpisodeView v;

@@ -4,12 +4,15 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "runtime/core/forest.h"
 #include "runtime/core/geometry.h"
 #include "runtime/core/simulator.h"
+#include "runtime/core/terrain.h"
+#include "runtime/core/world.h"
 
 namespace firefleet::viz {
 
@@ -28,6 +31,12 @@ struct EpisodeView {
   std::vector<ForestSnapshot> forests;          // in tau order; forests[0] is the start
   std::vector<std::vector<core::Vec2i>> poses;  // poses[tau][agent], agent frame; may be empty
   std::string title;                            // shown in the header strip
+  // The world's wind (an arrow in the key when wind_speed > 0), terrain (contour lines on the
+  // cell edges) and number of ignitions (K > 1: every initial block outlined). Defaults: none.
+  double wind_speed = 0.0;      // m/s
+  double wind_direction = 0.0;  // degrees, where it blows to, agent frame (0 = +x, 90 = +y)
+  std::shared_ptr<const core::Terrain> terrain;
+  int ignitions = 1;
 
   // Throws firefleet::Error naming the first inconsistency (sizes, order, cell codes).
   void Validate() const;
@@ -54,5 +63,7 @@ int InitialFireSide(const ForestSnapshot& forest);
 
 // The view of an in-process episode: the trace's frame t is current from step t * u_limit.
 EpisodeView ViewOfTrace(const core::EpisodeTrace& trace, int u_limit);
+// Sets the view's wind, terrain and ignitions from the world the episode ran in.
+void ShowWorld(const core::WorldConfig& world, EpisodeView& view);
 
 }  // namespace firefleet::viz

@@ -73,6 +73,25 @@ void DrawKeyEntries(cairo_t* cr, const std::vector<KeyEntry>& keys, double x0, d
         cairo_set_dash(cr, nullptr, 0, 0);
         break;
       }
+      case KeyEntry::kArrow: {
+        // A shaft through the symbol's centre and a head at its tip; y grows downwards.
+        const double a = k.angle_deg * M_PI / 180.0;
+        const double dx = std::cos(a) * 0.45 * sym, dy = -std::sin(a) * 0.45 * sym;
+        const double cx = x + sym / 2;
+        cairo_set_line_width(cr, 2.0);
+        cairo_move_to(cr, cx - dx, mid - dy);
+        cairo_line_to(cr, cx + dx, mid + dy);
+        cairo_stroke(cr);
+        const double head = 0.35 * sym;
+        for (const double side : {-0.5, 0.5}) {
+          const double b = a + M_PI + side;
+          cairo_move_to(cr, cx + dx, mid + dy);
+          cairo_line_to(cr, cx + dx + std::cos(b) * head, mid + dy - std::sin(b) * head);
+        }
+        cairo_stroke(cr);
+        cairo_set_line_width(cr, 1.0);
+        break;
+      }
       case KeyEntry::kLine:
         cairo_set_line_width(cr, 2.0);
         cairo_move_to(cr, x, mid + sym / 3);

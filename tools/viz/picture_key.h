@@ -25,10 +25,11 @@ double FitText(cairo_t* cr, const std::string& text, double size, double width);
 
 // One entry of a colour key: its symbol and label. A scale bar's symbol is `bar_px` wide.
 struct KeyEntry {
-  enum Kind { kSquare, kOutline, kDisc, kDashedCircle, kLine, kScaleBar } kind;
+  enum Kind { kSquare, kOutline, kDisc, kDashedCircle, kLine, kScaleBar, kArrow } kind;
   Rgb colour;
   std::string label;
   double bar_px = 0;
+  double angle_deg = 0;  // kArrow: where it points, counter-clockwise from +x (the picture's right)
 };
 
 inline constexpr double kKeyRowPx = 22.0;

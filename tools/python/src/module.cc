@@ -383,6 +383,7 @@ Array<std::uint8_t> RenderRgb(const BatchedWorlds& w, int i, const std::string& 
   {
     py::gil_scoped_release release;
     viz::EpisodeView view = viz::ViewOfTrace(w.trace(i), w.options().world.u_limit);
+    viz::ShowWorld(w.options().world, view);
     view.title = title;
     viz::RenderOptions options;
     options.cell_px = cell_px;
