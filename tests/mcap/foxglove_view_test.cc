@@ -196,3 +196,34 @@ TEST(SampleJson, ATickHasItsIdlFieldsAndGarbageHasNone) {
 
 }  // namespace
 }  // namespace firefleet::viz
+
+namespace firefleet::viz {
+namespace {
+
+// The fire alert's world (issue 25) puts the wind in the scene as an arrow pointing where it
+// blows; a calm world or a garbled value draws none.
+TEST(FoxgloveView, TheFireAlertsWindIsAnArrowOfTheScene) {
+  FoxgloveView view;
+  const int alert = TopicIndex(dds::kFireAlertTopic);
+  msg::FireAlert a;
+  a.world("agents=4 wind-speed=8 wind-direction=90 forest=20");
+  const std::vector<FoxgloveView::Message> scene = view.OnSample(alert, EncodeSample(a), 5);
+  ASSERT_EQ(scene.size(), 1u);
+  const nlohmann::json j = nlohmann::json::parse(scene[0].data);
+  ASSERT_EQ(j.at("entities").size(), 1u);
+  const nlohmann::json& arrow = j["entities"][0].at("arrows").at(0);
+  EXPECT_EQ(j["entities"][0].at("id"), "wind");
+  EXPECT_DOUBLE_EQ(arrow.at("shaft_length").get<double>(), 8.0);
+  // Turned 90 degrees about +z: the arrow's +x points along +y.
+  EXPECT_NEAR(arrow.at("pose").at("orientation").at("z").get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(arrow.at("pose").at("orientation").at("w").get<double>(), std::sqrt(0.5), 1e-12);
+  for (const char* world : {"agents=4 wind-speed=0 wind-direction=90", "wind-speed=x",
+                            "wind-speed=1e9 wind-direction=0", ""}) {
+    a.world(world);
+    EXPECT_TRUE(view.OnSample(alert, EncodeSample(a), 6).empty()) << world;
+  }
+  EXPECT_EQ(view.rejected(), 0);
+}
+
+}  // namespace
+}  // namespace firefleet::viz

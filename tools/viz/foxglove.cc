@@ -1,6 +1,8 @@
 #include "tools/viz/foxglove.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <mutex>
 
@@ -206,9 +208,11 @@ Json MessageSchema(const std::string& name) {
 Json Time(std::uint64_t ns) { return {{"sec", ns / 1'000'000'000}, {"nsec", ns % 1'000'000'000}}; }
 
 // Pose: position, then the orientation quaternion: identity.
-Json Pose(double x, double y, double z) {
+// A pose at (x, y, z) turned by `yaw_deg` about +z (an arrow points along its pose's +x).
+Json Pose(double x, double y, double z, double yaw_deg = 0.0) {
+  const double half = yaw_deg * M_PI / 360.0;
   return {{"position", {{"x", x}, {"y", y}, {"z", z}}},
-          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}}};
+          {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(half)}, {"w", std::cos(half)}}}};
 }
 
 Json Color(double r, double g, double b, double a) {
@@ -291,7 +295,15 @@ std::vector<std::uint8_t> EncodeSceneUpdate(std::uint64_t stamp_ns, const std::v
   Json entities = Json::array();
   for (const SceneThing& t : things) {
     Json cubes = Json::array(), spheres = Json::array(), texts = Json::array();
-    if (t.station) {  // the station, a white block on the ground
+    Json arrows = Json::array();
+    if (t.wind) {  // the wind, a dark blue arrow above the UAVs, one cell per m/s
+      arrows.push_back({{"pose", Pose(t.x, t.y, 2.5, t.wind_direction_deg)},
+                        {"shaft_length", std::max(0.5, t.wind_speed)},
+                        {"shaft_diameter", 0.3},
+                        {"head_length", 1.2},
+                        {"head_diameter", 0.9},
+                        {"color", Color(0.12, 0.12, 0.47, 1.0)}});
+    } else if (t.station) {  // the station, a white block on the ground
       cubes.push_back({{"pose", Pose(t.x, t.y, 0.3)},
                        {"size", {{"x", 0.9}, {"y", 0.9}, {"z", 0.6}}},
                        {"color", Color(0.95, 0.95, 0.95, 1.0)}});
@@ -314,7 +326,7 @@ std::vector<std::uint8_t> EncodeSceneUpdate(std::uint64_t stamp_ns, const std::v
                         {"lifetime", {{"sec", 0}, {"nsec", 0}}},  // 0 = until replaced
                         {"frame_locked", false},
                         {"metadata", Json::array()},
-                        {"arrows", Json::array()},
+                        {"arrows", arrows},
                         {"cubes", cubes},
                         {"spheres", spheres},
                         {"cylinders", Json::array()},

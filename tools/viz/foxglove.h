@@ -45,6 +45,11 @@ struct SceneThing {
   double x = 0, y = 0;  // agent frame, cells
   bool station = false;
   std::string label;  // text drawn above it ("" = none)
+  // The wind: an arrow from (x, y) pointing to `wind_direction_deg` (agent frame, 0 = +x,
+  // counter-clockwise), `wind_speed` cells long (m/s), instead of a ball or a block.
+  bool wind = false;
+  double wind_speed = 0;
+  double wind_direction_deg = 0;
 };
 
 // A SceneUpdate at `stamp_ns` adding or replacing `things`, as JSON text.

@@ -1,5 +1,9 @@
 #include "tools/viz/dds/foxglove_view.h"
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 #include "runtime/core/check.h"
 #include "runtime/dds/topics.h"
 #include "tools/viz/dds/idl_texts.h"
@@ -17,6 +21,20 @@ constexpr std::uint32_t kMaxAgentId = 1 << 20;
 
 bool Plausible(double x, double y) {
   return x >= -16 && x <= kMaxCoordinate && y >= -16 && y <= kMaxCoordinate;
+}
+
+// The value of `name=` in a fire alert's world text ("... wind-speed=8 ..."), or NaN.
+double WorldValue(const std::string& world, const std::string& name) {
+  const std::string key = name + "=";
+  for (std::size_t at = world.find(key); at != std::string::npos; at = world.find(key, at + 1)) {
+    if (at > 0 && world[at - 1] != ' ') continue;
+    try {
+      return std::stod(world.substr(at + key.size()));
+    } catch (const std::exception&) {
+      return std::nan("");
+    }
+  }
+  return std::nan("");
 }
 
 }  // namespace
@@ -62,6 +80,7 @@ std::vector<FoxgloveView::Message> FoxgloveView::Scene(std::uint64_t stamp_ns) c
     things.push_back({"agent_" + name, pose.x, pose.y, false, name});
   }
   if (station_) things.push_back(*station_);
+  if (wind_) things.push_back(*wind_);
   if (things.empty()) return {};
   return {{SceneChannel(), foxglove::EncodeSceneUpdate(stamp_ns, things)}};
 }
@@ -72,6 +91,29 @@ std::vector<FoxgloveView::Message> FoxgloveView::OnSample(int topic, const std::
   static const int kCamera = TopicIndex(dds::kCameraTopic);
   static const int kStation = TopicIndex(dds::kStationInfoTopic);
   static const int kTick = TopicIndex(dds::kTickTopic);
+  static const int kAlert = TopicIndex(dds::kFireAlertTopic);
+  if (topic == kAlert) {
+    msg::FireAlert a;
+    if (!DecodeSample(cdr, &a)) {
+      ++rejected_;
+      return {};
+    }
+    const std::string world = a.world().to_string();
+    const double speed = WorldValue(world, "wind-speed");
+    const double direction = WorldValue(world, "wind-direction");
+    wind_.reset();
+    if (std::isfinite(speed) && speed > 0 && speed <= 60 && std::isfinite(direction)) {
+      foxglove::SceneThing w{"wind", 0.0, 0.0, false, "wind"};
+      w.wind = true;
+      w.wind_speed = speed;
+      w.wind_direction_deg = direction;
+      char label[64];
+      std::snprintf(label, sizeof label, "wind %.3g m/s", speed);
+      w.label = label;
+      wind_ = w;
+    }
+    return Scene(stamp_ns);
+  }
   if (topic == kForest) {
     msg::ForestFrame f;
     if (!DecodeSample(cdr, &f) || f.height() == 0 || f.width() == 0 || f.height() > kMaxSide ||

@@ -74,6 +74,7 @@ class FoxgloveView {
   std::uint32_t episode_ = 0;           // of the latest tick
   std::map<std::uint32_t, Pose> agents_;  // by agent id
   std::optional<foxglove::SceneThing> station_;
+  std::optional<foxglove::SceneThing> wind_;  // from the fire alert's world, when it blows
 };
 
 }  // namespace firefleet::viz
