@@ -79,6 +79,11 @@ int RunExport(int argc, char** argv) {
   FIREFLEET_THROW_UNLESS(!out_dir.empty(), "--out DIR is required");
   FinishWorldOptions(o);
   FIREFLEET_THROW_UNLESS(o.world.agents > 0, "a Robotarium experiment needs agents");
+  // main.py ports the paper's world: no wind, flat ground, one ignition.
+  FIREFLEET_THROW_UNLESS(o.world.forest.Isotropic() && !o.world.forest.fuel &&
+                             o.world.ignitions == 1,
+                         "the exported main.py plays calm, flat, one-ignition worlds: --wind-speed, "
+                         "--terrain, --fuel and --ignitions are not supported by the export");
   FIREFLEET_THROW_UNLESS(o.world.agents <= 50, "the Robotarium takes at most 50 robots, got --agents ",
                          o.world.agents);
   const core::robots::Arena arena =

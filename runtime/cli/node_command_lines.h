@@ -14,7 +14,6 @@
 #include <boost/program_options.hpp>
 
 #include "runtime/cli/world_options.h"
-#include "runtime/core/agent.h"
 #include "runtime/dds/participant.h"
 
 namespace firefleet::cli {

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/bounds.h"
+#include "runtime/core/brain.h"
+#include "runtime/core/camera_image.h"
 #include "runtime/core/forest.h"
 #include "runtime/core/rng.h"
 

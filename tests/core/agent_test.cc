@@ -7,7 +7,14 @@
 #include <utility>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/bounds.h"
+#include "runtime/core/brain.h"
+#include "runtime/core/camera_image.h"
+#include "runtime/core/cell_set.h"
+#include "runtime/core/heuristic.h"
+#include "runtime/core/nearest_agents.h"
+#include "runtime/core/observation.h"
+#include "runtime/core/reward.h"
 #include "runtime/core/check.h"
 #include "runtime/core/world.h"
 #include "tests/core/test_util.h"

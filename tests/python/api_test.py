@@ -230,6 +230,9 @@ def test_defaults_are_the_command_lines_own():
         if name == "station":
             assert (int(dumped["station-x"]), int(dumped["station-y"])) == value
             continue
+        if name.replace("_", "-") not in dumped:  # a file option left unset (--terrain, --fuel)
+            assert value == "", (name, value)
+            continue
         text = dumped[name.replace("_", "-")]
         assert type(value)(text) == value, (name, text, value)
     # The table's choices are the ones the environment checks.

@@ -1365,7 +1365,8 @@ class UnicycleController:
 WORLD_KEYS = {"forest", "fires", "agents", "policy", "capacity", "refill", "p_spread", "beta",
               "delta_beta", "u_limit", "station", "t_limit", "starts", "seed", "model", "bounds"}
 NEUTRAL_WORLD_KEYS = {"wind_speed": (0, 0.0), "ignitions": (1,), "terrain": (None, ""),
-                      "wind_direction": None}
+                      "wind_direction": None, "terrain_cell": None, "terrain_level": None,
+                      "fuel": (None, "")}
 
 
 class ExperimentError(Exception):

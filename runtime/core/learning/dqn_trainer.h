@@ -13,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/core/agent.h"
+#include "runtime/core/bounds.h"
+#include "runtime/core/brain.h"
 #include "runtime/core/learning/features.h"
 #include "runtime/core/learning/model_file.h"
 #include "runtime/core/world.h"
