@@ -678,6 +678,15 @@ struct UavAgent::Impl {
       peers.StartEpisode(episode, now);
       snapshots.Clear();
       cli::Log(cli::LogLevel::kDebug, "uav_agent %d: episode %u\n", options.id, episode);
+      // Joined the episode after its first step: a respawned process (whose predecessor's
+      // memory and tank died with it) or a late one. Nobody else can tell: a restarted
+      // fire_server that resumes from its checkpoint binds such an agent as a new one.
+      if (cam.tau() > 0 && !EpisodeOver()) {
+        cli::Log(cli::LogLevel::kWarn,
+                 "uav_agent %d: joined episode %u at tau %lld with a fresh memory and tank\n",
+                 options.id, episode, static_cast<long long>(cam.tau()));
+        Deviate(events::kStateLost, 1, cam.tau());
+      }
     }
   }
 

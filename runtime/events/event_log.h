@@ -59,6 +59,9 @@ inline constexpr std::string_view kAgentGivenUp = "agent_given_up";     // no lo
 inline constexpr std::string_view kMissingFrame = "missing_frame";      // acted without its frame
 inline constexpr std::string_view kLatePose = "late_pose";              // a pose not there in time
 inline constexpr std::string_view kStepWithoutPeer = "step_without_peer";  // a peer's old position
+// An agent process whose first step of an episode is not the episode's first (a respawned or a
+// late one): it acts with a fresh memory and tank, not those the episode gave it.
+inline constexpr std::string_view kStateLost = "state_lost";
 
 // Records `count` deviations of `kind` in `episode` (with `fields` added) in `log`.
 void EmitDeviation(EventLog& log, std::string_view kind, std::uint32_t episode, int count = 1,

@@ -28,8 +28,8 @@ add_executable(server_restart_test
   restart_test.cc
 )
 target_link_libraries(server_restart_test
-  PRIVATE firefleet_cli firefleet_core firefleet_process nlohmann_json::nlohmann_json
-          GTest::gtest_main)
+  PRIVATE firefleet_cli firefleet_core firefleet_events firefleet_process
+          nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(server_restart_test PRIVATE
   FIREFLEET_TEST_BIN_DIR="$<TARGET_FILE_DIR:fire_server>")
 add_dependencies(server_restart_test fire_server uav_agent base_station)
@@ -43,6 +43,11 @@ add_test(NAME ServerRestart.PacedServerResumesAtItsPace
           --gtest_filter=ServerRestart.PacedServerResumesAtItsPace)
 set_tests_properties(ServerRestart.PacedServerResumesAtItsPace
   PROPERTIES TIMEOUT 150 LABELS faults)
+add_test(NAME ServerRestart.FreshAgentsInAResumedEpisodeCountTheirLostState
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/dds/in_netns.sh $<TARGET_FILE:server_restart_test>
+          --gtest_filter=ServerRestart.FreshAgentsInAResumedEpisodeCountTheirLostState)
+set_tests_properties(ServerRestart.FreshAgentsInAResumedEpisodeCountTheirLostState
+  PROPERTIES TIMEOUT 120 LABELS faults)
 
 # The fault lab's virtual hosts, loss, partitions and caps, measured with plain UDP.
 add_executable(fault_lab_test

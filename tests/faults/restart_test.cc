@@ -18,6 +18,7 @@
 #include "runtime/core/checkpoint.h"
 #include "runtime/core/policy.h"
 #include "runtime/core/simulator.h"
+#include "runtime/events/event_log.h"
 #include "tests/dds/process_test_util.h"
 
 namespace firefleet {
@@ -31,24 +32,30 @@ constexpr int kAgents = 4;
 constexpr int kSeed = 1;
 constexpr int kDomain = 221;
 
-core::EpisodeResult Uninterrupted() {
+core::WorldConfig WorldConfig() {
   core::WorldConfig c;
   c.forest.height = c.forest.width = 20;
   c.fires = 2;
   c.agents = kAgents;
+  return c;
+}
+
+core::EpisodeResult Uninterrupted(std::uint64_t seed = kSeed) {
   core::HeuristicPolicy policy;
-  return core::RunEpisode(c, kSeed, &policy);
+  return core::RunEpisode(WorldConfig(), seed, &policy);
 }
 
 // The fleet (runtime/cli/fleet_plan.h) that writes `checkpoint` and its result to `json`.
 // `tau_period_ms` > 0: paced, with short beacon waits (agents 40 ms, relay 30 ms).
+// `events_dir`: where the nodes write their events ("" = none).
 cli::FleetPlan Plan(const std::string& checkpoint = "", const std::string& json = "",
-                    int tau_period_ms = 0) {
+                    int tau_period_ms = 0, const std::string& events_dir = "",
+                    std::uint64_t seed = kSeed) {
   cli::CommonOptions world;
   world.world.forest.height = 20;
   world.world.fires = 2;
   world.world.agents = kAgents;
-  world.seed = kSeed;
+  world.seed = static_cast<long long>(seed);
   cli::FinishWorldOptions(world);
   cli::FleetTimings t;
   // The agents wait 1000 ms for beacons; the relay almost as long (as launch sets it).
@@ -63,6 +70,7 @@ cli::FleetPlan Plan(const std::string& checkpoint = "", const std::string& json 
   s.dds.domain_id = kDomain;
   s.result_json = json;
   s.checkpoint = checkpoint;
+  s.events_dir = events_dir;
   return cli::PlanFleet(world, t, s);
 }
 
@@ -188,6 +196,71 @@ TEST(ServerRestart, PacedServerResumesAtItsPace) {
   station.Signal(SIGTERM);
   station.Wait(5000);
   testing::CleanSharedMemory();
+}
+
+// The checkpoint fire_server writes after model update `t` of the uninterrupted episode `seed`
+// (taken in-process).
+core::WorldCheckpoint CheckpointAtUpdate(std::uint64_t seed, int t) {
+  core::HeuristicPolicy policy;
+  core::Simulation sim(WorldConfig(), seed);
+  core::MoveChooser chooser;
+  std::vector<core::Move> moves;
+  while (!sim.Done() && sim.world().t() < t) {
+    chooser.Choose(sim.Sense(policy.needs_interval_memory()), policy, moves);
+    sim.Act(moves);
+  }
+  return core::CaptureCheckpoint(sim.world(), 0, seed);
+}
+
+// A fire_server resuming mid-episode with agents that have no state of the episode -- each
+// killed with it and respawned, as `firefleet launch` does, so the new server binds it as a new
+// agent and no given-up predecessor is left to count. They act with a fresh memory, not the one
+// the episode gave them, and the run may leave `sim`; each says so (`state_lost`), so the run
+// is not reported exact. (LaunchSurvivesRandomKillsAndReportsThem, when the kills of two agents
+// and fire_server landed in the same step, reported `exact: true` with another digest: seed 12,
+// resumed at update 55 (tau 330), the digest of this test.)
+TEST(ServerRestart, FreshAgentsInAResumedEpisodeCountTheirLostState) {
+  setenv("FIREFLEET_DDS_PROFILE",
+         (std::string(FIREFLEET_SOURCE_ROOT) + "/deploy/faultlab/firefleet_faults.xml").c_str(), 1);
+  constexpr std::uint64_t kLaunchSeed = 12;
+  const core::EpisodeResult ref = Uninterrupted(kLaunchSeed);
+  const std::string dir = testing::TestDir("server-restart-fresh-agents");
+  const std::string checkpoint = dir + "/world.ffwc";
+  const core::WorldCheckpoint at = CheckpointAtUpdate(kLaunchSeed, 55);
+  ASSERT_EQ(at.tau, 330);
+  core::SaveCheckpointFile(checkpoint, at);
+  const cli::FleetPlan plan = Plan(checkpoint, dir + "/server.json", 0, dir, kLaunchSeed);
+  Process station(cli::Argv(BinDir() + "/base_station", plan.station), dir + "/station.log");
+  std::vector<std::unique_ptr<Process>> agents;
+  for (const cli::UavAgentCommandLine& a : plan.agents) {
+    agents.push_back(std::make_unique<Process>(cli::Argv(BinDir() + "/uav_agent", a),
+                                               dir + "/agent" + std::to_string(a.id) + ".log"));
+  }
+  Process server(cli::Argv(BinDir() + "/fire_server", plan.server), dir + "/server.log");
+  ASSERT_TRUE(server.Wait(90000)) << "fire_server did not finish\n" << server.log();
+  ASSERT_TRUE(server.exited_ok()) << server.log();
+  for (auto& a : agents) ASSERT_TRUE(a->Wait(15000)) << a->log();
+  station.Signal(SIGTERM);
+  station.Wait(5000);
+  testing::CleanSharedMemory();
+
+  const nlohmann::json e =
+      nlohmann::json::parse(testing::ReadFile(dir + "/server.json")).at("episodes").at(0);
+  EXPECT_EQ(e.at("resumed_tau").get<long long>(), at.tau);
+  const std::vector<nlohmann::json> events = events::ReadEventsInDir(dir);
+  for (int k = 0; k < kAgents; ++k) {
+    int lost = 0;
+    for (const nlohmann::json& ev : events) {
+      if (ev.value("event", "") == "deviation" && ev.value("kind", "") == events::kStateLost &&
+          ev.value("agent", -1) == k) {
+        ++lost;
+        EXPECT_EQ(ev.value("tau", -1LL), at.tau);
+      }
+    }
+    EXPECT_EQ(lost, 1) << "agent " << k << " joined at tau " << at.tau << " without its state";
+  }
+  // What the count stands for: this world with fresh agents from the checkpoint on is not sim's.
+  EXPECT_NE(e.at("forest_digest").get<std::string>(), ref.forest_digest);
 }
 
 }  // namespace
