@@ -19,6 +19,7 @@
 #include "runtime/core/learning/float_env.h"
 #include "runtime/core/learning/madqn_policy.h"
 #include "runtime/core/learning/train_checkpoint.h"
+#include "runtime/core/reward.h"
 #include "runtime/core/simulator.h"
 
 namespace firefleet::learning {

@@ -4,6 +4,7 @@
 
 #include "runtime/core/check.h"
 #include "runtime/core/learning/madqn_policy.h"
+#include "runtime/core/reward.h"
 
 namespace firefleet::python {
 
