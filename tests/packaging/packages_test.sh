@@ -122,7 +122,7 @@ complete_words "$root/usr/bin/firefleet" si | grep -qx sim || fail "completion: 
   fail "completion: firefleet t -> $(complete_words "$root/usr/bin/firefleet" t | tr '\n' ' ')"
 complete_words "$root/usr/bin/firefleet" sim --fo | grep -qx -- --forest || fail "completion: sim --fo"
 complete_words "$root/usr/bin/firefleet" launch --ag | grep -qx -- --agents || fail "completion: launch --ag"
-[ "$(complete_words "$root/usr/bin/firefleet" sim --policy '' | sort | tr '\n' ' ')" = "heuristic madqn none " ] ||
+[ "$(complete_words "$root/usr/bin/firefleet" sim --policy '' | sort | tr '\n' ' ')" = "central heuristic madqn none " ] ||
   fail "completion: sim --policy -> $(complete_words "$root/usr/bin/firefleet" sim --policy '' | tr '\n' ' ')"
 complete_words "$root/usr/bin/firefleet" topic e | grep -qx echo || fail "completion: topic e -> echo"
 complete_words "$root/usr/bin/firefleet" topic echo --cou | grep -qx -- --count || fail "completion: topic echo --cou"
