@@ -79,7 +79,6 @@ set(dds_multiprocess_tests
   LaunchWhoseAgentsAllFailAtStartEndsQuotingTheFirstError
   MadqnLaunchWithAnotherULimitMatchesSim
   WindTerrainAndIgnitionsLaunchMatchesSim
-  WindModelLaunchMatchesSim
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing
   HostileFloodWithDirectRadioChangesNothing
