@@ -1,7 +1,6 @@
 #include "fire_server/node.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 #include "runtime/cli/log.h"
@@ -60,13 +59,7 @@ nlohmann::json EpisodeJson(const ServerEpisode& e) {
     const auto& t = *e.tracked;
     j["sim_time_s"] = t.sim_time_s;
     j["distance_m"] = t.distance_m;
-    j["min_separation_m"] = std::isfinite(t.validity.min_separation_m)
-                                ? nlohmann::json(t.validity.min_separation_m)
-                                : nlohmann::json(nullptr);
-    j["collisions"] = t.validity.collisions;
-    j["boundary_violations"] = t.validity.boundary_violations;
-    j["actuator_violations"] = t.validity.actuator_violations;
-    j["body_outside_violations"] = t.validity.body_outside_violations;
+    cli::AddValidityJson(t.validity, j);
     j["arrival_timeouts"] = t.arrival_timeouts;
     j["checked_control_steps"] = t.validity.steps;
     j["unchecked_control_steps"] = t.unchecked_steps;

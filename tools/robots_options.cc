@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "runtime/cli/world_options.h"
 #include "runtime/core/check.h"
 
 namespace firefleet::tools {
@@ -36,15 +37,9 @@ core::robots::TrackedOptions MakeTrackedOptions(const RobotsOptions& o, std::uin
 }
 
 void AddTrackedJson(const core::robots::TrackedStats& s, nlohmann::json& j) {
-  const core::robots::Validity& v = s.validity;
   j["sim_time_s"] = s.sim_time_s;
   j["distance_m"] = s.distance_m;
-  j["min_separation_m"] =
-      std::isfinite(v.min_separation_m) ? nlohmann::json(v.min_separation_m) : nlohmann::json();
-  j["collisions"] = v.collisions;
-  j["boundary_violations"] = v.boundary_violations;
-  j["actuator_violations"] = v.actuator_violations;
-  j["body_outside_violations"] = v.body_outside_violations;
+  cli::AddValidityJson(s.validity, j);
   j["arrival_timeouts"] = s.arrival_timeouts;
   j["goals_outside"] = s.goals_outside;
 }

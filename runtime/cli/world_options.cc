@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -271,6 +272,15 @@ nlohmann::json ToJson(const core::EpisodeResult& r) {
           {"burnt_centroid", r.burnt_centroid ? nlohmann::json{r.burnt_centroid->x,
                                                                r.burnt_centroid->y}
                                               : nlohmann::json(nullptr)}};
+}
+
+void AddValidityJson(const core::robots::Validity& v, nlohmann::json& j) {
+  j["min_separation_m"] =
+      std::isfinite(v.min_separation_m) ? nlohmann::json(v.min_separation_m) : nlohmann::json();
+  j["collisions"] = v.collisions;
+  j["boundary_violations"] = v.boundary_violations;
+  j["actuator_violations"] = v.actuator_violations;
+  j["body_outside_violations"] = v.body_outside_violations;
 }
 
 nlohmann::json WorldToJson(const CommonOptions& o) {

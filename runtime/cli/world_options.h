@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/core/evaluator.h"
+#include "runtime/core/robots/fleet.h"
 #include "runtime/core/simulator.h"
 #include "runtime/cli/world_option_table.h"
 #include "runtime/core/world.h"
@@ -76,6 +77,10 @@ void ReserveStdoutForJson();
 void WriteJson(const nlohmann::json& j, const std::string& path);
 
 nlohmann::json ToJson(const core::EpisodeResult& r);
+// The robots' validity counters of a tracked episode (min_separation_m null when no pair was
+// measured, collisions, boundary, actuator and body-outside violations), added to `j`: the same
+// fields in `sim --arena` and fire_server --poses tracked.
+void AddValidityJson(const core::robots::Validity& v, nlohmann::json& j);
 // The world options as the `config` block of a JSON result (the table's kResult rows, the
 // station as [x, y]); `--config RESULT.json` reads it back (`model` only when --model was given).
 nlohmann::json WorldToJson(const CommonOptions& o);
