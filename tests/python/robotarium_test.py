@@ -77,6 +77,42 @@ def test_hardware_episodes_in_rps_have_no_errors_and_the_digest_of_sim(policy):
         assert doc["sim_time_s"] == pytest.approx(doc["iterations"] * ARobotarium.TIME_STEP)
         assert doc["episode_time_s"] + doc["placement_time_s"] <= doc["sim_time_s"]
         assert doc["lattice_steps"] == expected["tau_final"]
+        # rps's generators were seeded with the episode's seed (then the next, per retry).
+        assert doc["rps_seed"] == seed + doc["init_attempts"] - 1
+
+
+def test_the_same_rps_seed_is_the_same_initialisation():
+    # rps draws its charger poses unseeded; the driver seeds them, so a run repeats exactly.
+    runs = [json.loads(driver(*HARDWARE, "--seed", "5", "--rps-seed", rps_seed, "--t-limit", "1",
+                              "--json", "-").stdout) for rps_seed in (5, 5, 6)]
+    assert runs[0]["init_iterations"] == runs[1]["init_iterations"]
+    assert runs[0]["iterations"] == runs[1]["iterations"]
+    assert runs[0]["init_iterations"] != runs[2]["init_iterations"]
+    assert runs[0]["forest_digest"] == runs[2]["forest_digest"]
+
+
+# With the episode of --seed 1, rps seed 460 leaves robots 0 and 1 creeping head-on against each
+# other's barrier near the top chargers: rps's own loop never ends (found in 800 seeded starts).
+STALLING = [*HARDWARE, "--policy", "heuristic", "--seed", "1", "--rps-seed", "460",
+            "--init-steps", "3000"]
+
+
+def test_a_stalled_rps_initialisation_is_retried_with_the_next_seed_and_said():
+    run = driver(*STALLING, "--json", "-")
+    doc = json.loads(run.stdout)
+    assert (doc["init_attempts"], doc["rps_seed"]) == (2, 461)
+    stalls = [line for line in run.stderr.splitlines() if "did not reach the staging poses" in line]
+    assert len(stalls) == 1 and "rps seed 460" in stalls[0], run.stderr[-2000:]
+    assert doc["forest_digest"] == cli("sim", *HARDWARE, "--policy", "heuristic", "--seed", "1")[
+        "forest_digest"]
+    assert doc["exceeded_actuator_limits"] == doc["robots_too_close"] == 0
+
+
+def test_an_initialisation_that_stalls_every_time_is_one_error_not_a_hang():
+    run = driver(*STALLING, "--init-attempts", "1", check=False)
+    assert run.returncode == 2, run.stderr[-2000:]
+    errors = [line for line in run.stderr.splitlines() if line.startswith("firefleet.robotarium:")]
+    assert "stalled with every rps seed tried (460" in errors[-1], run.stderr[-2000:]
 
 
 def test_the_figure_draws_the_forest_on_rps_axes(tmp_path):
@@ -102,6 +138,8 @@ def test_the_figure_draws_the_forest_on_rps_axes(tmp_path):
     (["--forest", "ten"], "forest"),
     (["--policy", "madqn", "--model", "/nonexistent.ffm"], "nonexistent.ffm"),
     (["--arena", "/nonexistent.ini"], "nonexistent.ini"),
+    (["--init-steps", "0"], "--init-steps"),
+    (["--rps-seed", "-3"], "--rps-seed"),
 ])
 def test_bad_options_give_one_error_line(args, words):
     run = driver(*args, check=False)

@@ -29,8 +29,15 @@ experiment.json:
      "policy": "heuristic" | "madqn", "model": "model.ffm" | null, "seed": S,
      "starts": [[x, y], ...] (every agent's start cell, agent frame, as the C++ world drew it)}
 
-Options: --no-figure (no window), --fast (do not throttle to real time), --experiment FILE.
-The defaults (a figure, real time) are what the Robotarium runs.
+Options: --no-figure (no window), --fast (do not throttle to real time), --experiment FILE,
+--rps-seed N. The defaults (a figure, real time) are what the Robotarium runs.
+
+rps's simulator draws the robots' charger poses and its deadlock waypoints from Python's `random`
+and numpy's global generator, unseeded. The script seeds both (with the experiment's seed, or
+--rps-seed N) before it constructs the Robotarium, so a simulated run is reproducible. rps's
+initialisation can leave two robots creeping head-on against each other's barrier for ever (about
+one start in a few hundred); if a simulated run never gets past "Initializing", try another
+--rps-seed. (`python3 -m firefleet.robotarium` detects that stall and retries by itself.)
 """
 
 import argparse
@@ -38,6 +45,7 @@ import itertools
 import json
 import math
 import os
+import random
 import struct
 import sys
 import time
@@ -1497,8 +1505,9 @@ def log(*args):
     print(*args, file=sys.stderr, flush=True)
 
 
-def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
-    """Plays the experiment inside rps; returns the result dict (the JSON line).
+def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0, rps_seed=None):
+    """Plays the experiment inside rps; returns the result dict (the JSON line). `rps_seed`
+    (default: the experiment's seed) seeds the generators rps draws from.
 
     With show_figure and `snapshot`, the figure is saved to that file (PNG) after lattice step
     `snapshot_step` (or at the end, if the episode is shorter).
@@ -1525,7 +1534,11 @@ def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
     slots = [slot_of[k] for k in range(n)]
     staging = staging_points(arena, slots)
     initial = np.array([[p[0] for p in staging], [p[1] for p in staging], [math.pi / 2] * n])
-    log(f"firefleet: {n} robots, {exp['policy']}, seed {seed}: rps drives them to staging")
+    rps_seed = seed if rps_seed is None else rps_seed
+    random.seed(rps_seed)
+    np.random.seed(rps_seed % 2**32)
+    log(f"firefleet: {n} robots, {exp['policy']}, seed {seed}: rps drives them to staging "
+        f"(rps seed {rps_seed})")
     r = rps.robotarium.Robotarium(number_of_robots=n, show_figure=show_figure,
                                   initial_conditions=initial, sim_in_real_time=real_time)
     view = None
@@ -1617,6 +1630,7 @@ def run_robotarium(exp, show_figure, real_time, snapshot=None, snapshot_step=0):
         "arrival_timeouts": timeouts,
         "lattice_steps": steps,
         "infeasible_qp": sum(c.filter.infeasible for c in controllers),
+        "rps_seed": rps_seed,
     })
     return out
 
@@ -1632,12 +1646,16 @@ def main(argv=None):
     parser.add_argument("--snapshot", metavar="FILE",
                         help="save the figure (PNG) after lattice step --snapshot-step")
     parser.add_argument("--snapshot-step", type=int, default=0, metavar="K")
+    parser.add_argument("--rps-seed", type=int, metavar="N",
+                        help="seed of the generators rps draws its charger poses from "
+                             "(default: the experiment's seed)")
     args = parser.parse_args(argv)
     started = time.monotonic()
     try:
         exp = load_experiment(args.experiment)
         result = run_robotarium(exp, show_figure=not args.no_figure, real_time=not args.fast,
-                                snapshot=args.snapshot, snapshot_step=args.snapshot_step)
+                                snapshot=args.snapshot, snapshot_step=args.snapshot_step,
+                                rps_seed=args.rps_seed)
     except (ExperimentError, ValueError, OSError) as e:
         print(f"main.py: {e}", file=sys.stderr)
         return 1

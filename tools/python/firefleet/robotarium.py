@@ -19,6 +19,16 @@ JSON document has ``sim``'s fields (``forest_digest`` included) plus rps's error
 ``iterations`` and ``sim_time_s`` (iterations x its time step, what its report calls the
 simulation's duration), ``episode_time_s`` (the lattice steps), and firefleet's own counters over
 the same poses (``firefleet_validity``). rps's own ``debug()`` report goes to stderr.
+
+rps draws the robots' charger poses (Python's ``random``) and its deadlock waypoints
+(``numpy.random``) from unseeded generators, and its initialisation loop has no time limit: about
+one start in a few hundred leaves two robots creeping head-on against each other's barrier
+forever. The driver therefore seeds both generators (``--rps-seed``, by default the episode's
+seed), so a run is reproducible, and counts rps's steps while it initialises: after
+``--init-steps`` of them it says so on stderr and starts rps again with the next seed, up to
+``--init-attempts`` times. The JSON reports ``rps_seed`` (the seed of the attempt that played)
+and ``init_attempts``. The episode itself does not depend on where rps parked the robots: the
+digest equals ``sim``'s whichever attempt played it.
 """
 
 from __future__ import annotations
@@ -26,6 +36,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import random
 import sys
 import time
 
@@ -46,8 +57,62 @@ _RPS_CONSTANTS = {
 _TREE_COLOURS = {0: (0.18, 0.55, 0.20), 1: (0.95, 0.40, 0.05), 2: (0.25, 0.22, 0.20)}
 
 
+# rps's initialisation of 4 robots took at most 1,660 of its steps in 800 seeded starts (55 s at
+# its 0.033 s time step); the default limit is about 3.6 times that.
+INIT_STEPS = 6000
+INIT_ATTEMPTS = 3
+
+
 class DriverError(Exception):
     """One line for the user: a bad option, a missing rps, a floor that does not match."""
+
+
+class _InitStalled(Exception):
+    """rps's initialisation used up its step budget without reaching the staging poses."""
+
+
+def _watched_robotarium(robotarium, init_steps: int):
+    """rps's Robotarium, unmodified except that a step taken while it initialises past
+    `init_steps` raises _InitStalled (rps's own loop would run on for ever)."""
+
+    class Watched(robotarium.Robotarium):
+        def step(self):
+            super().step()
+            if getattr(self, "initializing", False) and self._iteration >= init_steps:
+                raise _InitStalled(self._poses.copy())
+
+    return Watched
+
+
+def start_robotarium(robotarium, n: int, staging, show_figure: bool, real_time: bool,
+                     rps_seed: int, init_steps: int = INIT_STEPS,
+                     attempts: int = INIT_ATTEMPTS, log=sys.stderr):
+    """Constructs rps's Robotarium (which drives the robots to `staging`), seeding rps's random
+    generators with `rps_seed`, then rps_seed + 1, ... for each further attempt. Returns
+    (robotarium, rps seed used, attempts made); raises DriverError when every attempt stalls."""
+    import numpy as np
+    cls = _watched_robotarium(robotarium, init_steps)
+    for attempt in range(1, attempts + 1):
+        seed = rps_seed + attempt - 1
+        random.seed(seed)
+        np.random.seed(seed % 2**32)
+        try:
+            with contextlib.redirect_stdout(log):  # rps prints its initialisation progress
+                r = cls(number_of_robots=n, show_figure=show_figure, initial_conditions=staging,
+                        sim_in_real_time=real_time)
+            return r, seed, attempt
+        except _InitStalled as stalled:
+            if show_figure:
+                import matplotlib.pyplot as plt
+                plt.close("all")
+            where = np.round(stalled.args[0][:2], 3).T.tolist()
+            print(f"firefleet.robotarium: rps's initialisation (rps seed {seed}) did not reach "
+                  f"the staging poses in {init_steps} steps; the robots are at {where}"
+                  + ("; trying the next rps seed" if attempt < attempts else ""),
+                  file=log, flush=True)
+    seeds = ", ".join(str(rps_seed + k) for k in range(attempts))
+    raise DriverError(f"rps's initialisation stalled with every rps seed tried ({seeds}; "
+                      f"{init_steps} steps each): try another --rps-seed")
 
 
 def _import_rps():
@@ -110,8 +175,11 @@ class ForestDrawing:
 
 
 def run(world_args: list[str], show_figure: bool = False, real_time: bool = False,
-        log=sys.stderr, save_figure: str | None = None) -> dict:
-    """Plays one episode inside rps and returns the result document."""
+        log=sys.stderr, save_figure: str | None = None, rps_seed: int | None = None,
+        init_steps: int = INIT_STEPS, init_attempts: int = INIT_ATTEMPTS) -> dict:
+    """Plays one episode inside rps and returns the result document. `rps_seed` (default: the
+    episode's seed) seeds rps's random generators; see the module's note on its
+    initialisation."""
     import numpy as np
     robotarium, abc = _import_rps()
     try:
@@ -123,10 +191,11 @@ def run(world_args: list[str], show_figure: bool = False, real_time: bool = Fals
     if not 1 <= n <= 50:
         raise DriverError(f"the Robotarium takes 1 to 50 robots, got --agents {n}")
     staging = fleet.staging_poses()
+    if rps_seed is None:
+        rps_seed = int(fleet.config()["seed"])
     start = time.monotonic()
-    with contextlib.redirect_stdout(log):  # rps prints its initialisation progress
-        r = robotarium.Robotarium(number_of_robots=n, show_figure=show_figure,
-                                  initial_conditions=staging, sim_in_real_time=real_time)
+    r, rps_seed, attempts = start_robotarium(robotarium, n, staging, show_figure, real_time,
+                                             rps_seed, init_steps, init_attempts, log)
     init_iterations = r._iteration
     drawing = ForestDrawing(fleet, r._axes_handle) if show_figure else None
     fleet.drive_to_starts()
@@ -157,6 +226,8 @@ def run(world_args: list[str], show_figure: bool = False, real_time: bool = Fals
         "exceeded_actuator_limits": int(errors.get("exceeded_actuator_limits", 0)),
         "iterations": int(r._iteration),
         "init_iterations": int(init_iterations),
+        "init_attempts": attempts,
+        "rps_seed": rps_seed,
         "sim_time_s": r._iteration * abc.TIME_STEP,
         "wall_s": time.monotonic() - start,
     })
@@ -181,6 +252,14 @@ def main(argv: list[str] | None = None) -> int:
                         help="with --show-figure: save the figure at the end of the episode")
     parser.add_argument("--real-time", action="store_true",
                         help="pace rps at its time step (sim_in_real_time); default: as fast as it goes")
+    parser.add_argument("--rps-seed", type=int, metavar="N",
+                        help="seed of rps's random generators (its charger poses and deadlock "
+                             "waypoints); default: the episode's --seed")
+    parser.add_argument("--init-steps", type=int, default=INIT_STEPS, metavar="N",
+                        help=f"rps steps its initialisation may take before the driver starts it "
+                             f"again with the next rps seed (default {INIT_STEPS})")
+    parser.add_argument("--init-attempts", type=int, default=INIT_ATTEMPTS, metavar="N",
+                        help=f"how many rps seeds to try (default {INIT_ATTEMPTS})")
     args, world = parser.parse_known_args(argv)
     world = [a for a in world]
     if "--help" in world or "-h" in world:
@@ -190,8 +269,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.save_figure and not args.show_figure:
             raise DriverError("--save-figure needs --show-figure")
+        if args.init_steps < 1 or args.init_attempts < 1:
+            raise DriverError("--init-steps and --init-attempts must be at least 1")
+        if args.rps_seed is not None and args.rps_seed < 0:
+            raise DriverError(f"--rps-seed must be at least 0, got {args.rps_seed}")
         doc = run(world, show_figure=args.show_figure, real_time=args.real_time, log=log,
-                  save_figure=args.save_figure)
+                  save_figure=args.save_figure, rps_seed=args.rps_seed,
+                  init_steps=args.init_steps, init_attempts=args.init_attempts)
     except DriverError as e:
         print(f"firefleet.robotarium: {e}", file=sys.stderr)
         return 2
