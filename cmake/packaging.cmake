@@ -79,6 +79,7 @@ install(FILES ${_ff_deploy}/profiles/firefleet_local.xml ${_ff_deploy}/profiles/
         DESTINATION ${_ff_share}/profiles COMPONENT common)
 install(FILES ${PROJECT_SOURCE_DIR}/models/madqn_default.ffm
               ${PROJECT_SOURCE_DIR}/models/madqn_robotarium.ffm
+              ${PROJECT_SOURCE_DIR}/models/madqn_wind.ffm
         DESTINATION ${_ff_share}/models COMPONENT common)
 install(FILES ${_ff_deploy}/arenas/robotarium.ini DESTINATION ${_ff_share}/arenas COMPONENT common)
 

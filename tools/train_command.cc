@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "runtime/core/check.h"
@@ -16,14 +17,20 @@
 namespace firefleet::tools {
 namespace {
 
-std::vector<int> ParseIntList(const std::string& text, const char* option) {
-  std::vector<int> out;
+// A comma-separated list of numbers (std::stoi or std::stod), one clear error per bad item.
+template <typename T>
+std::vector<T> ParseList(const std::string& text, const char* option) {
+  std::vector<T> out;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
     try {
       size_t used = 0;
-      out.push_back(std::stoi(item, &used));
+      if constexpr (std::is_same_v<T, int>) {
+        out.push_back(std::stoi(item, &used));
+      } else {
+        out.push_back(std::stod(item, &used));
+      }
       FIREFLEET_THROW_UNLESS(used == item.size(), "--", option, ": bad number '", item, "'");
     } catch (const std::logic_error&) {
       FIREFLEET_THROW("--", option, ": bad number '", item, "'");
@@ -32,6 +39,14 @@ std::vector<int> ParseIntList(const std::string& text, const char* option) {
   FIREFLEET_THROW_UNLESS(!out.empty(), "--", option, " needs a comma-separated list, got '", text,
                          "'");
   return out;
+}
+
+std::vector<int> ParseIntList(const std::string& text, const char* option) {
+  return ParseList<int>(text, option);
+}
+
+std::vector<double> ParseDoubleList(const std::string& text, const char* option) {
+  return ParseList<double>(text, option);
 }
 
 }  // namespace
@@ -59,7 +74,7 @@ int RunTrain(int argc, char** argv) {
       ("runs", po::value<int>(), "independent runs with seeds seed, seed+1, ...; best kept")
       ("seed", po::value<long long>(), "training seed")
       ("hidden", po::value<std::string>(), "hidden layer widths, e.g. 256,256")
-      ("features", po::value<std::string>(), "feature layout: paper | extended | extended-tank")
+      ("features", po::value<std::string>(), "feature layout: paper | extended | extended-tank | extended-wind")
       ("action-rule", po::value<std::string>(),
        "greedy move choice of the model (validation, run time): argmax | tank-economy | "
        "beacon-economy | fire-first")
@@ -72,6 +87,13 @@ int RunTrain(int argc, char** argv) {
        "tank capacities drawn per episode, 0 = unlimited, e.g. 0,0,10")
       ("limited-refill", po::value<std::string>(),
        "refill of limited-capacity training episodes: station | never | legacy")
+      ("wind-speeds", po::value<std::string>(),
+       "wind speeds in m/s drawn per training episode, e.g. 0,3,8 (default 0 = calm)")
+      ("random-wind-direction", po::value<bool>(),
+       "training episodes with wind blow in a direction uniform in [0, 360) (true | false; "
+       "default false = 0, towards +x)")
+      ("ignitions", po::value<std::string>(),
+       "numbers of F x F ignition blocks drawn per training episode, e.g. 1,3 (default 1)")
       ("forest", po::value<int>(), "forest side N of training and validation episodes")
       ("u-limit", po::value<int>(), "agent steps per model update (training and validation)")
       ("starts", po::value<std::string>(),
@@ -173,6 +195,13 @@ int RunTrain(int argc, char** argv) {
   if (vm.count("limited-refill")) {
     c.limited_refill = core::ParseRefillMode(vm["limited-refill"].as<std::string>());
   }
+  if (vm.count("wind-speeds")) {
+    c.wind_speeds = ParseDoubleList(vm["wind-speeds"].as<std::string>(), "wind-speeds");
+  }
+  if (vm.count("random-wind-direction")) {
+    c.random_wind_direction = vm["random-wind-direction"].as<bool>();
+  }
+  if (vm.count("ignitions")) c.ignitions = ParseIntList(vm["ignitions"].as<std::string>(), "ignitions");
   if (vm.count("t-limit")) c.t_limit = vm["t-limit"].as<int>();
   if (vm.count("lr")) c.learning_rate = vm["lr"].as<float>();
   if (vm.count("gamma")) c.gamma = vm["gamma"].as<float>();

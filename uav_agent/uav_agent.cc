@@ -848,6 +848,8 @@ struct UavAgent::Impl {
     for (const auto& [e, q] : alerts) {
       if (e == episode) obs.q_fire = q;
     }
+    // The wind this agent was told with its world options (--wind-speed, --wind-direction).
+    obs.wind = core::WindVector(options.world.forest.wind_speed, options.world.forest.wind_direction);
     own_beacon.sample = dds::ToBeacon(options.id, episode, tau, obs.p);
     own_beacon.have = true;
     SendBeaconIfDue(true);

@@ -1,5 +1,8 @@
 #include "runtime/core/observation.h"
 
+#include <cmath>
+#include <numbers>
+
 #include "runtime/core/check.h"
 
 namespace firefleet::core {
@@ -7,6 +10,12 @@ namespace firefleet::core {
 Vec2d RotationVector(Vec2i p, Vec2d q_fire) {
   const Vec2d u = Unit(p.x - q_fire.x, p.y - q_fire.y);
   return {u.y, -u.x};
+}
+
+Vec2d WindVector(double speed, double direction_deg) {
+  if (speed == 0.0) return {0.0, 0.0};
+  const double theta = direction_deg * (std::numbers::pi / 180.0);
+  return {speed * std::cos(theta), speed * std::sin(theta)};
 }
 
 bool MustYield(const Observation& obs) { return obs.nearest && obs.id > obs.nearest->id; }

@@ -41,7 +41,15 @@ struct Observation {
   // geometry.h's order) lies in the allowed frame the brain was built with (--bounds); all nine
   // bits when the world is unbounded. Read by the MADQN policy (disallowed moves get Q = -inf).
   std::uint16_t allowed = kAllMovesMask;
+  // The wind the agent was told with its world options (--wind-speed, --wind-direction; the same
+  // for every agent and every step): (V cos theta, V sin theta) in m/s, agent frame (0 = +x,
+  // 90 = +y). Filled by whoever builds the observation from its own WorldConfig (the in-process
+  // Simulation, the uav_agent process); zero without wind. Read only by the extended-wind layout.
+  Vec2d wind{0.0, 0.0};
 };
+
+// The wind vector of Observation::wind for a speed in m/s and a direction in degrees.
+Vec2d WindVector(double speed, double direction_deg);
 
 // Feature vector length for an h x w camera: h*w image codes, v (2), e (1), w (2).
 constexpr int FeatureSize(int h, int w) { return h * w + 5; }

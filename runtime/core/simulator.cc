@@ -44,12 +44,16 @@ const std::vector<Observation>& Simulation::Sense(bool interval_memory) {
   const bool memory_step = interval_memory && world_.tau() % world_.config().u_limit != 0;
   const bool use_grid = memory_step && n > 32;
   if (use_grid) memory_grid_.Build(beacons_, reach + 1);
+  // The wind every agent was told with the world's options (Observation::wind).
+  const ForestParams& fp = world_.config().forest;
+  const Vec2d wind = WindVector(fp.wind_speed, fp.wind_direction);
   for (int k = 0; k < n; ++k) {
     Observation& o = obs_[k];
     o.id = k;
     o.p = world_.pose(k);
     world_.CameraInto(k, o.image);
     o.q_fire = world_.q_fire();
+    o.wind = wind;
     o.nearest = nearest_[k];
     o.tau = world_.tau();
     o.treated = 0;

@@ -79,6 +79,7 @@ set(dds_multiprocess_tests
   LaunchWhoseAgentsAllFailAtStartEndsQuotingTheFirstError
   MadqnLaunchWithAnotherULimitMatchesSim
   WindTerrainAndIgnitionsLaunchMatchesSim
+  WindModelLaunchMatchesSim
   RogueCommandsChangeNothing
   HostileFloodOnEveryTopicChangesNothing
   HostileFloodWithDirectRadioChangesNothing

@@ -317,6 +317,19 @@ TEST(DdsRuntime, WindTerrainAndIgnitionsLaunchMatchesSim) {
   EXPECT_NE(sim.at("forest_digest"), calm.at("forest_digest"));
 }
 
+// The wind-aware model onboard: every uav_agent fills its observations' wind from its own
+// --wind-speed / --wind-direction (what the extended-wind features read), so the launched fleet
+// plays `firefleet sim`'s episode; calm, the same model plays another one.
+TEST(DdsRuntime, WindModelLaunchMatchesSim) {
+  const std::string model = std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_wind.ffm";
+  std::vector<std::string> world = {"--agents", "6", "--policy", "madqn", "--model", model,
+                                    "--seed", "5"};
+  const nlohmann::json calm = ExpectLaunchEqualsSim("launch-wind-model-calm", 197, world).first;
+  world.insert(world.end(), {"--wind-speed", "8", "--wind-direction", "45"});
+  const nlohmann::json sim = ExpectLaunchEqualsSim("launch-wind-model", 197, world).first;
+  EXPECT_NE(sim.at("forest_digest"), calm.at("forest_digest"));
+}
+
 TEST(DdsRuntime, LaunchedLimitedCapacityEpisodeMatchesInProcessDigest) {
   // capacity 1: every drop empties the tank, so agents keep asking the station for refills.
   RunLaunchAndCompare({4, 1, 3}, 202, "launch-limited");

@@ -83,6 +83,24 @@ def test_shipped_madqn_rollout_digest_equals_firefleet_sim(seed):
     assert info["forest_digest"] == cli("sim", "--policy", "madqn", "--seed", seed)["forest_digest"]
 
 
+WIND_MODEL = os.path.join(os.path.dirname(ROBOTARIUM_MODEL), "madqn_wind.ffm")
+
+
+@pytest.mark.parametrize("options, seed", [({"wind_speed": 8.0, "wind_direction": 45.0}, 5),
+                                           ({"wind_speed": 3.0, "ignitions": 3, "agents": 50}, 6)])
+def test_wind_model_rollout_digest_equals_firefleet_sim(options, seed):
+    # The wind-aware model reads the wind of the world's options in Python as in `firefleet sim`.
+    policy = firefleet.Madqn(WIND_MODEL)
+    assert policy.layout == "extended-wind"
+    info, _ = rollout(firefleet.ParallelEnv(interval_memory=True, **options), seed, policy)
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = cli(*cli_args(options, seed, tmp), "--policy", "madqn", "--model", WIND_MODEL)
+        calm = cli(*cli_args({k: v for k, v in options.items() if not k.startswith("wind")},
+                             seed, tmp), "--policy", "madqn", "--model", WIND_MODEL)
+    assert info["forest_digest"] == sim["forest_digest"]
+    assert calm["forest_digest"] != sim["forest_digest"]
+
+
 def test_madqn_with_a_memory_rule_needs_interval_memory():
     env = firefleet.ParallelEnv(agents=2)
     policy = firefleet.Madqn()

@@ -149,6 +149,14 @@ void TrainConfig::Validate() const {
                          ignition_penalty);
   FIREFLEET_THROW_UNLESS(!capacities.empty(), "training needs at least one capacity (0 = unlimited)");
   for (const int d : capacities) FIREFLEET_THROW_UNLESS(d >= 0, "capacity must be >= 0, got ", d);
+  FIREFLEET_THROW_UNLESS(!wind_speeds.empty(), "training needs at least one wind speed (0 = none)");
+  for (const double v : wind_speeds) {
+    FIREFLEET_THROW_UNLESS(std::isfinite(v) && v >= 0.0, "wind speed must be >= 0 m/s, got ", v);
+  }
+  FIREFLEET_THROW_UNLESS(!ignitions.empty(), "training needs at least one ignition count");
+  for (const int k : ignitions) {
+    FIREFLEET_THROW_UNLESS(k >= 1, "ignition count must be >= 1, got ", k);
+  }
   FIREFLEET_THROW_UNLESS(validation_episodes >= 1, "validation episodes must be >= 1, got ",
                          validation_episodes);
   FIREFLEET_THROW_UNLESS(threads >= 0, "--threads must be >= 0 (0 = one per core), got ", threads);
@@ -181,7 +189,12 @@ std::string Describe(const TrainConfig& c) {
     << "team_sizes = " << Join(c.team_sizes) << "\n"
     << "fire_sizes = " << Join(c.fire_sizes) << "\n"
     << "capacities = " << Join(c.capacities) << "\n"
-    << "limited_refill = " << core::RefillModeName(c.limited_refill) << "\n"
+    << "limited_refill = " << core::RefillModeName(c.limited_refill) << "\n";
+  // Printed only when set, so the notes of models trained before these options are unchanged.
+  if (c.wind_speeds != std::vector<double>{0.0}) o << "wind_speeds = " << Join(c.wind_speeds) << "\n";
+  if (c.random_wind_direction) o << "random_wind_direction = true\n";
+  if (c.ignitions != std::vector<int>{1}) o << "ignitions = " << Join(c.ignitions) << "\n";
+  o
     << "features = " << FeatureLayoutName(c.layout) << "\n"
     << "hidden = " << Join(c.hidden) << "\n"
     << "action_rule = " << ActionRuleName(c.action_rule) << "\n"
@@ -396,7 +409,8 @@ class Run {
     std::int64_t loss_count = 0;
   };
 
-  // The episode's world: team size, fire size and (when a list is given) capacity drawn.
+  // The episode's world: team size, fire size and (when their lists are given) capacity, wind and
+  // ignitions drawn.
   core::WorldConfig DrawEpisodeWorld() {
     core::WorldConfig wc;
     wc.forest.height = wc.forest.width = config_.forest;
@@ -407,6 +421,16 @@ class Run {
       // random streams unchanged.
       wc.capacity = config_.capacities[rng_.UniformInt(config_.capacities.size())];
       wc.refill = config_.limited_refill;
+    }
+    // Issue 25's worlds, each drawn only when its list is set (the same rule as capacities).
+    if (config_.wind_speeds != std::vector<double>{0.0}) {
+      wc.forest.wind_speed = config_.wind_speeds[rng_.UniformInt(config_.wind_speeds.size())];
+    }
+    if (config_.random_wind_direction && wc.forest.wind_speed > 0.0) {
+      wc.forest.wind_direction = 360.0 * rng_.UniformDouble();
+    }
+    if (config_.ignitions != std::vector<int>{1}) {
+      wc.ignitions = config_.ignitions[rng_.UniformInt(config_.ignitions.size())];
     }
     wc.t_limit = config_.t_limit;
     wc.u_limit = config_.u_limit;

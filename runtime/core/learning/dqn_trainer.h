@@ -45,6 +45,12 @@ struct TrainConfig {
   std::vector<int> fire_sizes = {4};     // ... and its F x F initial fire from these
   std::vector<int> capacities = {0};     // ... and its tank capacity d (0 = unlimited)
   core::RefillMode limited_refill = core::RefillMode::kLegacy;  // refill of limited episodes
+  // Domain randomisation over issue 25's worlds; each list is drawn from (uniformly, per episode)
+  // only when it is not its default, so configurations without them replay their random streams
+  // (and write their models) byte for byte as before.
+  std::vector<double> wind_speeds = {0.0};  // ... and its wind speed V in m/s
+  bool random_wind_direction = false;       // ... and (when V > 0) a direction uniform in [0, 360)
+  std::vector<int> ignitions = {1};         // ... and its number of F x F ignition blocks
 
   // ---- network ----
   FeatureLayout layout = FeatureLayout::kPaper;

@@ -11,7 +11,8 @@ namespace firefleet::learning {
 namespace {
 constexpr core::EnumName<FeatureLayout> kLayouts[] = {{FeatureLayout::kPaper, "paper"},
                                                       {FeatureLayout::kExtended, "extended"},
-                                                      {FeatureLayout::kExtendedTank, "extended-tank"}};
+                                                      {FeatureLayout::kExtendedTank, "extended-tank"},
+                                                      {FeatureLayout::kExtendedWind, "extended-wind"}};
 }  // namespace
 
 const char* FeatureLayoutName(FeatureLayout layout) {
@@ -25,7 +26,8 @@ FeatureLayout ParseFeatureLayout(const std::string& name) {
 bool IsKnownFeatureLayout(std::uint32_t id) {
   return id == static_cast<std::uint32_t>(FeatureLayout::kPaper) ||
          id == static_cast<std::uint32_t>(FeatureLayout::kExtended) ||
-         id == static_cast<std::uint32_t>(FeatureLayout::kExtendedTank);
+         id == static_cast<std::uint32_t>(FeatureLayout::kExtendedTank) ||
+         id == static_cast<std::uint32_t>(FeatureLayout::kExtendedWind);
 }
 
 int FeatureSize(FeatureLayout layout, int camera_h, int camera_w) {
@@ -33,6 +35,7 @@ int FeatureSize(FeatureLayout layout, int camera_h, int camera_w) {
     case FeatureLayout::kPaper: return core::FeatureSize(camera_h, camera_w);
     case FeatureLayout::kExtended: return 2 * camera_h * camera_w + 17;
     case FeatureLayout::kExtendedTank: return 2 * camera_h * camera_w + 19;
+    case FeatureLayout::kExtendedWind: return 2 * camera_h * camera_w + 19;
   }
   return 0;
 }
@@ -76,6 +79,10 @@ void WriteFeatures(FeatureLayout layout, const core::Observation& obs, std::span
     const bool limited = obs.capacity > 0 && obs.tank >= 0;
     out[k++] = limited ? 1.0f : 0.0f;
     out[k++] = limited ? static_cast<float>(obs.tank) / static_cast<float>(obs.capacity) : 1.0f;
+  }
+  if (layout == FeatureLayout::kExtendedWind) {
+    out[k++] = static_cast<float>(obs.wind.x / 10.0);
+    out[k++] = static_cast<float>(obs.wind.y / 10.0);
   }
 }
 

@@ -1,8 +1,9 @@
 // Feature layouts: how an agent's own Observation becomes the Q-network's input vector.
 //
 // Every layout is computed from the agent's own observation only (its camera image, the fire
-// alert q_fire, its position and its nearest neighbour's beacon), so a policy over any layout
-// stays decentralised. The layout id is stored in model files (docs/model_format.md).
+// alert q_fire, its position, its nearest neighbour's beacon, its own tank and the wind of its
+// world options), so a policy over any layout stays decentralised. The layout id is stored in
+// model files (docs/model_format.md).
 #pragma once
 
 #include <cstdint>
@@ -29,11 +30,16 @@ enum class FeatureLayout : std::uint32_t {
   //   limited (1)                      1 while the tank is finite, 0 when unlimited
   //   level (1)                        tank / capacity while finite, else 1
   kExtendedTank = 3,
+  // kExtended plus the wind the agent was told (Observation::wind, from its world options),
+  // h*w*2 + 19 floats (37 for 3 x 3):
+  //   [kExtended (h*w*2 + 17)]
+  //   wind (2)                         (V / 10) cos theta, (V / 10) sin theta (agent frame)
+  kExtendedWind = 4,
 };
 
-// "paper", "extended" or "extended-tank".
+// "paper", "extended", "extended-tank" or "extended-wind".
 const char* FeatureLayoutName(FeatureLayout layout);
-// Parses "paper", "extended" or "extended-tank"; throws firefleet::Error otherwise.
+// Parses "paper", "extended", "extended-tank" or "extended-wind"; throws firefleet::Error otherwise.
 FeatureLayout ParseFeatureLayout(const std::string& name);
 // True for the ids above (for model files).
 bool IsKnownFeatureLayout(std::uint32_t id);

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "runtime/core/check.h"
 #include "runtime/core/learning/float_env.h"
@@ -44,7 +46,8 @@ std::vector<core::Observation> SomeObservations() {
 
 TEST(MadqnPolicy, BatchedActEqualsOneAtATime) {
   for (const FeatureLayout layout :
-       {FeatureLayout::kPaper, FeatureLayout::kExtended, FeatureLayout::kExtendedTank}) {
+       {FeatureLayout::kPaper, FeatureLayout::kExtended, FeatureLayout::kExtendedTank,
+        FeatureLayout::kExtendedWind}) {
     MadqnPolicy policy(RandomModel(layout, 4));
     const std::vector<core::Observation> obs = SomeObservations();
     std::vector<core::Move> batched(obs.size());
@@ -141,7 +144,60 @@ TEST(ExtendedTankFeatures, AreTheExtendedOnesPlusTheOwnTank) {
   EXPECT_EQ(ParseFeatureLayout("extended-tank"), FeatureLayout::kExtendedTank);
   EXPECT_STREQ(FeatureLayoutName(FeatureLayout::kExtendedTank), "extended-tank");
   EXPECT_TRUE(IsKnownFeatureLayout(3));
-  EXPECT_FALSE(IsKnownFeatureLayout(4));
+  EXPECT_FALSE(IsKnownFeatureLayout(5));
+}
+
+TEST(ExtendedWindFeatures, AreTheExtendedOnesPlusTheWindTheAgentWasTold) {
+  EXPECT_EQ(FeatureSize(FeatureLayout::kExtendedWind, 3, 3), 37);
+  // The same mid-episode step with and without wind in the world's options: every observation
+  // carries the wind vector (V cos theta, V sin theta), and the other layouts never read it.
+  const std::vector<core::Observation> calm = SomeObservations();
+  core::WorldConfig wc;
+  wc.agents = 3;
+  wc.forest.wind_speed = 8.0;
+  wc.forest.wind_direction = 90.0;  // towards +y
+  core::Simulation sim(wc, 9);
+  for (const core::Observation& o : sim.Sense()) {
+    EXPECT_NEAR(o.wind.x, 0.0, 1e-12);
+    EXPECT_DOUBLE_EQ(o.wind.y, 8.0);
+  }
+  std::vector<float> ext(35);
+  std::vector<float> wind(37);
+  std::vector<float> paper(14);
+  std::vector<float> tank(37);
+  for (core::Observation o : calm) {
+    EXPECT_EQ(o.wind.x, 0.0);
+    EXPECT_EQ(o.wind.y, 0.0);
+    WriteFeatures(FeatureLayout::kExtended, o, ext);
+    WriteFeatures(FeatureLayout::kExtendedWind, o, wind);
+    EXPECT_TRUE(std::equal(ext.begin(), ext.end(), wind.begin()));
+    EXPECT_EQ(wind[35], 0.0f);
+    EXPECT_EQ(wind[36], 0.0f);
+    std::vector<float> paper_calm(14);
+    std::vector<float> tank_calm(37);
+    WriteFeatures(FeatureLayout::kPaper, o, paper_calm);
+    WriteFeatures(FeatureLayout::kExtendedTank, o, tank_calm);
+    // 3 m/s blowing to 30 degrees (agent frame).
+    o.wind = core::WindVector(3.0, 30.0);
+    WriteFeatures(FeatureLayout::kExtendedWind, o, wind);
+    EXPECT_TRUE(std::equal(ext.begin(), ext.end(), wind.begin()));
+    EXPECT_FLOAT_EQ(wind[35], static_cast<float>(0.3 * std::cos(std::numbers::pi / 6.0)));
+    EXPECT_FLOAT_EQ(wind[36], 0.15f);
+    // Bit for bit the same features in every older layout.
+    std::vector<float> ext_wind(35);
+    WriteFeatures(FeatureLayout::kExtended, o, ext_wind);
+    WriteFeatures(FeatureLayout::kPaper, o, paper);
+    WriteFeatures(FeatureLayout::kExtendedTank, o, tank);
+    EXPECT_EQ(ext_wind, ext);
+    EXPECT_EQ(paper, paper_calm);
+    EXPECT_EQ(tank, tank_calm);
+  }
+  EXPECT_EQ(core::WindVector(0.0, 123.0).x, 0.0);
+  EXPECT_EQ(core::WindVector(0.0, 123.0).y, 0.0);
+  EXPECT_DOUBLE_EQ(core::WindVector(5.0, 0.0).x, 5.0);
+  EXPECT_EQ(ParseFeatureLayout("extended-wind"), FeatureLayout::kExtendedWind);
+  EXPECT_STREQ(FeatureLayoutName(FeatureLayout::kExtendedWind), "extended-wind");
+  EXPECT_TRUE(IsKnownFeatureLayout(4));
 }
 
 // A capacity-10, legacy-refill world of `agents` agents (Table II, experiment 2).
@@ -439,6 +495,47 @@ TEST(MadqnPolicy, ShippedNetworkWinsMoreWithTheBeaconMemoryThanWithTheNearestBea
   const core::EvalSummary nearest_only = core::Evaluate(wc, factory(tank), 710'000'000, 120, 2);
   EXPECT_GT(with_memory.win, nearest_only.win + 0.05)
       << "beacon-economy " << with_memory.win << " tank-economy " << nearest_only.win;
+}
+
+std::string WindModelPath() { return std::string(FIREFLEET_SOURCE_ROOT) + "/models/madqn_wind.ffm"; }
+
+TEST(MadqnPolicy, ShippedWindModelRecordsItsTrainingAndReadsTheWind) {
+  const auto model = std::make_shared<const QModel>(LoadModel(WindModelPath()));
+  EXPECT_EQ(model->layout, FeatureLayout::kExtendedWind);
+  EXPECT_EQ(model->net.input_size(), 37);
+  EXPECT_EQ(model->action_rule, ActionRule::kFireFirst);
+  for (const char* line : {"\nalgo = madqn-plus\n", "\nwind_speeds = 0,3,8\n",
+                           "\naction_rule = fire-first\n",
+                           "\nrandom_wind_direction = true\n", "\nignitions = 1,3\n",
+                           "\nfeatures = extended-wind\n", "\nselected = run "}) {
+    EXPECT_NE(model->notes.find(line), std::string::npos) << line << " not in the notes:\n"
+                                                          << model->notes;
+  }
+  // The same observations with and without the wind they were told: other Q-values.
+  MadqnPolicy policy(model);
+  std::vector<core::Observation> obs = SomeObservations();
+  std::vector<core::Move> moves(obs.size());
+  policy.Act(obs, moves);
+  const MatrixXf calm = policy.last_q_values();
+  for (core::Observation& o : obs) o.wind = core::WindVector(8.0, 0.0);
+  policy.Act(obs, moves);
+  EXPECT_GT((policy.last_q_values() - calm).cwiseAbs().maxCoeff(), 1e-3f);
+}
+
+TEST(MadqnPolicy, ShippedWindModelBeatsTheHeuristicInThePapersTenAgentCell) {
+  // Statistical: 10 agents, 4 x 4 fire, calm, 200 episodes on seeds far from the evaluation
+  // seeds. Over 1,000 episodes (seeds 0..999, docs/results.md) the wind model wins 81.9 % there
+  // and the heuristic 34.2 %; with 200 episodes the standard error of the difference is about
+  // 4.4 points, so a margin of 25 points fails only if the model, its rule or its features are
+  // broken.
+  core::WorldConfig wc;
+  wc.agents = 10;
+  const auto model = std::make_shared<const QModel>(LoadModel(WindModelPath()));
+  const core::PolicyFactory madqn = [model] { return std::make_unique<MadqnPolicy>(model); };
+  const core::EvalSummary m = core::Evaluate(wc, madqn, 730'000'000, 200, 2);
+  const core::EvalSummary h =
+      core::Evaluate(wc, core::MakePolicyFactory("heuristic", ""), 730'000'000, 200, 2);
+  EXPECT_GT(m.win, h.win + 0.25) << "wind model " << m.win << " heuristic " << h.win;
 }
 
 using core::testing::HardwareWorld;

@@ -191,6 +191,47 @@ TEST(Train, DefaultCapacityListKeepsTheRandomStream) {
   EXPECT_FALSE(SameParams(Train(a), Train(b)));
 }
 
+TEST(Train, DefaultWindAndIgnitionListsKeepTheRandomStream) {
+  // wind_speeds = {0} and ignitions = {1} draw nothing, and a random direction is drawn only for
+  // an episode with wind, so configurations without the lists train byte for byte as before.
+  TrainConfig a = Tiny();
+  TrainConfig b = a;
+  b.wind_speeds = {0.0};
+  b.ignitions = {1};
+  b.random_wind_direction = true;
+  const TrainResult ra = Train(a);
+  const TrainResult rb = Train(b);
+  EXPECT_TRUE(SameParams(ra, rb));
+  EXPECT_EQ(ra.model.notes.find("wind"), std::string::npos);
+  EXPECT_EQ(ra.model.notes.find("ignitions"), std::string::npos);
+  EXPECT_NE(rb.model.notes.find("random_wind_direction = true"), std::string::npos);
+}
+
+TEST(Train, WindAndIgnitionListsReachTrainingEpisodes) {
+  // The extended-wind layout with wind speeds, random directions and several ignitions trains,
+  // records the lists in the notes and changes the network.
+  TrainConfig c = Tiny();
+  c.layout = FeatureLayout::kExtendedWind;
+  const TrainResult calm = Train(c);
+  EXPECT_EQ(calm.model.layout, FeatureLayout::kExtendedWind);
+  EXPECT_EQ(calm.model.net.input_size(), 37);
+  c.wind_speeds = {0.0, 3.0, 8.0};
+  c.random_wind_direction = true;
+  c.ignitions = {1, 3};
+  const TrainResult r = Train(c);
+  EXPECT_NE(r.model.notes.find("\nwind_speeds = 0,3,8\nrandom_wind_direction = true\n"
+                               "ignitions = 1,3\n"),
+            std::string::npos)
+      << r.model.notes;
+  EXPECT_FALSE(SameParams(calm, r));
+  EXPECT_TRUE(SameParams(r, Train(c)));  // still replays exactly
+  c.wind_speeds = {-1.0};
+  EXPECT_THROW(c.Validate(), Error);
+  c.wind_speeds = {3.0};
+  c.ignitions = {0};
+  EXPECT_THROW(c.Validate(), Error);
+}
+
 TEST(TrainConfig, BadValuesAreNamed) {
   TrainConfig c = Tiny();
   c.n_step = 0;

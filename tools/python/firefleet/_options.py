@@ -20,7 +20,7 @@ WORLD_OPTIONS = tuple(_core.world_options())
 _ENV_ONLY = {
     "t_max": 100000,  # hard cap on model updates (truncates), as the core's
     "camera": (3, 3),  # camera image h x w (odd)
-    "features": "paper",  # observation layout: paper | extended | extended-tank
+    "features": "paper",  # observation layout: paper | extended | extended-tank | extended-wind
     "approach": "rule",  # agents with c = false: rule (SPEC's approach rule) | actions (yours)
     "interval_memory": False,  # keep the beacon memory the shipped MADQN's action rule reads
 }
@@ -39,7 +39,7 @@ _TYPES = {row["name"]: row["type"] for row in WORLD_OPTIONS}
 
 _CHOICES = {
     **{row["name"]: tuple(row["choices"]) for row in WORLD_OPTIONS if row["choices"]},
-    "features": ("paper", "extended", "extended-tank"),
+    "features": ("paper", "extended", "extended-tank", "extended-wind"),
     "approach": ("rule", "actions"),
 }
 

@@ -144,4 +144,6 @@ def observation_bounds(layout):
     """(low, high) of every feature of `layout` (features.h)."""
     if layout == "paper":
         return -1.0, 2.0  # image codes 0..2, unit vectors, e in {0, 1}
+    if layout == "extended-wind":
+        return -np.inf, np.inf  # the wind vector (V / 10) (cos, sin) grows with any speed V
     return -1.0, np.inf  # one-hots, unit vectors, clipped d_j; r = |p - q_fire| / 25 >= 0

@@ -6,6 +6,7 @@ from the paper's 4 x 4 cell, 50 x 50 forest) and prints a markdown table of win 
 percentages, with the 95 % half-width of the win rate. The JSON of every run goes to --json.
 
     python3 tools/python/scripts/new_worlds.py --episodes 1000 --json out/new_worlds.json
+    python3 tools/python/scripts/new_worlds.py --policies madqn --model models/madqn_wind.ffm
 
 Only the standard library; the firefleet binary is build/bin/firefleet unless --firefleet.
 """
@@ -44,6 +45,7 @@ def main():
     p.add_argument("--agents", default="10,50,100")
     p.add_argument("--policies", default="heuristic,madqn,central")
     p.add_argument("--threads", type=int, default=0)
+    p.add_argument("--model", help="model file of the madqn policy (default: the shipped default)")
     p.add_argument("--firefleet", default=os.path.join(ROOT, "build", "bin", "firefleet"))
     p.add_argument("--json", help="write every run's summary to FILE")
     a = p.parse_args()
@@ -58,9 +60,10 @@ def main():
         for c in sizes:
             cells = []
             for q in policies:
+                model = ["--model", a.model] if q == "madqn" and a.model else []
                 r = run_eval(a.firefleet, ["--episodes", str(a.episodes), "--seed", str(a.seed),
                                            "--agents", str(c), "--policy", q,
-                                           "--threads", str(a.threads), *extra])
+                                           "--threads", str(a.threads), *model, *extra])
                 half = 196 * math.sqrt(r["win"] * (1 - r["win"]) / r["episodes"])
                 cells.append(f"{100 * r['win']:.1f} ± {half:.1f} / {100 * r['limited']:.1f} / "
                              f"{100 * r['loss']:.1f}")
