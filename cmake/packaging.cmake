@@ -82,6 +82,9 @@ install(FILES ${PROJECT_SOURCE_DIR}/models/madqn_default.ffm
               ${PROJECT_SOURCE_DIR}/models/madqn_wind.ffm
         DESTINATION ${_ff_share}/models COMPONENT common)
 install(FILES ${_ff_deploy}/arenas/robotarium.ini DESTINATION ${_ff_share}/arenas COMPONENT common)
+# The example terrains of --terrain (written by deploy/terrains/make_terrains.py).
+install(FILES ${_ff_deploy}/terrains/ridge.pgm ${_ff_deploy}/terrains/hill_valley.csv
+        DESTINATION ${_ff_share}/terrains COMPONENT common)
 
 # ---- the node packages: binary, systemd unit, settings ------------------------------------------
 # firefleet_node(TARGET COMPONENT UNIT ENV_FILE "man description")

@@ -433,11 +433,16 @@ TEST(DdsRuntime, LaunchSurvivesRandomKillsAndReportsThem) {
     std::vector<std::string> victims = {"--id " + std::to_string(rng() % 4), "base_station",
                                         "--id " + std::to_string(rng() % 4)};
     if (run == 1) victims.push_back("bin/fire_server");
-    std::int64_t tau = 5;
+    // Each kill waits 5-14 steps past the step the test last saw, not past a fixed step: the
+    // observer may discover the launch late, and fixed thresholds then all pass at once.
+    std::int64_t tau = observer.WaitForTau(0, 90000);
+    ASSERT_GE(tau, 0) << launch.log();
     int killed = 0;
     for (const std::string& victim : victims) {
       tau += 5 + static_cast<std::int64_t>(rng() % 10);
-      ASSERT_GE(observer.WaitForTau(tau, 90000), tau) << launch.log();
+      const std::int64_t seen = observer.WaitForTau(tau, 90000);
+      ASSERT_GE(seen, tau) << launch.log();
+      tau = seen;
       const pid_t pid = ChildWith(launch.pid(), victim);
       ASSERT_GT(pid, 0) << "no child with " << victim;
       ASSERT_EQ(kill(pid, SIGKILL), 0);

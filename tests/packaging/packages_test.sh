@@ -56,6 +56,9 @@ has firefleet-common etc/firefleet/firefleet_local.xml
 has firefleet-common usr/share/firefleet/profiles/firefleet_local.xml
 has firefleet-common usr/share/firefleet/profiles/firefleet_multihost.xml
 has firefleet-common usr/share/firefleet/models/madqn_default.ffm
+has firefleet-common usr/share/firefleet/models/madqn_wind.ffm
+has firefleet-common usr/share/firefleet/terrains/ridge.pgm
+has firefleet-common usr/share/firefleet/terrains/hill_valley.csv
 has firefleet-tools usr/share/bash-completion/completions/firefleet
 declare -A bin=([firefleet-uav-agent]=uav_agent [firefleet-fire-server]=fire_server
                 [firefleet-base-station]=base_station [firefleet-tools]=firefleet)
