@@ -27,12 +27,13 @@ world=(--forest 20 --fires 2 --agents 4 --seed 5)
 P="--profile-name firefleet_shm"
 
 # 1. One launch, two recorders: MCAP (the default) and SQLite.
-"$F" record $P --domain "$D" --out run.mcap --until-result --duration 60 > rec_mcap.log 2>&1 &
+"$F" record $P --domain "$D" --out run.mcap --until-result --duration 180 > rec_mcap.log 2>&1 &
 RM=$!
-"$F" record $P --domain "$D" --format sqlite --out run.sqlite --until-result --duration 60 > rec_sqlite.log 2>&1 &
+"$F" record $P --domain "$D" --format sqlite --out run.sqlite --until-result --duration 180 > rec_sqlite.log 2>&1 &
 RS=$!
 sleep 1
-"$F" launch $P --domain "$D" "${world[@]}" --json launch.json > launch.log 2>&1 || fail "launch"
+# --wait-for-viewers 2: the first step waits for both recorders (see viewer_test.sh).
+"$F" launch $P --domain "$D" "${world[@]}" --wait-for-viewers 2 --json launch.json > launch.log 2>&1 || fail "launch"
 wait $RM || fail "mcap recorder"
 wait $RS || fail "sqlite recorder"
 grep -q '^format: mcap' rec_mcap.log || fail "the default format is not mcap"

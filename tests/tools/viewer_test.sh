@@ -24,11 +24,14 @@ world=(--forest 20 --fires 2 --agents 4 --seed 5)
 
 # 1. A recording.
 "$F" sim "${world[@]}" --json sim.json > sim.log 2>&1 || fail "sim"
-"$F" record $P --domain "$D" --out run.mcap --until-result --duration 60 > rec.log 2>&1 &
+"$F" record $P --domain "$D" --out run.mcap --until-result --duration 180 > rec.log 2>&1 &
 R=$!
 KILL_ON_EXIT="$R"
 sleep 1
-"$F" launch $P --domain "$D" "${world[@]}" --json launch.json > launch.log 2>&1 || fail "launch"
+# --wait-for-viewers 1: fire_server holds the first step until the recorder has matched. Without
+# it the recorder missed fire_server altogether in about one fresh namespace in ten, even over
+# shared memory, and this 4 s episode ended before discovery (docs/recordings.md).
+"$F" launch $P --domain "$D" "${world[@]}" --wait-for-viewers 1 --json launch.json > launch.log 2>&1 || fail "launch"
 wait $R || fail "recorder"
 KILL_ON_EXIT=""
 node "$check" --mcap run.mcap --at-end --topics 15 --out "$OUT/recording.png" > recording.json 2> viewer.log ||
