@@ -30,6 +30,15 @@ double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The QoS of a writer whose step samples AwaitViewerAcks waits for (the forest frame and the
+// cameras): with --wait-for-viewers in lock-step, a 5 ms heartbeat, so that the viewers'
+// acknowledgements come within milliseconds rather than at the next 100 ms heartbeat (a 546-step
+// launch took 57 s instead of 4.4 s).
+dds::TopicQos ViewerQos(dds::TopicQos q, const FireServerOptions& o) {
+  q.prompt_acks = o.wait_viewers > 0 && o.tau_period_ms == 0;
+  return q;
+}
+
 // Tracked mode: when each agent's robot pose last arrived.
 struct PoseWatch {
   Clock::time_point last_pose{};
@@ -88,7 +97,7 @@ struct FireServer::Impl {
       : options(o),
         participant(dds::Named(o.dds, "fire_server")),
         tick_writer(participant, dds::kTickTopic, dds::kTickQos),
-        forest_writer(participant, dds::kForestTopic, dds::kForestQos),
+        forest_writer(participant, dds::kForestTopic, ViewerQos(dds::kForestQos, o)),
         alert_writer(participant, dds::kFireAlertTopic, dds::kFireAlertQos),
         result_writer(participant, dds::kResultTopic, dds::kResultQos),
         command_reader(participant, dds::kCommandTopic, dds::kCommandReaderQos),
@@ -99,7 +108,7 @@ struct FireServer::Impl {
         limited(o.world.capacity > 0) {
     for (int k = 0; k < o.world.agents; ++k) {
       camera_writers.push_back(std::make_unique<dds::Writer<msg::CameraImage>>(
-          participant, dds::kCameraTopic, dds::kCameraQos, dds::CameraPartition(k)));
+          participant, dds::kCameraTopic, ViewerQos(dds::kCameraQos, o), dds::CameraPartition(k)));
     }
     if (o.tracked) {
       pose_reader = std::make_unique<dds::Reader<msg::RobotPose>>(

@@ -370,8 +370,10 @@ Participant::~Participant() {
 
 namespace {
 
-// Reliable writers' heartbeat period (Fast DDS's default is 3 s).
+// Reliable writers' heartbeat period (Fast DDS's default is 3 s), and that of writers whose
+// acknowledgements someone waits for (TopicQos::prompt_acks).
 const eprosima::fastrtps::Duration_t kHeartbeatPeriod(0, 100u * 1000u * 1000u);
+const eprosima::fastrtps::Duration_t kPromptHeartbeatPeriod(0, 5u * 1000u * 1000u);
 
 // Instances (keys) a writer or reader may hold: one per agent id, and then some.
 constexpr int kMaxInstances = 10001;
@@ -437,10 +439,12 @@ WriterBase::WriterBase(Participant& participant, fdds::TopicDataType* type,
     // No heartbeat piggy-backed on every sample (each one made every reader answer with an
     // ACKNACK and woke two more threads per sample); a periodic heartbeat while samples are
     // unacknowledged still repairs losses, within kHeartbeatPeriod (or the profile's shorter
-    // period: the fault-lab profile uses 50 ms).
+    // period: the fault-lab profile uses 50 ms). A piggy-backed heartbeat did not bring the
+    // acknowledgements sooner; a short period does (TopicQos::prompt_acks).
     wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    const auto& cap = qos.prompt_acks ? kPromptHeartbeatPeriod : kHeartbeatPeriod;
     auto& period = wq.reliable_writer_qos().times.heartbeatPeriod;
-    if (kHeartbeatPeriod < period) period = kHeartbeatPeriod;  // a profile may ask for less
+    if (cap < period) period = cap;  // a profile may ask for less
 
   }
   impl_->writer = impl_->publisher->create_datawriter(t, wq, impl_.get(),

@@ -79,6 +79,11 @@ struct TopicQos {
   bool reliable = true;
   bool transient_local = false;  // late joiners get the last `depth` samples per instance
   int depth = 1;                 // KEEP_LAST depth per instance (per key)
+  // Reliable writers: a heartbeat period of 5 ms instead of 100 ms, so that matched readers
+  // acknowledge a sample within a few milliseconds. For writers whose acknowledgements someone
+  // waits for (fire_server's lock-step with --wait-for-viewers). The writer heartbeats only
+  // while a sample is unacknowledged, so an idle writer costs nothing more.
+  bool prompt_acks = false;
 };
 
 // Who sent a sample: the writer's GUID, whose first 12 bytes name its participant.
